@@ -1,0 +1,410 @@
+//! The exact collision-moment tensor `M_p[k][l]` (`eq:mu`, `eq:muapp`).
+//!
+//! ```text
+//! mu_p = -(1/2) ∫dc1 ∫dc2 ∫' ds (g.s) f(c1) f(c2) Δ(c1^p + c2^p) = sum_{k,l} a_k a_l M_p[k][l]
+//! ```
+//!
+//! with `a_0 = 1`, `a_1 = 0`, `p = 2q` even. Each entry is `K_d = Omega_d / sqrt(2 pi)` times a
+//! polynomial in alpha with rational coefficients; this module computes that polynomial exactly
+//! ([`AlphaPoly`]) and leaves `K_d` out (every moment equation is homogeneous in the `mu`'s).
+//!
+//! # Reduction (MATH.md, "A convenient reduction")
+//!
+//! Rotating `s` to `e_z`, the collision changes only the z-components. In
+//! `u = (x1 - x2)/sqrt 2`, `v = (x1 + x2)/sqrt 2` it is just `u -> -alpha u`, `v -> v`, and the
+//! hemisphere `u > 0` with weight `u` is half of the whole line with weight `|u|`. So
+//!
+//! ```text
+//! M_p[k][l] / K_d = -(1/2) E[ S_k(A) S_l(B) (A*^q + B*^q - A^q - B^q) ]
+//! A = (v+u)^2/2 + P1,  B = (v-u)^2/2 + P2,  A* = (v - alpha u)^2/2 + P1,  B* = (v + alpha u)^2/2 + P2
+//! E[u^n v^m P1^i P2^j] = ω(n) ν(m) π_i π_j,
+//! ω(n) = (n/2)!,  ν(m) = (1/2)_{m/2}  (zero for odd powers),  π_i = ((d-1)/2)_i,
+//! ```
+//!
+//! `P_i` being the squared velocity perpendicular to `s` (a Gaussian in `d - 1` dimensions).
+//! Swapping the particles maps `u -> -u` and leaves `E` invariant, so with the monomial tensor
+//! `V_q[i][j] = E[A^i B^j (A*^q - A^q)]` one has `W_q[i][j] = E[A^i B^j (A*^q + B*^q - A^q - B^q)]
+//! = V_q[i][j] + V_q[j][i]` and `M_p[k][l] / K_d = -(1/2) sum_{i,j} s_{k,i} s_{l,j} W_q[i][j]`.
+//!
+//! The gain term shares `P1` between `A` and `A*`; writing `A* = A + δ` with
+//! `δ = -(1+alpha) [u v + (1-alpha) u^2 / 2]`, free of `P`, decouples it:
+//!
+//! ```text
+//! V_q[i][j] = sum_{e=1..q} C(q,e) F(i+q-e, j, e),      F(a,b,e) = E[A^a B^b δ^e]
+//! F(a,b,e) = (-1)^e (1+alpha)^e sum_{f=0..e} C(e,f) 2^-f (1-alpha)^f D(a,b,e+f,e-f)
+//! D(a,b,n,m) = E[A^a B^b u^n v^m] = sum_{r,s} ρ_a[r] ρ_b[s] E[w1^r w2^s u^n v^m]
+//! ```
+//!
+//! where `ρ_a[r] = C(a,r) π_{a-r}` averages `P` out of `(w + P)^a`, `w1 = (v+u)^2/2`,
+//! `w2 = (v-u)^2/2`. All of it is Gaussian moments: exact rationals. Work grows as `O(N^5)`
+//! big-rational operations; the linear scheme builds only the entries `k = 0` or `l = 0`.
+
+use crate::basis::{SonineBasis, factorial, pochhammer};
+use crate::error::{Result, SonineError};
+use crate::params::{Dimension, Truncation};
+use crate::poly::AlphaPoly;
+use crate::scaled::{Ring, Scaled, ScaledPoly};
+use dashu::integer::{IBig, UBig};
+use dashu::rational::RBig;
+use std::collections::HashMap;
+
+/// Which entries of the tensor a scheme needs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scope {
+    /// Only `M_p[k][0] = M_p[0][k]`: enough for every equation to first order in the `a`'s.
+    Linear,
+    /// Every `M_p[k][l]`: the full quadratic form.
+    Quadratic,
+}
+
+/// Exact collision-moment tensor `M_p[k][l] / K_d` for `p = 2, 4, .., 2N` and Sonine indices
+/// `k, l` in `{0, 2, 3, .., N}` (index 1 is absent: `a_1 = 0`).
+#[derive(Clone, Debug)]
+pub struct CollisionTensor {
+    dim: Dimension,
+    truncation: Truncation,
+    scope: Scope,
+    /// `entries[q - 1][pos(k) * n + pos(l)]`, `None` where the scope did not need it.
+    entries: Vec<Vec<Option<AlphaPoly>>>,
+    /// `M_2[k][l] / (1 - alpha^2)`: the cooling-rate entries with their exact zero at
+    /// `alpha = 1` divided out.
+    cooling: Vec<Option<AlphaPoly>>,
+}
+
+/// Position of Sonine index `k` among the tensor's indices `{0, 2, .., N}`.
+pub fn position(k: usize) -> usize {
+    if k == 0 { 0 } else { k - 1 }
+}
+
+/// Sonine index at position `pos` (inverse of [`position`]).
+pub fn sonine_index(pos: usize) -> usize {
+    if pos == 0 { 0 } else { pos + 1 }
+}
+
+impl CollisionTensor {
+    /// Build the tensor exactly for `d`, order `N` and the entries `scope` needs.
+    pub fn build(dim: &Dimension, truncation: Truncation, scope: Scope) -> Self {
+        let order = truncation.order;
+        let basis = SonineBasis::new(dim, truncation);
+        let mut moments = GaussianMoments::new(dim, order);
+        // Sonine coefficients scaled to p! s_{p,i}, which lie in Z[1/b].
+        let sonine: Vec<Vec<Scaled>> = (0..=order)
+            .map(|k| {
+                let kf = factorial(k);
+                basis
+                    .coefficients(k)
+                    .iter()
+                    .map(|c| moments.ring.from_rational(&(c * &kf)))
+                    .collect()
+            })
+            .collect();
+        let n = truncation.unknowns() + 1;
+        let needed = |i: usize, j: usize| scope == Scope::Quadratic || i == 0 || j == 0;
+        let rows: Vec<usize> = (0..=order).filter(|&k| k != 1).collect();
+        // For each row k, the columns l >= k it needs.
+        let columns: Vec<Vec<usize>> = rows
+            .iter()
+            .map(|&k| rows.iter().copied().filter(|&l| l >= k && needed(k, l)).collect())
+            .collect();
+
+        let mut entries = Vec::with_capacity(order);
+        for q in 1..=order {
+            // W_q[i][j] = V_q[i][j] + V_q[j][i]; then M = -(1/2) S W S^T in two passes,
+            // X[k][j] = sum_i s_{k,i} W[i][j] and M[k][l] = -(1/2) sum_j s_{l,j} X[k][j].
+            let mut w: HashMap<(usize, usize), ScaledPoly> = HashMap::new();
+            let mut row = vec![None; n * n];
+            for (&k, ls) in rows.iter().zip(&columns) {
+                let Some(&l_max) = ls.last() else { continue };
+                let mut x = Vec::with_capacity(l_max + 1);
+                for j in 0..=l_max {
+                    let mut acc = ScaledPoly::default();
+                    for (i, sk) in sonine[k].iter().enumerate() {
+                        let wij = w.entry((i.min(j), i.max(j))).or_insert_with(|| {
+                            let mut sum = moments.gain_minus_loss(i, j, q);
+                            let other = moments.gain_minus_loss(j, i, q);
+                            moments.ring.add_scaled(&mut sum, &Ring::integer(IBig::ONE), &other);
+                            sum
+                        });
+                        moments.ring.add_scaled(&mut acc, sk, wij);
+                    }
+                    x.push(acc);
+                }
+                for &l in ls {
+                    let mut sum = ScaledPoly::default();
+                    for (j, sl) in sonine[l].iter().enumerate() {
+                        moments.ring.add_scaled(&mut sum, sl, &x[j]);
+                    }
+                    let divisor = IBig::from(-2) * factorial_int(k) * factorial_int(l);
+                    let entry = AlphaPoly::from_coefficients(&moments.ring.to_rationals(&sum, &divisor));
+                    row[position(k) * n + position(l)] = Some(entry.clone());
+                    row[position(l) * n + position(k)] = Some(entry);
+                }
+            }
+            entries.push(row);
+        }
+        let cooling = entries[0]
+            .iter()
+            .map(|e| {
+                e.as_ref().map(|p| {
+                    p.div_one_minus_alpha_squared()
+                        .expect("every M_2 entry carries the factor 1 - alpha^2 (energy is conserved at alpha = 1)")
+                })
+            })
+            .collect();
+        CollisionTensor {
+            dim: dim.clone(),
+            truncation,
+            scope,
+            entries,
+            cooling,
+        }
+    }
+
+    /// The dimension.
+    pub fn dim(&self) -> &Dimension {
+        &self.dim
+    }
+
+    /// The truncation.
+    pub fn truncation(&self) -> Truncation {
+        self.truncation
+    }
+
+    /// The entries built.
+    pub fn scope(&self) -> Scope {
+        self.scope
+    }
+
+    /// `M_p[k][l] / K_d` as a polynomial in alpha, for even `p` in `2..=2N` and `k, l` in
+    /// `{0, 2, .., N}`.
+    pub fn entry(&self, p: usize, k: usize, l: usize) -> Result<&AlphaPoly> {
+        let order = self.truncation.order;
+        let valid = |x: usize| x == 0 || (2..=order).contains(&x);
+        if p % 2 == 1 || p < 2 || p > 2 * order || !valid(k) || !valid(l) {
+            return Err(SonineError::invalid(
+                "entry",
+                format!("M_{p}[{k}][{l}] is outside the tensor of order {order}"),
+            ));
+        }
+        let n = self.truncation.unknowns() + 1;
+        self.entries[p / 2 - 1][position(k) * n + position(l)]
+            .as_ref()
+            .ok_or(SonineError::MissingEntry { p, k, l })
+    }
+
+    /// `M_2[k][l] / (K_d (1 - alpha^2))`.
+    pub fn cooling_entry(&self, k: usize, l: usize) -> Result<&AlphaPoly> {
+        self.entry(2, k, l)?;
+        let n = self.truncation.unknowns() + 1;
+        self.cooling[position(k) * n + position(l)]
+            .as_ref()
+            .ok_or(SonineError::MissingEntry { p: 2, k, l })
+    }
+
+    /// Highest alpha degree of any entry (`2N`).
+    pub fn max_degree(&self) -> usize {
+        2 * self.truncation.order
+    }
+}
+
+fn factorial_int(n: usize) -> IBig {
+    (1..=n).fold(IBig::ONE, |acc, j| acc * IBig::from(j))
+}
+
+/// The Gaussian averages of the reduction, in `Z[1/b]`, memoized.
+struct GaussianMoments {
+    ring: Ring,
+    /// Pascal's triangle.
+    binomial: Vec<Vec<IBig>>,
+    /// `ω(n) = ∫ |u| u^n e^{-u^2} du`.
+    omega: Vec<Scaled>,
+    /// `ν(m) = π^{-1/2} ∫ v^m e^{-v^2} dv`.
+    nu: Vec<Scaled>,
+    /// `ρ_a[r] = C(a, r) π_{a-r}`.
+    rho: Vec<Vec<Scaled>>,
+    /// `(1 + alpha)^e (1 - alpha)^f` in powers of alpha.
+    alpha_basis: HashMap<(usize, usize), ScaledPoly>,
+    /// Coefficient of `u^κ v^{2r+2s-κ}` in `(v+u)^{2r} (v-u)^{2s}`.
+    uv: HashMap<(usize, usize), Vec<IBig>>,
+    e_hat: HashMap<(usize, usize, usize, usize), Scaled>,
+    d1: HashMap<(usize, usize, usize, usize), Scaled>,
+    d: HashMap<(usize, usize, usize, usize), Scaled>,
+    f: HashMap<(usize, usize, usize), ScaledPoly>,
+}
+
+impl GaussianMoments {
+    fn new(dim: &Dimension, order: usize) -> Self {
+        let base = UBig::from(2u8) * dim.value().denominator();
+        let ring = Ring::new(base, 16 * order + 16);
+        let max_power = 8 * order + 4;
+        let half = RBig::from_parts(1.into(), 2u8.into());
+        let omega = (0..=max_power)
+            .map(|n| {
+                let x = if n % 2 == 0 { factorial(n / 2) } else { RBig::ZERO };
+                ring.from_rational(&x)
+            })
+            .collect();
+        let nu = (0..=max_power)
+            .map(|m| {
+                let x = if m % 2 == 0 { pochhammer(&half, m / 2) } else { RBig::ZERO };
+                ring.from_rational(&x)
+            })
+            .collect();
+        let mut binomial: Vec<Vec<IBig>> = vec![vec![IBig::ONE]];
+        for m in 1..=4 * order + 4 {
+            let prev = &binomial[m - 1];
+            let row = (0..=m)
+                .map(|k| match (k.checked_sub(1).map(|j| &prev[j]), prev.get(k)) {
+                    (Some(a), Some(b)) => a + b,
+                    (Some(a), None) | (None, Some(a)) => a.clone(),
+                    (None, None) => unreachable!(),
+                })
+                .collect();
+            binomial.push(row);
+        }
+        let perp_half = (dim.value() - RBig::ONE) / RBig::from(2);
+        let perp: Vec<Scaled> = (0..=2 * order)
+            .map(|m| ring.from_rational(&pochhammer(&perp_half, m)))
+            .collect();
+        let rho = (0..=2 * order)
+            .map(|a| {
+                (0..=a)
+                    .map(|r| Ring::mul(&Ring::integer(binomial[a][r].clone()), &perp[a - r]))
+                    .collect()
+            })
+            .collect();
+        GaussianMoments {
+            ring,
+            binomial,
+            omega,
+            nu,
+            rho,
+            alpha_basis: HashMap::new(),
+            uv: HashMap::new(),
+            e_hat: HashMap::new(),
+            d1: HashMap::new(),
+            d: HashMap::new(),
+            f: HashMap::new(),
+        }
+    }
+
+    /// `V_q[i][j] = E[A^i B^j (A*^q - A^q)] = sum_{e=1..q} C(q,e) F(i+q-e, j, e)`.
+    fn gain_minus_loss(&mut self, i: usize, j: usize, q: usize) -> ScaledPoly {
+        let mut total = ScaledPoly::default();
+        for e in 1..=q {
+            self.f(i + q - e, j, e);
+            let c = Ring::integer(self.binomial[q][e].clone());
+            self.ring.add_scaled(&mut total, &c, &self.f[&(i + q - e, j, e)]);
+        }
+        total
+    }
+
+    /// `F(a,b,e) = E[A^a B^b δ^e]
+    ///  = (-1)^e sum_f C(e,f) 2^-f D(a,b,e+f,e-f) (1+alpha)^e (1-alpha)^f`.
+    fn f(&mut self, a: usize, b: usize, e: usize) {
+        if self.f.contains_key(&(a, b, e)) {
+            return;
+        }
+        let mut total = ScaledPoly::default();
+        for f in 0..=e {
+            let d = self.d(a, b, e, f);
+            let mut c = Ring::mul(&Ring::integer(self.binomial[e][f].clone()), &d);
+            if e % 2 == 1 {
+                c.num = -c.num;
+            }
+            let c = Ring::mul(&c, &self.ring.from_rational(&half_power_rational(f)));
+            let basis = self
+                .alpha_basis
+                .entry((e, f))
+                .or_insert_with(|| ScaledPoly {
+                    nums: plus_minus_product(e, f),
+                    exp: 0,
+                });
+            self.ring.add_scaled(&mut total, &c, basis);
+        }
+        self.f.insert((a, b, e), total);
+    }
+
+    /// `D(a,b,e+f,e-f) = E[A^a B^b u^{e+f} v^{e-f}] = sum_s ρ_b[s] D1(a,s,e,f)`.
+    fn d(&mut self, a: usize, b: usize, e: usize, f: usize) -> Scaled {
+        if let Some(x) = self.d.get(&(a, b, e, f)) {
+            return x.clone();
+        }
+        let terms: Vec<Scaled> = (0..=b)
+            .map(|s| {
+                let d1 = self.d1(a, s, e, f);
+                Ring::mul(&self.rho[b][s], &d1)
+            })
+            .collect();
+        let value = self.ring.sum(&terms);
+        self.d.insert((a, b, e, f), value.clone());
+        value
+    }
+
+    /// `D1(a,s,e,f) = E[A^a w2^s u^{e+f} v^{e-f}] = sum_r ρ_a[r] Ê(r,s,e,f)`.
+    fn d1(&mut self, a: usize, s: usize, e: usize, f: usize) -> Scaled {
+        if let Some(x) = self.d1.get(&(a, s, e, f)) {
+            return x.clone();
+        }
+        let terms: Vec<Scaled> = (0..=a)
+            .map(|r| {
+                let e_hat = self.e_hat(r, s, e, f);
+                Ring::mul(&self.rho[a][r], &e_hat)
+            })
+            .collect();
+        let value = self.ring.sum(&terms);
+        self.d1.insert((a, s, e, f), value.clone());
+        value
+    }
+
+    /// `Ê(r,s,e,f) = E[w1^r w2^s u^{e+f} v^{e-f}]
+    ///  = 2^-(r+s) sum_κ c_{rs}[κ] ω(κ + e + f) ν(2r + 2s - κ + e - f)`.
+    fn e_hat(&mut self, r: usize, s: usize, e: usize, f: usize) -> Scaled {
+        if let Some(x) = self.e_hat.get(&(r, s, e, f)) {
+            return x.clone();
+        }
+        let uv = self
+            .uv
+            .entry((r, s))
+            .or_insert_with(|| plus_minus_product(2 * r, 2 * s));
+        let total_degree = 2 * (r + s);
+        let terms: Vec<Scaled> = uv
+            .iter()
+            .enumerate()
+            .filter_map(|(kappa, c)| {
+                let (nu_power, nv_power) = (kappa + e + f, total_degree - kappa + e - f);
+                (nu_power % 2 == 0 && nv_power % 2 == 0 && *c != IBig::ZERO).then(|| {
+                    Ring::mul(
+                        &Ring::integer(c.clone()),
+                        &Ring::mul(&self.omega[nu_power], &self.nu[nv_power]),
+                    )
+                })
+            })
+            .collect();
+        let sum = self.ring.sum(&terms);
+        let value = Ring::mul(&sum, &self.ring.from_rational(&half_power_rational(r + s)));
+        self.e_hat.insert((r, s, e, f), value.clone());
+        value
+    }
+}
+
+fn half_power_rational(n: usize) -> RBig {
+    RBig::from_parts(IBig::ONE, UBig::from(2u8).pow(n))
+}
+
+/// Coefficients of `x^n` in `(1 + x)^plus (1 - x)^minus`: both `(1+alpha)^e (1-alpha)^f` and,
+/// with `x = u/v`, the `u^κ v^{2r+2s-κ}` coefficients of `(v+u)^{2r} (v-u)^{2s}`.
+fn plus_minus_product(plus: usize, minus: usize) -> Vec<IBig> {
+    let mut p = vec![IBig::ONE];
+    for (count, sign) in [(plus, 1), (minus, -1)] {
+        for _ in 0..count {
+            let mut next = vec![IBig::ZERO; p.len() + 1];
+            for (n, c) in p.iter().enumerate() {
+                next[n] += c;
+                next[n + 1] += c * IBig::from(sign);
+            }
+            p = next;
+        }
+    }
+    p
+}

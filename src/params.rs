@@ -1,0 +1,246 @@
+//! The physical and numerical parameters of a problem: dimension `d`, coefficient of
+//! restitution `alpha`, truncation order `N`.
+//!
+//! `d` and `alpha` are held as exact rationals. A decimal typed on the command line (`0.37`)
+//! is the rational it spells (`37/100`), not the nearest binary float, so that the linear
+//! scheme can be solved exactly and an alpha grid `0:0.01:1` hits `1` exactly.
+
+use crate::error::{Result, SonineError};
+use dashu::integer::IBig;
+use dashu::rational::RBig;
+use std::fmt;
+use std::str::FromStr;
+
+/// Parse an exact rational from a decimal (`-1.25e-3`, `0.5`, `3`) or a fraction (`7/10`).
+///
+/// Returns `None` for anything else (including `nan`, `inf`, empty strings).
+pub fn parse_rational(text: &str) -> Option<RBig> {
+    let s = text.trim();
+    if let Some((num, den)) = s.split_once('/') {
+        let num = IBig::from_str(num.trim()).ok()?;
+        let den = IBig::from_str(den.trim()).ok()?;
+        if den == IBig::ZERO {
+            return None;
+        }
+        return Some(RBig::from_parts_signed(num, den));
+    }
+    let (mantissa, exponent) = match s.find(['e', 'E']) {
+        Some(i) => (&s[..i], i64::from_str(&s[i + 1..]).ok()?),
+        None => (s, 0),
+    };
+    let (negative, digits) = match mantissa.strip_prefix('-') {
+        Some(rest) => (true, rest),
+        None => (false, mantissa.strip_prefix('+').unwrap_or(mantissa)),
+    };
+    let (int_part, frac_part) = digits.split_once('.').unwrap_or((digits, ""));
+    if int_part.is_empty() && frac_part.is_empty() {
+        return None;
+    }
+    if !int_part.bytes().chain(frac_part.bytes()).all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    let all_digits = format!("{int_part}{frac_part}");
+    let mut value = RBig::from(IBig::from_str(&all_digits).ok()?);
+    let scale = exponent - frac_part.len() as i64;
+    let ten_power = RBig::from(IBig::from(10).pow(scale.unsigned_abs() as usize));
+    if scale >= 0 {
+        value *= ten_power;
+    } else {
+        value /= ten_power;
+    }
+    Some(if negative { -value } else { value })
+}
+
+/// Nearest `f64` of an exact rational (correctly rounded).
+pub fn to_f64(x: &RBig) -> f64 {
+    x.to_f64().value()
+}
+
+/// Spatial dimension `d >= 1` (any rational; physics cares about 2 and 3).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dimension(RBig);
+
+impl Dimension {
+    /// A dimension, checked to be `>= 1`.
+    pub fn new(d: RBig) -> Result<Self> {
+        if d < RBig::ONE {
+            return Err(SonineError::invalid(
+                "dim",
+                format!("the dimension must be >= 1, got {}", to_f64(&d)),
+            ));
+        }
+        Ok(Dimension(d))
+    }
+
+    /// An integer dimension.
+    pub fn integer(d: u32) -> Result<Self> {
+        Self::new(RBig::from(d))
+    }
+
+    /// Parse `2`, `3`, `2.5`, `5/2`.
+    pub fn parse(text: &str) -> Result<Self> {
+        let d = parse_rational(text).ok_or_else(|| {
+            SonineError::invalid("dim", format!("'{text}' is not a number (expected e.g. 2, 3, 2.5)"))
+        })?;
+        Self::new(d)
+    }
+
+    /// The exact value.
+    pub fn value(&self) -> &RBig {
+        &self.0
+    }
+
+    /// The value as `f64`.
+    pub fn to_f64(&self) -> f64 {
+        to_f64(&self.0)
+    }
+}
+
+impl fmt::Display for Dimension {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.to_f64())
+    }
+}
+
+/// Coefficient of normal restitution `alpha` in `[0, 1]`, exact.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Restitution(RBig);
+
+impl Restitution {
+    /// An alpha, checked to lie in `[0, 1]`.
+    pub fn new(alpha: RBig) -> Result<Self> {
+        if alpha < RBig::ZERO || alpha > RBig::ONE {
+            return Err(SonineError::invalid(
+                "alpha",
+                format!("alpha must lie in [0, 1], got {}", to_f64(&alpha)),
+            ));
+        }
+        Ok(Restitution(alpha))
+    }
+
+    /// An alpha from a float (every finite `f64` is an exact binary rational).
+    pub fn from_f64(alpha: f64) -> Result<Self> {
+        let exact = RBig::try_from(alpha)
+            .map_err(|_| SonineError::invalid("alpha", format!("alpha must be a number, got {alpha}")))?;
+        Self::new(exact)
+    }
+
+    /// Parse one value: a decimal or a fraction.
+    pub fn parse(text: &str) -> Result<Self> {
+        let a = parse_rational(text).ok_or_else(|| {
+            SonineError::invalid("alpha", format!("'{text}' is not a number in [0, 1]"))
+        })?;
+        Self::new(a)
+    }
+
+    /// Parse a list: comma-separated values (`0,0.5,0.9`) or a range `start:step:stop`
+    /// (`0:0.05:1`, stop included when the step lands on it exactly).
+    pub fn parse_list(text: &str) -> Result<Vec<Self>> {
+        let parts: Vec<&str> = text.split(':').collect();
+        match parts.len() {
+            1 => text.split(',').map(Self::parse).collect(),
+            3 => {
+                let start = Self::parse(parts[0])?.0;
+                let stop = Self::parse(parts[2])?.0;
+                let step = parse_rational(parts[1]).ok_or_else(|| {
+                    SonineError::invalid("alpha", format!("range step '{}' is not a number", parts[1]))
+                })?;
+                if step <= RBig::ZERO {
+                    return Err(SonineError::invalid("alpha", "range step must be positive"));
+                }
+                if start > stop {
+                    return Err(SonineError::invalid("alpha", "range start must not exceed stop"));
+                }
+                let mut values = Vec::new();
+                let mut k = 0u64;
+                loop {
+                    let a = &start + &step * RBig::from(k);
+                    if a > stop {
+                        break;
+                    }
+                    values.push(Restitution(a));
+                    k += 1;
+                    if k > 1_000_000 {
+                        return Err(SonineError::invalid("alpha", "range has more than 10^6 points"));
+                    }
+                }
+                Ok(values)
+            }
+            _ => Err(SonineError::invalid(
+                "alpha",
+                format!("'{text}' is neither a comma list nor start:step:stop"),
+            )),
+        }
+    }
+
+    /// The exact value.
+    pub fn value(&self) -> &RBig {
+        &self.0
+    }
+
+    /// The value as `f64`.
+    pub fn to_f64(&self) -> f64 {
+        to_f64(&self.0)
+    }
+
+    /// `alpha = 1` (elastic).
+    pub fn elastic() -> Self {
+        Restitution(RBig::ONE)
+    }
+}
+
+impl fmt::Display for Restitution {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.to_f64())
+    }
+}
+
+/// Truncation of the Sonine series: `a_p = 0` for `p > order`; unknowns `a_2 .. a_order`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Truncation {
+    /// The highest Sonine coefficient kept, `N >= 2`.
+    pub order: usize,
+}
+
+impl Truncation {
+    /// A truncation, checked to be `>= 2` (there is no unknown below `a_2`).
+    pub fn new(order: usize) -> Result<Self> {
+        if order < 2 {
+            return Err(SonineError::invalid(
+                "order",
+                format!("the truncation order must be >= 2 (a_2 is the first unknown), got {order}"),
+            ));
+        }
+        Ok(Truncation { order })
+    }
+
+    /// Number of unknowns `a_2 .. a_N`, equal to the number of equations `p = 4, 6, .., 2N`.
+    pub fn unknowns(&self) -> usize {
+        self.order - 1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimals_are_exact() {
+        assert_eq!(parse_rational("0.37").unwrap(), RBig::from_parts(37.into(), 100u8.into()));
+        assert_eq!(parse_rational("-1.5e-1").unwrap(), RBig::from_parts((-3).into(), 20u8.into()));
+        assert_eq!(parse_rational("7/10").unwrap(), RBig::from_parts(7.into(), 10u8.into()));
+        assert_eq!(parse_rational("2").unwrap(), RBig::from(2));
+        assert!(parse_rational("nan").is_none());
+        assert!(parse_rational("").is_none());
+        assert!(parse_rational("1/0").is_none());
+    }
+
+    #[test]
+    fn ranges_include_stop() {
+        let grid = Restitution::parse_list("0:0.01:1").unwrap();
+        assert_eq!(grid.len(), 101);
+        assert_eq!(grid[100], Restitution::elastic());
+        assert!(Restitution::parse_list("0,1.5").is_err());
+        assert!(Restitution::parse_list("0:0:1").is_err());
+    }
+}

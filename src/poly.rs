@@ -1,0 +1,197 @@
+//! Polynomials in the coefficient of restitution `alpha` with rational coefficients, and the
+//! scalar types the moment equations are evaluated in.
+//!
+//! Every collision-moment entry is `K_d ×` such a polynomial (MATH.md). It is held as integer
+//! numerators over one common denominator, so evaluating it at a rational alpha is an integer
+//! dot product followed by a single division: exact, and rounded to `f64` once, at the end.
+//! (Evaluating the alternating, growing coefficients in `f64` Horner form would cancel digits
+//! exactly where the equations are delicate.) No polynomial crate offers exact rational
+//! coefficients with this evaluation, hence this small module.
+
+use dashu::base::Gcd;
+use dashu::integer::{IBig, UBig};
+use dashu::rational::RBig;
+use std::ops::{Add, Mul, Neg, Sub};
+
+/// `p(alpha) = sum_n numerators[n] alpha^n / denominator`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct AlphaPoly {
+    numerators: Vec<IBig>,
+    denominator: UBig,
+}
+
+/// Powers of a rational alpha `= num/den`, shared by all the polynomials evaluated at it.
+#[derive(Clone, Debug)]
+pub struct AlphaPowers {
+    alpha: RBig,
+    num_powers: Vec<IBig>,
+    den_powers: Vec<IBig>,
+}
+
+impl AlphaPowers {
+    /// Powers up to `max_degree`.
+    pub fn new(alpha: &RBig, max_degree: usize) -> Self {
+        let (num, den) = (alpha.numerator().clone(), IBig::from(alpha.denominator().clone()));
+        let mut num_powers = vec![IBig::ONE];
+        let mut den_powers = vec![IBig::ONE];
+        for n in 1..=max_degree {
+            num_powers.push(&num_powers[n - 1] * &num);
+            den_powers.push(&den_powers[n - 1] * &den);
+        }
+        AlphaPowers {
+            alpha: alpha.clone(),
+            num_powers,
+            den_powers,
+        }
+    }
+
+    /// The alpha these are powers of.
+    pub fn alpha(&self) -> &RBig {
+        &self.alpha
+    }
+}
+
+impl AlphaPoly {
+    /// From rational coefficients in increasing powers of alpha.
+    pub fn from_coefficients(coefficients: &[RBig]) -> Self {
+        let mut denominator = UBig::ONE;
+        for c in coefficients {
+            let g = (&denominator).gcd(c.denominator());
+            denominator = &denominator / g * c.denominator();
+        }
+        let common = RBig::from(denominator.clone());
+        let mut numerators: Vec<IBig> = coefficients
+            .iter()
+            .map(|c| {
+                let scaled = c * &common;
+                debug_assert!(scaled.is_int());
+                scaled.numerator().clone()
+            })
+            .collect();
+        while numerators.last().is_some_and(|n| *n == IBig::ZERO) {
+            numerators.pop();
+        }
+        AlphaPoly {
+            numerators,
+            denominator,
+        }
+    }
+
+    /// Rational coefficients in increasing powers of alpha (empty for the zero polynomial).
+    pub fn coefficients(&self) -> Vec<RBig> {
+        self.numerators
+            .iter()
+            .map(|n| RBig::from_parts(n.clone(), self.denominator.clone()))
+            .collect()
+    }
+
+    /// Degree (0 for constants and for the zero polynomial).
+    pub fn degree(&self) -> usize {
+        self.numerators.len().saturating_sub(1)
+    }
+
+    /// Whether this is the zero polynomial.
+    pub fn is_zero(&self) -> bool {
+        self.numerators.is_empty()
+    }
+
+    /// Exact value at the alpha of `powers` (which must reach this degree).
+    pub fn eval(&self, powers: &AlphaPowers) -> RBig {
+        let top = self.degree();
+        let sum = self
+            .numerators
+            .iter()
+            .enumerate()
+            .fold(IBig::ZERO, |acc, (n, c)| {
+                acc + c * &powers.num_powers[n] * &powers.den_powers[top - n]
+            });
+        let den = IBig::from(self.denominator.clone()) * &powers.den_powers[top];
+        RBig::from_parts_signed(sum, den)
+    }
+
+    /// Exact quotient by `1 - alpha^2`, or `None` when it does not divide.
+    pub fn div_one_minus_alpha_squared(&self) -> Option<AlphaPoly> {
+        // p(alpha) = (1 - alpha^2) q(alpha): from the top, q_{n-2} = -p_n + q_n ...
+        let p = self.coefficients();
+        if p.is_empty() {
+            return Some(self.clone());
+        }
+        let n = p.len();
+        if n < 3 {
+            return None;
+        }
+        let mut q = vec![RBig::ZERO; n - 2];
+        let mut rem = p.clone();
+        for m in (2..n).rev() {
+            // rem_m alpha^m = -q_{m-2} alpha^m  => q_{m-2} = -rem_m, and rem_{m-2} -= q_{m-2}.
+            let c = -rem[m].clone();
+            rem[m - 2] = &rem[m - 2] - &c;
+            rem[m] = RBig::ZERO;
+            q[m - 2] = c;
+        }
+        (rem[0] == RBig::ZERO && rem[1] == RBig::ZERO).then(|| AlphaPoly::from_coefficients(&q))
+    }
+}
+
+/// The number types the moment equations are evaluated in: exact rationals (the linear scheme
+/// at rational alpha) and `f64` (Newton's method).
+pub trait Scalar:
+    Clone
+    + PartialEq
+    + std::fmt::Debug
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Neg<Output = Self>
+{
+    /// Zero.
+    fn zero() -> Self;
+    /// The nearest value of an exact rational.
+    fn from_rational(x: &RBig) -> Self;
+}
+
+impl Scalar for f64 {
+    fn zero() -> Self {
+        0.0
+    }
+    fn from_rational(x: &RBig) -> Self {
+        x.to_f64().value()
+    }
+}
+
+impl Scalar for RBig {
+    fn zero() -> Self {
+        RBig::ZERO
+    }
+    fn from_rational(x: &RBig) -> Self {
+        x.clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn r(n: i64, d: u64) -> RBig {
+        RBig::from_parts(n.into(), d.into())
+    }
+
+    #[test]
+    fn exact_evaluation() {
+        // p = 1/3 - alpha/2 + 5 alpha^2 / 7
+        let p = AlphaPoly::from_coefficients(&[r(1, 3), r(-1, 2), r(5, 7)]);
+        let alpha = r(3, 10);
+        let expected = r(1, 3) - r(1, 2) * &alpha + r(5, 7) * &alpha * &alpha;
+        assert_eq!(p.eval(&AlphaPowers::new(&alpha, 2)), expected);
+    }
+
+    #[test]
+    fn division_by_one_minus_alpha_squared() {
+        // (1 - a^2)(2 + 3a) = 2 + 3a - 2a^2 - 3a^3
+        let p = AlphaPoly::from_coefficients(&[r(2, 1), r(3, 1), r(-2, 1), r(-3, 1)]);
+        let q = p.div_one_minus_alpha_squared().unwrap();
+        assert_eq!(q.coefficients(), vec![r(2, 1), r(3, 1)]);
+        let not = AlphaPoly::from_coefficients(&[r(1, 1), r(0, 1), r(1, 1)]);
+        assert!(not.div_one_minus_alpha_squared().is_none());
+    }
+}

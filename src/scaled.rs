@@ -1,0 +1,130 @@
+//! The ring `Z[1/b]` of rationals whose denominator is a power of one base `b`, with `b = 2m`
+//! for a dimension `d = n/m` (`b = 2` for integer `d`).
+//!
+//! Every Gaussian average in the collision tensor (`ω`, `ν`, `π_m = ((d-1)/2)_m`, the scaled
+//! Sonine coefficients `p! s_{p,i}`, powers of `1/2`) lies in this ring, so the whole build is
+//! integer arithmetic: sums align exponents by a multiplication, and no gcd is taken until the
+//! final entries. (General rationals — `dashu`'s `RBig` — reduce by a gcd on every operation,
+//! which was most of the build time; see the closing note of the core issue.)
+
+use dashu::integer::{IBig, UBig};
+use dashu::rational::RBig;
+
+/// `num / b^exp`.
+#[derive(Clone, Debug)]
+pub(crate) struct Scaled {
+    pub num: IBig,
+    pub exp: usize,
+}
+
+/// `sum_n nums[n] alpha^n / b^exp`.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ScaledPoly {
+    pub nums: Vec<IBig>,
+    pub exp: usize,
+}
+
+/// Powers of the base, and the ring operations that need them.
+pub(crate) struct Ring {
+    base: UBig,
+    powers: Vec<IBig>,
+}
+
+impl Ring {
+    /// The ring for base `b`, with powers precomputed up to `max_exp`.
+    pub fn new(base: UBig, max_exp: usize) -> Self {
+        let b = IBig::from(base.clone());
+        let mut powers = vec![IBig::ONE];
+        for n in 1..=max_exp {
+            powers.push(&powers[n - 1] * &b);
+        }
+        Ring { base, powers }
+    }
+
+    fn power(&self, n: usize) -> &IBig {
+        &self.powers[n]
+    }
+
+    /// An element of the ring from an exact rational whose denominator divides a power of `b`.
+    pub fn from_rational(&self, x: &RBig) -> Scaled {
+        let den = IBig::from(x.denominator().clone());
+        let exp = (0..self.powers.len())
+            .find(|&k| self.power(k) % &den == IBig::ZERO)
+            .unwrap_or_else(|| panic!("{x} is not in Z[1/{}]", self.base));
+        Scaled {
+            num: x.numerator() * (self.power(exp) / den),
+            exp,
+        }
+    }
+
+    /// An integer.
+    pub fn integer(n: IBig) -> Scaled {
+        Scaled { num: n, exp: 0 }
+    }
+
+    /// Product.
+    pub fn mul(a: &Scaled, b: &Scaled) -> Scaled {
+        Scaled {
+            num: &a.num * &b.num,
+            exp: a.exp + b.exp,
+        }
+    }
+
+    /// Sum of terms.
+    pub fn sum(&self, terms: &[Scaled]) -> Scaled {
+        let exp = terms.iter().map(|t| t.exp).max().unwrap_or(0);
+        let num = terms
+            .iter()
+            .filter(|t| t.num != IBig::ZERO)
+            .fold(IBig::ZERO, |acc, t| acc + &t.num * self.power(exp - t.exp));
+        Scaled { num, exp }
+    }
+
+    /// `acc += c * p`.
+    pub fn add_scaled(&self, acc: &mut ScaledPoly, c: &Scaled, p: &ScaledPoly) {
+        if c.num == IBig::ZERO || p.nums.is_empty() {
+            return;
+        }
+        let exp = c.exp + p.exp;
+        if acc.nums.is_empty() {
+            acc.exp = exp;
+        }
+        if exp > acc.exp {
+            let lift = self.power(exp - acc.exp);
+            acc.nums.iter_mut().for_each(|n| *n *= lift);
+            acc.exp = exp;
+        }
+        if acc.nums.len() < p.nums.len() {
+            acc.nums.resize(p.nums.len(), IBig::ZERO);
+        }
+        let factor = &c.num * self.power(acc.exp - exp);
+        for (a, x) in acc.nums.iter_mut().zip(&p.nums) {
+            *a += &factor * x;
+        }
+    }
+
+    /// The exact rational coefficients of `p / divisor`.
+    pub fn to_rationals(&self, p: &ScaledPoly, divisor: &IBig) -> Vec<RBig> {
+        let den = self.power(p.exp) * divisor;
+        p.nums
+            .iter()
+            .map(|n| RBig::from_parts_signed(n.clone(), den.clone()))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ring_arithmetic_is_exact() {
+        let ring = Ring::new(UBig::from(6u8), 20);
+        let x = RBig::from_parts(5.into(), 36u8.into());
+        let y = RBig::from_parts((-7).into(), 12u8.into());
+        let (sx, sy) = (ring.from_rational(&x), ring.from_rational(&y));
+        let s = ring.sum(&[sx.clone(), Ring::mul(&sx, &sy)]);
+        let back = ring.to_rationals(&ScaledPoly { nums: vec![s.num], exp: s.exp }, &IBig::ONE);
+        assert_eq!(back[0], &x + &x * &y);
+    }
+}
