@@ -125,7 +125,8 @@ mod tests {
     #[test]
     fn first_polynomials_match_the_paper() {
         for d in 1..=5u32 {
-            let basis = SonineBasis::new(&Dimension::integer(d).unwrap(), Truncation::new(2).unwrap());
+            let basis =
+                SonineBasis::new(&Dimension::integer(d).unwrap(), Truncation::new(2).unwrap());
             let dd = RBig::from(d);
             assert_eq!(basis.coefficients(1), &[&dd / RBig::from(2), -RBig::ONE]);
             assert_eq!(
@@ -141,7 +142,10 @@ mod tests {
 
     #[test]
     fn orthogonality_and_norms_from_gaussian_moments() {
-        let basis = SonineBasis::new(&Dimension::parse("5/2").unwrap(), Truncation::new(6).unwrap());
+        let basis = SonineBasis::new(
+            &Dimension::parse("5/2").unwrap(),
+            Truncation::new(6).unwrap(),
+        );
         for p in 0..=6 {
             for r in 0..=6 {
                 let inner = basis
@@ -165,7 +169,8 @@ mod tests {
     #[test]
     fn fourth_moment_form_is_eq_c4app() {
         for d in 1..=4u32 {
-            let basis = SonineBasis::new(&Dimension::integer(d).unwrap(), Truncation::new(3).unwrap());
+            let basis =
+                SonineBasis::new(&Dimension::integer(d).unwrap(), Truncation::new(3).unwrap());
             let m = basis.moment_form(2);
             let maxwell = RBig::from(d * (d + 2)) / RBig::from(4);
             assert_eq!(m[0], maxwell);

@@ -104,7 +104,12 @@ impl CollisionTensor {
         // For each row k, the columns l >= k it needs.
         let columns: Vec<Vec<usize>> = rows
             .iter()
-            .map(|&k| rows.iter().copied().filter(|&l| l >= k && needed(k, l)).collect())
+            .map(|&k| {
+                rows.iter()
+                    .copied()
+                    .filter(|&l| l >= k && needed(k, l))
+                    .collect()
+            })
             .collect();
 
         let mut entries = Vec::with_capacity(order);
@@ -122,7 +127,9 @@ impl CollisionTensor {
                         let wij = w.entry((i.min(j), i.max(j))).or_insert_with(|| {
                             let mut sum = moments.gain_minus_loss(i, j, q);
                             let other = moments.gain_minus_loss(j, i, q);
-                            moments.ring.add_scaled(&mut sum, &Ring::integer(IBig::ONE), &other);
+                            moments
+                                .ring
+                                .add_scaled(&mut sum, &Ring::integer(IBig::ONE), &other);
                             sum
                         });
                         moments.ring.add_scaled(&mut acc, sk, wij);
@@ -135,7 +142,8 @@ impl CollisionTensor {
                         moments.ring.add_scaled(&mut sum, sl, &x[j]);
                     }
                     let divisor = IBig::from(-2) * factorial_int(k) * factorial_int(l);
-                    let entry = AlphaPoly::from_coefficients(&moments.ring.to_rationals(&sum, &divisor));
+                    let entry =
+                        AlphaPoly::from_coefficients(&moments.ring.to_rationals(&sum, &divisor));
                     row[position(k) * n + position(l)] = Some(entry.clone());
                     row[position(l) * n + position(k)] = Some(entry);
                 }
@@ -240,13 +248,21 @@ impl GaussianMoments {
         let half = RBig::from_parts(1.into(), 2u8.into());
         let omega = (0..=max_power)
             .map(|n| {
-                let x = if n % 2 == 0 { factorial(n / 2) } else { RBig::ZERO };
+                let x = if n % 2 == 0 {
+                    factorial(n / 2)
+                } else {
+                    RBig::ZERO
+                };
                 ring.from_rational(&x)
             })
             .collect();
         let nu = (0..=max_power)
             .map(|m| {
-                let x = if m % 2 == 0 { pochhammer(&half, m / 2) } else { RBig::ZERO };
+                let x = if m % 2 == 0 {
+                    pochhammer(&half, m / 2)
+                } else {
+                    RBig::ZERO
+                };
                 ring.from_rational(&x)
             })
             .collect();
@@ -254,11 +270,13 @@ impl GaussianMoments {
         for m in 1..=4 * order + 4 {
             let prev = &binomial[m - 1];
             let row = (0..=m)
-                .map(|k| match (k.checked_sub(1).map(|j| &prev[j]), prev.get(k)) {
-                    (Some(a), Some(b)) => a + b,
-                    (Some(a), None) | (None, Some(a)) => a.clone(),
-                    (None, None) => unreachable!(),
-                })
+                .map(
+                    |k| match (k.checked_sub(1).map(|j| &prev[j]), prev.get(k)) {
+                        (Some(a), Some(b)) => a + b,
+                        (Some(a), None) | (None, Some(a)) => a.clone(),
+                        (None, None) => unreachable!(),
+                    },
+                )
                 .collect();
             binomial.push(row);
         }
@@ -294,7 +312,8 @@ impl GaussianMoments {
         for e in 1..=q {
             self.f(i + q - e, j, e);
             let c = Ring::integer(self.binomial[q][e].clone());
-            self.ring.add_scaled(&mut total, &c, &self.f[&(i + q - e, j, e)]);
+            self.ring
+                .add_scaled(&mut total, &c, &self.f[&(i + q - e, j, e)]);
         }
         total
     }

@@ -12,10 +12,14 @@
 
 pub mod basis;
 pub mod collision;
+pub mod equations;
 pub mod error;
+pub mod paper;
 pub mod params;
 pub mod poly;
+pub mod report;
 mod scaled;
+pub mod solve;
 
 pub use error::{Result, SonineError};
 pub use params::{Dimension, Restitution, Truncation};

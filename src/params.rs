@@ -36,7 +36,11 @@ pub fn parse_rational(text: &str) -> Option<RBig> {
     if int_part.is_empty() && frac_part.is_empty() {
         return None;
     }
-    if !int_part.bytes().chain(frac_part.bytes()).all(|b| b.is_ascii_digit()) {
+    if !int_part
+        .bytes()
+        .chain(frac_part.bytes())
+        .all(|b| b.is_ascii_digit())
+    {
         return None;
     }
     let all_digits = format!("{int_part}{frac_part}");
@@ -80,7 +84,10 @@ impl Dimension {
     /// Parse `2`, `3`, `2.5`, `5/2`.
     pub fn parse(text: &str) -> Result<Self> {
         let d = parse_rational(text).ok_or_else(|| {
-            SonineError::invalid("dim", format!("'{text}' is not a number (expected e.g. 2, 3, 2.5)"))
+            SonineError::invalid(
+                "dim",
+                format!("'{text}' is not a number (expected e.g. 2, 3, 2.5)"),
+            )
         })?;
         Self::new(d)
     }
@@ -120,8 +127,9 @@ impl Restitution {
 
     /// An alpha from a float (every finite `f64` is an exact binary rational).
     pub fn from_f64(alpha: f64) -> Result<Self> {
-        let exact = RBig::try_from(alpha)
-            .map_err(|_| SonineError::invalid("alpha", format!("alpha must be a number, got {alpha}")))?;
+        let exact = RBig::try_from(alpha).map_err(|_| {
+            SonineError::invalid("alpha", format!("alpha must be a number, got {alpha}"))
+        })?;
         Self::new(exact)
     }
 
@@ -143,13 +151,19 @@ impl Restitution {
                 let start = Self::parse(parts[0])?.0;
                 let stop = Self::parse(parts[2])?.0;
                 let step = parse_rational(parts[1]).ok_or_else(|| {
-                    SonineError::invalid("alpha", format!("range step '{}' is not a number", parts[1]))
+                    SonineError::invalid(
+                        "alpha",
+                        format!("range step '{}' is not a number", parts[1]),
+                    )
                 })?;
                 if step <= RBig::ZERO {
                     return Err(SonineError::invalid("alpha", "range step must be positive"));
                 }
                 if start > stop {
-                    return Err(SonineError::invalid("alpha", "range start must not exceed stop"));
+                    return Err(SonineError::invalid(
+                        "alpha",
+                        "range start must not exceed stop",
+                    ));
                 }
                 let mut values = Vec::new();
                 let mut k = 0u64;
@@ -161,7 +175,10 @@ impl Restitution {
                     values.push(Restitution(a));
                     k += 1;
                     if k > 1_000_000 {
-                        return Err(SonineError::invalid("alpha", "range has more than 10^6 points"));
+                        return Err(SonineError::invalid(
+                            "alpha",
+                            "range has more than 10^6 points",
+                        ));
                     }
                 }
                 Ok(values)
@@ -208,7 +225,9 @@ impl Truncation {
         if order < 2 {
             return Err(SonineError::invalid(
                 "order",
-                format!("the truncation order must be >= 2 (a_2 is the first unknown), got {order}"),
+                format!(
+                    "the truncation order must be >= 2 (a_2 is the first unknown), got {order}"
+                ),
             ));
         }
         Ok(Truncation { order })
@@ -226,9 +245,18 @@ mod tests {
 
     #[test]
     fn decimals_are_exact() {
-        assert_eq!(parse_rational("0.37").unwrap(), RBig::from_parts(37.into(), 100u8.into()));
-        assert_eq!(parse_rational("-1.5e-1").unwrap(), RBig::from_parts((-3).into(), 20u8.into()));
-        assert_eq!(parse_rational("7/10").unwrap(), RBig::from_parts(7.into(), 10u8.into()));
+        assert_eq!(
+            parse_rational("0.37").unwrap(),
+            RBig::from_parts(37.into(), 100u8.into())
+        );
+        assert_eq!(
+            parse_rational("-1.5e-1").unwrap(),
+            RBig::from_parts((-3).into(), 20u8.into())
+        );
+        assert_eq!(
+            parse_rational("7/10").unwrap(),
+            RBig::from_parts(7.into(), 10u8.into())
+        );
         assert_eq!(parse_rational("2").unwrap(), RBig::from(2));
         assert!(parse_rational("nan").is_none());
         assert!(parse_rational("").is_none());

@@ -31,7 +31,10 @@ pub struct AlphaPowers {
 impl AlphaPowers {
     /// Powers up to `max_degree`.
     pub fn new(alpha: &RBig, max_degree: usize) -> Self {
-        let (num, den) = (alpha.numerator().clone(), IBig::from(alpha.denominator().clone()));
+        let (num, den) = (
+            alpha.numerator().clone(),
+            IBig::from(alpha.denominator().clone()),
+        );
         let mut num_powers = vec![IBig::ONE];
         let mut den_powers = vec![IBig::ONE];
         for n in 1..=max_degree {

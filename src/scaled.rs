@@ -124,7 +124,13 @@ mod tests {
         let y = RBig::from_parts((-7).into(), 12u8.into());
         let (sx, sy) = (ring.from_rational(&x), ring.from_rational(&y));
         let s = ring.sum(&[sx.clone(), Ring::mul(&sx, &sy)]);
-        let back = ring.to_rationals(&ScaledPoly { nums: vec![s.num], exp: s.exp }, &IBig::ONE);
+        let back = ring.to_rationals(
+            &ScaledPoly {
+                nums: vec![s.num],
+                exp: s.exp,
+            },
+            &IBig::ONE,
+        );
         assert_eq!(back[0], &x + &x * &y);
     }
 }

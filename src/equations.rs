@@ -1,0 +1,347 @@
+//! The moment equations of the truncated Sonine expansion, with residual and Jacobian.
+//!
+//! Unknowns `a_2 .. a_N`; one equation for each `p = 2q = 4, 6, .., 2N`:
+//!
+//! - cooling state (HCS, `eq:mu2`): `mu_p = (mu_2 / d) p <c^p>`;
+//! - white-noise heated state (`eq:rec1`): `mu_p = (mu_2 / (2d)) p (p + d - 2) <c^(p-2)>`.
+//!
+//! Both read `R_q(a) = s_q [mu_{2q}(a) - mu_2(a) L_q(a)] = 0` with `L_q` linear in the `a`'s
+//! (`<c^p>` of the truncated `f` is exact Gaussian moments) and `mu_p = a^T M_p a` quadratic.
+//! `K_d` cancels and is left out. The scale `s_q = 1 / (q (d/2)_q)` (one over `q` times the
+//! Maxwellian `<c^{2q}>`) brings every equation to order one; the residual norms reported
+//! everywhere are of these scaled equations.
+//!
+//! Schemes: [`Scheme::Linear`] replaces `R` by its first-order expansion about `a = 0` (what the
+//! paper does); [`Scheme::Nonlinear`] keeps every term (quadratic `mu_p`, cubic right-hand side).
+
+use crate::basis::{SonineBasis, pochhammer};
+use crate::collision::{CollisionTensor, Scope, sonine_index};
+use crate::error::{Result, SonineError};
+use crate::params::Restitution;
+use crate::poly::{AlphaPowers, Scalar};
+use dashu::rational::RBig;
+use std::fmt;
+use std::str::FromStr;
+
+/// The homogeneous state whose scaled distribution is sought.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum State {
+    /// Homogeneous cooling state (`eq:mu2`).
+    Cooling,
+    /// Steady state under a white-noise thermostat (`eq:rec1`).
+    Heated,
+}
+
+/// Which terms of the truncated equations are kept.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Scheme {
+    /// First order in all the `a`'s (the paper's scheme).
+    Linear,
+    /// Every term of the truncated equations.
+    Nonlinear,
+}
+
+impl State {
+    /// The CLI name: `hcs` or `heated`.
+    pub fn name(self) -> &'static str {
+        match self {
+            State::Cooling => "hcs",
+            State::Heated => "heated",
+        }
+    }
+}
+
+impl Scheme {
+    /// The CLI name: `linear` or `nonlinear`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::Linear => "linear",
+            Scheme::Nonlinear => "nonlinear",
+        }
+    }
+
+    /// The tensor entries this scheme needs.
+    pub fn scope(self) -> Scope {
+        match self {
+            Scheme::Linear => Scope::Linear,
+            Scheme::Nonlinear => Scope::Quadratic,
+        }
+    }
+}
+
+impl fmt::Display for State {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl fmt::Display for Scheme {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for State {
+    type Err = SonineError;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "hcs" | "cooling" => Ok(State::Cooling),
+            "heated" => Ok(State::Heated),
+            _ => Err(SonineError::invalid(
+                "state",
+                format!("unknown state '{s}' (expected hcs or heated)"),
+            )),
+        }
+    }
+}
+
+impl FromStr for Scheme {
+    type Err = SonineError;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "linear" => Ok(Scheme::Linear),
+            "nonlinear" => Ok(Scheme::Nonlinear),
+            _ => Err(SonineError::invalid(
+                "scheme",
+                format!("unknown scheme '{s}' (expected linear or nonlinear)"),
+            )),
+        }
+    }
+}
+
+/// The moment equations at one alpha, with every coefficient evaluated (exactly, then
+/// converted to `T`).
+///
+/// Vectors of unknowns `x` hold `a_2 .. a_N`; internally `a = (1, x)` with `a_0 = 1` first.
+#[derive(Clone, Debug)]
+pub struct MomentEquations<T> {
+    state: State,
+    scheme: Scheme,
+    alpha: Restitution,
+    /// `mu[q-1][i][j] = M_{2q}[k_i][k_j] / K_d`, `q = 1..N` (zero where not built).
+    mu: Vec<Vec<Vec<T>>>,
+    /// `M_2[k_i][k_j] / (K_d (1 - alpha^2))`.
+    cooling: Vec<Vec<T>>,
+    /// `1 / (M_2[0][0] / (K_d (1 - alpha^2)))` (= 2, `eq:mu2app`).
+    maxwell_cooling_inverse: T,
+    /// `rhs[q-2][i]`: `L_q(a) = sum_i rhs[q-2][i] a_i`, `q = 2..N`.
+    rhs: Vec<Vec<T>>,
+    /// `s_q`, `q = 2..N`.
+    scale: Vec<T>,
+}
+
+impl<T: Scalar> MomentEquations<T> {
+    /// The equations of `state` in `scheme`, from a tensor built for (at least) that scheme.
+    pub fn new(
+        tensor: &CollisionTensor,
+        state: State,
+        scheme: Scheme,
+        alpha: &Restitution,
+    ) -> Result<Self> {
+        if scheme == Scheme::Nonlinear && tensor.scope() == Scope::Linear {
+            return Err(SonineError::invalid(
+                "scheme",
+                "the nonlinear scheme needs a tensor built with Scope::Quadratic",
+            ));
+        }
+        let truncation = tensor.truncation();
+        let order = truncation.order;
+        let n = truncation.unknowns() + 1;
+        let powers = AlphaPowers::new(alpha.value(), tensor.max_degree());
+        let needed = |i: usize, j: usize| scheme == Scheme::Nonlinear || i == 0 || j == 0;
+        let evaluate = |entry: Result<&crate::poly::AlphaPoly>| {
+            entry.map(|p| T::from_rational(&p.eval(&powers)))
+        };
+        let matrix = |get: &dyn Fn(usize, usize) -> Result<T>| -> Result<Vec<Vec<T>>> {
+            (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| {
+                            if needed(i, j) {
+                                get(i, j)
+                            } else {
+                                Ok(T::zero())
+                            }
+                        })
+                        .collect()
+                })
+                .collect()
+        };
+        let mu = (1..=order)
+            .map(|q| {
+                matrix(&|i, j| evaluate(tensor.entry(2 * q, sonine_index(i), sonine_index(j))))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let cooling =
+            matrix(&|i, j| evaluate(tensor.cooling_entry(sonine_index(i), sonine_index(j))))?;
+        let maxwell_cooling_inverse =
+            T::from_rational(&(RBig::ONE / tensor.cooling_entry(0, 0)?.eval(&powers)));
+
+        let basis = SonineBasis::new(tensor.dim(), truncation);
+        let d = tensor.dim().value();
+        let half_d = d / RBig::from(2);
+        let mut rhs = Vec::with_capacity(order - 1);
+        let mut scale = Vec::with_capacity(order - 1);
+        for q in 2..=order {
+            let qq = RBig::from(q);
+            let (factor, form) = match state {
+                // (mu_2 / d) p <c^p>,  p = 2q
+                State::Cooling => (RBig::from(2) * &qq / d, basis.moment_form(q)),
+                // (mu_2 / 2d) p (p + d - 2) <c^(p-2)>
+                State::Heated => (
+                    &qq * (RBig::from(2) * &qq + d - RBig::from(2)) / d,
+                    basis.moment_form(q - 1),
+                ),
+            };
+            rhs.push(
+                (0..n)
+                    .map(|i| T::from_rational(&(&factor * &form[sonine_index(i)])))
+                    .collect(),
+            );
+            scale.push(T::from_rational(
+                &(RBig::ONE / (&qq * pochhammer(&half_d, q))),
+            ));
+        }
+        Ok(MomentEquations {
+            state,
+            scheme,
+            alpha: alpha.clone(),
+            mu,
+            cooling,
+            maxwell_cooling_inverse,
+            rhs,
+            scale,
+        })
+    }
+
+    /// The state.
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// The scheme.
+    pub fn scheme(&self) -> Scheme {
+        self.scheme
+    }
+
+    /// The alpha the coefficients were evaluated at.
+    pub fn alpha(&self) -> &Restitution {
+        &self.alpha
+    }
+
+    /// Number of unknowns `N - 1`.
+    pub fn unknowns(&self) -> usize {
+        self.scale.len()
+    }
+
+    fn full(&self, x: &[T]) -> Vec<T> {
+        assert_eq!(x.len(), self.unknowns(), "expected a_2 .. a_N");
+        let mut a = Vec::with_capacity(x.len() + 1);
+        a.push(T::from_rational(&RBig::ONE));
+        a.extend_from_slice(x);
+        a
+    }
+
+    /// `a^T M a` and `M a` for one matrix.
+    fn quadratic(m: &[Vec<T>], a: &[T]) -> (T, Vec<T>) {
+        let ma: Vec<T> = m.iter().map(|row| dot(row, a)).collect();
+        (dot(&ma, a), ma)
+    }
+
+    /// The residuals `R_q`, `q = 2..N`, of the scheme at `x = (a_2 .. a_N)`.
+    pub fn residual(&self, x: &[T]) -> Vec<T> {
+        match self.scheme {
+            Scheme::Nonlinear => {
+                let a = self.full(x);
+                let (mu2, _) = Self::quadratic(&self.mu[0], &a);
+                (0..self.unknowns())
+                    .map(|e| {
+                        let (mup, _) = Self::quadratic(&self.mu[e + 1], &a);
+                        self.scale[e].clone() * (mup - mu2.clone() * dot(&self.rhs[e], &a))
+                    })
+                    .collect()
+            }
+            Scheme::Linear => {
+                let (r0, j0) = self.linearization();
+                r0.into_iter()
+                    .zip(&j0)
+                    .map(|(r, row)| r + dot(row, x))
+                    .collect()
+            }
+        }
+    }
+
+    /// The Jacobian `dR_q / da_k` (rows `q = 2..N`, columns `k = 2..N`).
+    pub fn jacobian(&self, x: &[T]) -> Vec<Vec<T>> {
+        match self.scheme {
+            Scheme::Nonlinear => {
+                let a = self.full(x);
+                let (mu2, m2a) = Self::quadratic(&self.mu[0], &a);
+                (0..self.unknowns())
+                    .map(|e| {
+                        let (_, mpa) = Self::quadratic(&self.mu[e + 1], &a);
+                        let l = dot(&self.rhs[e], &a);
+                        (1..a.len())
+                            .map(|i| {
+                                let two = T::from_rational(&RBig::from(2));
+                                self.scale[e].clone()
+                                    * (two.clone() * mpa[i].clone()
+                                        - two * m2a[i].clone() * l.clone()
+                                        - mu2.clone() * self.rhs[e][i].clone())
+                            })
+                            .collect()
+                    })
+                    .collect()
+            }
+            Scheme::Linear => self.linearization().1,
+        }
+    }
+
+    /// `R(0)` and `J(0)`: the linear scheme is `J(0) x = -R(0)`.
+    pub fn linearization(&self) -> (Vec<T>, Vec<Vec<T>>) {
+        let two = T::from_rational(&RBig::from(2));
+        let m2 = &self.mu[0];
+        let r0 = (0..self.unknowns())
+            .map(|e| {
+                self.scale[e].clone()
+                    * (self.mu[e + 1][0][0].clone() - m2[0][0].clone() * self.rhs[e][0].clone())
+            })
+            .collect();
+        let j0 = (0..self.unknowns())
+            .map(|e| {
+                (1..=self.unknowns())
+                    .map(|i| {
+                        self.scale[e].clone()
+                            * (two.clone() * self.mu[e + 1][0][i].clone()
+                                - two.clone() * m2[0][i].clone() * self.rhs[e][0].clone()
+                                - m2[0][0].clone() * self.rhs[e][i].clone())
+                    })
+                    .collect()
+            })
+            .collect();
+        (r0, j0)
+    }
+
+    /// Cooling-rate ratio `gamma / gamma_0 = mu_2 / mu_2(Maxwellian)` (`eq:gamma2`):
+    /// linearized in the linear scheme, `1 + 2 sum_k a_k M_2[0][k] / M_2[0][0]`; with every
+    /// term in the nonlinear one, `a^T M_2 a / M_2[0][0]`. Finite at `alpha = 1`, where the
+    /// common factor `1 - alpha^2` is divided out exactly.
+    pub fn gamma_ratio(&self, x: &[T]) -> T {
+        let a = self.full(x);
+        let g = &self.cooling;
+        let value = match self.scheme {
+            Scheme::Nonlinear => Self::quadratic(g, &a).0,
+            Scheme::Linear => {
+                let two = T::from_rational(&RBig::from(2));
+                g[0][0].clone() + two * dot(&g[0][1..], x)
+            }
+        };
+        value * self.maxwell_cooling_inverse.clone()
+    }
+}
+
+fn dot<T: Scalar>(a: &[T], b: &[T]) -> T {
+    a.iter()
+        .zip(b)
+        .fold(T::zero(), |acc, (x, y)| acc + x.clone() * y.clone())
+}

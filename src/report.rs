@@ -1,0 +1,199 @@
+//! CSV output: the rows of `sonine solve` and the tables of `tables/`.
+//!
+//! Computed numbers are printed with 17 significant digits (`{:.16e}`, round-trip exact);
+//! the inputs `dim` and `alpha` are echoed in their shortest round-trip form. A cell with no
+//! value (a row that did not converge) is empty, never `NaN`.
+
+use crate::equations::{Scheme, State};
+use crate::error::{Result, SonineError};
+use crate::paper;
+use crate::params::{Dimension, Restitution, Truncation, to_f64};
+use crate::solve::{Expansion, Solution};
+use std::io::Write;
+use std::path::Path;
+
+/// A computed number, 17 significant digits.
+pub fn format_float(x: f64) -> String {
+    format!("{x:.16e}")
+}
+
+fn cell(x: Option<f64>) -> String {
+    x.map(format_float).unwrap_or_default()
+}
+
+/// The CSV header of `sonine solve` for order `N`.
+pub fn solution_header(truncation: Truncation) -> Vec<String> {
+    let mut header: Vec<String> = [
+        "dim",
+        "state",
+        "scheme",
+        "method",
+        "order",
+        "alpha",
+        "converged",
+        "status",
+        "iterations",
+        "residual",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    header.extend((2..=truncation.order).map(|p| format!("a{p}")));
+    header.push("gamma_ratio".into());
+    header
+}
+
+/// One CSV record of `sonine solve`.
+pub fn solution_record(expansion: &Expansion, solution: &Solution) -> Vec<String> {
+    let mut record = vec![
+        expansion.dim.to_string(),
+        expansion.state.name().to_string(),
+        expansion.scheme.name().to_string(),
+        "exact".to_string(),
+        expansion.truncation.order.to_string(),
+        solution.alpha.to_string(),
+        solution.converged().to_string(),
+        solution.status.label(),
+        solution.iterations.to_string(),
+        cell(solution.residual),
+    ];
+    let unknowns = expansion.truncation.unknowns();
+    match &solution.coefficients {
+        Some(a) => record.extend(a.iter().map(|x| format_float(*x))),
+        None => record.extend(std::iter::repeat_n(String::new(), unknowns)),
+    }
+    record.push(cell(solution.gamma_ratio));
+    record
+}
+
+/// Write the rows of `sonine solve`.
+pub fn write_solutions<W: Write>(
+    out: W,
+    expansion: &Expansion,
+    solutions: &[Solution],
+) -> Result<()> {
+    let mut writer = csv::Writer::from_writer(out);
+    writer.write_record(solution_header(expansion.truncation))?;
+    for s in solutions {
+        writer.write_record(solution_record(expansion, s))?;
+    }
+    writer.flush().map_err(|source| SonineError::Io {
+        path: "<stdout>".into(),
+        source,
+    })
+}
+
+/// The orders the `tables/` CSVs compare.
+pub const TABLE_ORDERS: std::ops::RangeInclusive<usize> = 2..=8;
+
+/// A table of `a_2` and `a_3` against alpha: the paper's closed form beside the linear and
+/// nonlinear values at every order of [`TABLE_ORDERS`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct CumulantTable {
+    /// Column names.
+    pub header: Vec<String>,
+    /// `(alpha, cells)`, one per alpha.
+    pub rows: Vec<(Restitution, Vec<Option<f64>>)>,
+}
+
+impl CumulantTable {
+    /// Compute the table for `d` and `state` on `alphas`.
+    pub fn compute(dim: &Dimension, state: State, alphas: &[Restitution]) -> Result<Self> {
+        let mut header = vec!["alpha".to_string(), "a2_paper".to_string()];
+        let mut columns: Vec<Vec<Option<f64>>> = vec![
+            alphas
+                .iter()
+                .map(|a| Some(to_f64(&paper::a2(state, dim, a))))
+                .collect(),
+        ];
+        let mut a3_header = Vec::new();
+        let mut a3_columns = Vec::new();
+        for scheme in [Scheme::Linear, Scheme::Nonlinear] {
+            for order in TABLE_ORDERS {
+                let expansion = Expansion {
+                    dim: dim.clone(),
+                    state,
+                    scheme,
+                    truncation: Truncation::new(order)?,
+                };
+                let solutions = expansion.solve(alphas)?;
+                let coefficient =
+                    |s: &Solution, p: usize| s.coefficients.as_ref().map(|a| a[p - 2]);
+                header.push(format!("a2_{}_N{order}", scheme.name()));
+                columns.push(solutions.iter().map(|s| coefficient(s, 2)).collect());
+                if order >= 3 {
+                    a3_header.push(format!("a3_{}_N{order}", scheme.name()));
+                    a3_columns.push(solutions.iter().map(|s| coefficient(s, 3)).collect());
+                }
+            }
+        }
+        header.extend(a3_header);
+        columns.extend(a3_columns);
+        let rows = alphas
+            .iter()
+            .enumerate()
+            .map(|(i, a)| (a.clone(), columns.iter().map(|c| c[i]).collect()))
+            .collect();
+        Ok(CumulantTable { header, rows })
+    }
+
+    /// Write as CSV.
+    pub fn write<W: Write>(&self, out: W) -> Result<()> {
+        let mut writer = csv::Writer::from_writer(out);
+        writer.write_record(&self.header)?;
+        for (alpha, cells) in &self.rows {
+            let mut record = vec![alpha.to_string()];
+            record.extend(cells.iter().map(|c| cell(*c)));
+            writer.write_record(record)?;
+        }
+        writer.flush().map_err(|source| SonineError::Io {
+            path: "<table>".into(),
+            source,
+        })
+    }
+
+    /// The file name in `tables/`: `a2_d{d}_{state}.csv`.
+    pub fn file_name(dim: &Dimension, state: State) -> String {
+        format!("a2_d{dim}_{}.csv", state.name())
+    }
+}
+
+/// The dimensions and states of `tables/`.
+pub fn table_cases() -> Vec<(Dimension, State)> {
+    let mut cases = Vec::new();
+    for d in [2, 3] {
+        for state in [State::Cooling, State::Heated] {
+            cases.push((
+                Dimension::integer(d).expect("2 and 3 are valid dimensions"),
+                state,
+            ));
+        }
+    }
+    cases
+}
+
+/// The alpha grid of `tables/`: `0:0.01:1`.
+pub fn table_alphas() -> Vec<Restitution> {
+    Restitution::parse_list("0:0.01:1").expect("the table grid is valid")
+}
+
+/// Compute and write every table into `dir`; returns the paths written.
+pub fn write_tables(dir: &Path) -> Result<Vec<String>> {
+    std::fs::create_dir_all(dir).map_err(|source| SonineError::Io {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let alphas = table_alphas();
+    let mut written = Vec::new();
+    for (dim, state) in table_cases() {
+        let table = CumulantTable::compute(&dim, state, &alphas)?;
+        let path = dir.join(CumulantTable::file_name(&dim, state));
+        let file = std::fs::File::create(&path).map_err(|source| SonineError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        table.write(file)?;
+        written.push(path.display().to_string());
+    }
+    Ok(written)
+}

@@ -1,0 +1,542 @@
+//! Solving the truncated moment equations.
+//!
+//! - [`Scheme::Linear`]: `J(0) a = -R(0)` solved exactly in rationals (alpha is always an exact
+//!   rational here: decimals are parsed exactly, and every `f64` is a binary rational), then
+//!   rounded once. At `N = 2` this is the paper's `eq:a2` / `eq:a2h`, digit for digit.
+//! - [`Scheme::Nonlinear`]: Newton–Raphson ([`NewtonRaphson`], an `argmin` [`Solver`] on
+//!   faer's LU with argmin's backtracking line search on `|R|^2 / 2`), on the physical branch:
+//!   continuation in alpha from `alpha = 1`, where `a = 0` exactly. A step that does not
+//!   converge, or whose Jacobian determinant changes sign (a fold or a crossing root), is halved;
+//!   when the step falls below [`Continuation::min_step`] the branch is reported lost at that
+//!   alpha and every smaller alpha gets `converged = false` with no coefficients — the solver
+//!   never jumps to another root.
+//!
+//! argmin has no Newton method for square systems (its Gauss–Newton forms `J^T J`, squaring
+//! the condition number), hence [`NewtonRaphson`] here.
+
+use crate::collision::CollisionTensor;
+use crate::equations::{MomentEquations, Scheme, State};
+use crate::error::{Result, SonineError};
+use crate::params::{Dimension, Restitution, Truncation, to_f64};
+use argmin::core::{
+    CostFunction, Error as ArgminError, Executor, Gradient, IterState, Jacobian, KV, Operator,
+    Problem, Solver, State as ArgminState, TerminationReason, TerminationStatus,
+};
+use argmin::solver::linesearch::condition::ArmijoCondition;
+use argmin::solver::linesearch::{BacktrackingLineSearch, LineSearch};
+use dashu::rational::RBig;
+use faer::Mat;
+use faer::linalg::solvers::Solve;
+
+/// Why a row has or lacks coefficients.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    /// Solved; coefficients present.
+    Converged,
+    /// The linear system is singular at this alpha.
+    Singular,
+    /// Newton's method did not reach the tolerance.
+    NotConverged,
+    /// Continuation lost the physical branch at this alpha (above the requested one).
+    BranchLost {
+        /// The last alpha at which the branch was still followed.
+        at: f64,
+    },
+}
+
+impl Status {
+    /// Short CSV label.
+    pub fn label(&self) -> String {
+        match self {
+            Status::Converged => "ok".into(),
+            Status::Singular => "singular".into(),
+            Status::NotConverged => "newton-failed".into(),
+            Status::BranchLost { at } => format!("branch-lost-below-alpha={at}"),
+        }
+    }
+}
+
+/// One solved (or honestly unsolved) row: the Sonine coefficients at one alpha.
+#[derive(Clone, Debug)]
+pub struct Solution {
+    /// Coefficient of restitution.
+    pub alpha: Restitution,
+    /// What happened.
+    pub status: Status,
+    /// `a_2 .. a_N` (present only when converged).
+    pub coefficients: Option<Vec<f64>>,
+    /// The exact rational `a_2 .. a_N` (linear scheme only).
+    pub exact: Option<Vec<RBig>>,
+    /// `gamma / gamma_0`, in the scheme's convention (present only when converged).
+    pub gamma_ratio: Option<f64>,
+    /// Newton iterations at this alpha (0 for the linear scheme).
+    pub iterations: u64,
+    /// Max-norm of the scaled residual at the reported coefficients (`f64` evaluation).
+    pub residual: Option<f64>,
+}
+
+impl Solution {
+    /// Whether coefficients are present.
+    pub fn converged(&self) -> bool {
+        self.status == Status::Converged
+    }
+
+    fn failed(alpha: &Restitution, status: Status, iterations: u64) -> Self {
+        Solution {
+            alpha: alpha.clone(),
+            status,
+            coefficients: None,
+            exact: None,
+            gamma_ratio: None,
+            iterations,
+            residual: None,
+        }
+    }
+}
+
+/// A truncated Sonine expansion to solve: dimension, state, scheme and order.
+#[derive(Clone, Debug)]
+pub struct Expansion {
+    /// Dimension.
+    pub dim: Dimension,
+    /// Cooling or heated.
+    pub state: State,
+    /// Linear or nonlinear.
+    pub scheme: Scheme,
+    /// Order `N`.
+    pub truncation: Truncation,
+}
+
+impl Expansion {
+    /// Build the tensor this expansion needs (only the linear entries for the linear scheme)
+    /// and solve at every alpha, in the order given.
+    pub fn solve(&self, alphas: &[Restitution]) -> Result<Vec<Solution>> {
+        let tensor = CollisionTensor::build(&self.dim, self.truncation, self.scheme.scope());
+        self.solve_with(&tensor, alphas)
+    }
+
+    /// As [`Expansion::solve`], with a tensor already built (of at least the needed scope).
+    pub fn solve_with(
+        &self,
+        tensor: &CollisionTensor,
+        alphas: &[Restitution],
+    ) -> Result<Vec<Solution>> {
+        match self.scheme {
+            Scheme::Linear => alphas
+                .iter()
+                .map(|a| solve_linear(tensor, self.state, a))
+                .collect(),
+            Scheme::Nonlinear => Continuation::default().follow(tensor, self.state, alphas),
+        }
+    }
+}
+
+/// The linear scheme at one alpha, exactly: `J(0) a = -R(0)` by rational Gaussian elimination.
+pub fn solve_linear(
+    tensor: &CollisionTensor,
+    state: State,
+    alpha: &Restitution,
+) -> Result<Solution> {
+    let exact_eq = MomentEquations::<RBig>::new(tensor, state, Scheme::Linear, alpha)?;
+    let (r0, j0) = exact_eq.linearization();
+    let rhs: Vec<RBig> = r0.into_iter().map(|r| -r).collect();
+    let Some(exact) = solve_rational(j0, rhs) else {
+        return Ok(Solution::failed(alpha, Status::Singular, 0));
+    };
+    let coefficients: Vec<f64> = exact.iter().map(to_f64).collect();
+    let gamma_ratio = to_f64(&exact_eq.gamma_ratio(&exact));
+    let float_eq = MomentEquations::<f64>::new(tensor, state, Scheme::Linear, alpha)?;
+    let residual = max_norm(&float_eq.residual(&coefficients));
+    Ok(Solution {
+        alpha: alpha.clone(),
+        status: Status::Converged,
+        coefficients: Some(coefficients),
+        exact: Some(exact),
+        gamma_ratio: Some(gamma_ratio),
+        iterations: 0,
+        residual: Some(residual),
+    })
+}
+
+/// Solve `A x = b` exactly; `None` if `A` is singular.
+pub fn solve_rational(mut a: Vec<Vec<RBig>>, mut b: Vec<RBig>) -> Option<Vec<RBig>> {
+    let n = b.len();
+    for col in 0..n {
+        let pivot = (col..n).find(|&r| a[r][col] != RBig::ZERO)?;
+        a.swap(col, pivot);
+        b.swap(col, pivot);
+        let inv = RBig::ONE / &a[col][col];
+        for r in col + 1..n {
+            if a[r][col] == RBig::ZERO {
+                continue;
+            }
+            let factor = &a[r][col] * &inv;
+            for c in col..n {
+                let delta = &factor * &a[col][c];
+                a[r][c] -= delta;
+            }
+            let delta = &factor * &b[col];
+            b[r] -= delta;
+        }
+    }
+    let mut x = vec![RBig::ZERO; n];
+    for r in (0..n).rev() {
+        let s = (r + 1..n).fold(b[r].clone(), |acc, c| acc - &a[r][c] * &x[c]);
+        x[r] = s / &a[r][r];
+    }
+    Some(x)
+}
+
+fn max_norm(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+fn to_mat(rows: &[Vec<f64>]) -> Mat<f64> {
+    Mat::from_fn(rows.len(), rows.first().map_or(0, Vec::len), |i, j| {
+        rows[i][j]
+    })
+}
+
+/// The moment equations as an argmin problem: residual and Jacobian for Newton, merit
+/// `|R|^2 / 2` and its gradient `J^T R` for the line search.
+#[derive(Clone, Copy)]
+pub struct NewtonProblem<'a> {
+    equations: &'a MomentEquations<f64>,
+}
+
+impl<'a> NewtonProblem<'a> {
+    /// Wrap equations evaluated in `f64`.
+    pub fn new(equations: &'a MomentEquations<f64>) -> Self {
+        NewtonProblem { equations }
+    }
+}
+
+impl Operator for NewtonProblem<'_> {
+    type Param = Vec<f64>;
+    type Output = Vec<f64>;
+    fn apply(&self, x: &Vec<f64>) -> std::result::Result<Vec<f64>, ArgminError> {
+        Ok(self.equations.residual(x))
+    }
+}
+
+impl Jacobian for NewtonProblem<'_> {
+    type Param = Vec<f64>;
+    type Jacobian = Mat<f64>;
+    fn jacobian(&self, x: &Vec<f64>) -> std::result::Result<Mat<f64>, ArgminError> {
+        Ok(to_mat(&self.equations.jacobian(x)))
+    }
+}
+
+impl CostFunction for NewtonProblem<'_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+    fn cost(&self, x: &Vec<f64>) -> std::result::Result<f64, ArgminError> {
+        Ok(0.5
+            * self
+                .equations
+                .residual(x)
+                .iter()
+                .map(|r| r * r)
+                .sum::<f64>())
+    }
+}
+
+impl Gradient for NewtonProblem<'_> {
+    type Param = Vec<f64>;
+    type Gradient = Vec<f64>;
+    fn gradient(&self, x: &Vec<f64>) -> std::result::Result<Vec<f64>, ArgminError> {
+        let r = self.equations.residual(x);
+        let j = self.equations.jacobian(x);
+        Ok((0..x.len())
+            .map(|k| j.iter().zip(&r).map(|(row, ri)| row[k] * ri).sum())
+            .collect())
+    }
+}
+
+type NewtonState = IterState<Vec<f64>, Vec<f64>, (), (), Vec<f64>, f64>;
+type Backtracking = BacktrackingLineSearch<Vec<f64>, Vec<f64>, ArmijoCondition<f64>, f64>;
+
+/// Newton–Raphson for a square system `R(x) = 0`: step `J^{-1} R` by faer's partially
+/// pivoted LU, damped by a backtracking (Armijo) line search on `|R|^2 / 2`. The state's cost
+/// is `max_q |R_q|`; it terminates when that is below `tolerance`.
+#[derive(Clone)]
+pub struct NewtonRaphson {
+    tolerance: f64,
+    linesearch: Backtracking,
+}
+
+impl NewtonRaphson {
+    /// Newton with residual tolerance `tolerance` (max-norm of the scaled equations).
+    pub fn new(tolerance: f64) -> Self {
+        let condition = ArmijoCondition::new(1e-4).expect("1e-4 is a valid Armijo constant");
+        let linesearch = BacktrackingLineSearch::new(condition)
+            .rho(0.5)
+            .expect("0.5 is a valid contraction factor");
+        NewtonRaphson {
+            tolerance,
+            linesearch,
+        }
+    }
+}
+
+impl<O> Solver<O, NewtonState> for NewtonRaphson
+where
+    O: Operator<Param = Vec<f64>, Output = Vec<f64>>
+        + Jacobian<Param = Vec<f64>, Jacobian = Mat<f64>>
+        + CostFunction<Param = Vec<f64>, Output = f64>
+        + Gradient<Param = Vec<f64>, Gradient = Vec<f64>>
+        + Clone,
+{
+    fn name(&self) -> &str {
+        "Newton-Raphson (faer LU, backtracking line search)"
+    }
+
+    fn init(
+        &mut self,
+        problem: &mut Problem<O>,
+        state: NewtonState,
+    ) -> std::result::Result<(NewtonState, Option<KV>), ArgminError> {
+        let x = state
+            .get_param()
+            .ok_or_else(|| ArgminError::msg("Newton-Raphson needs an initial guess"))?;
+        let r = problem.apply(x)?;
+        Ok((state.cost(max_norm(&r)), None))
+    }
+
+    fn next_iter(
+        &mut self,
+        problem: &mut Problem<O>,
+        mut state: NewtonState,
+    ) -> std::result::Result<(NewtonState, Option<KV>), ArgminError> {
+        let x = state
+            .take_param()
+            .ok_or_else(|| ArgminError::msg("Newton-Raphson lost its iterate"))?;
+        let r = problem.apply(&x)?;
+        let j = problem.jacobian(&x)?;
+        let rhs = Mat::from_fn(r.len(), 1, |i, _| -r[i]);
+        let step = j.partial_piv_lu().solve(&rhs);
+        let direction: Vec<f64> = (0..r.len()).map(|i| step[(i, 0)]).collect();
+        if direction.iter().any(|s| !s.is_finite()) {
+            return Err(ArgminError::msg("singular Jacobian"));
+        }
+        let merit = problem
+            .problem
+            .as_ref()
+            .ok_or_else(|| ArgminError::msg("Newton-Raphson lost its problem"))?
+            .clone();
+        let gradient = problem.gradient(&x)?;
+        let cost = problem.cost(&x)?;
+        let mut linesearch = self.linesearch.clone();
+        linesearch.search_direction(direction);
+        let result = Executor::new(merit, linesearch)
+            .configure(|s| s.param(x).gradient(gradient).cost(cost).max_iters(40))
+            .run()?;
+        let next = result
+            .state
+            .get_param()
+            .ok_or_else(|| ArgminError::msg("line search returned no point"))?
+            .clone();
+        let residual = max_norm(&problem.apply(&next)?);
+        if !residual.is_finite() {
+            return Err(ArgminError::msg("residual is not finite"));
+        }
+        Ok((state.param(next).cost(residual), None))
+    }
+
+    fn terminate(&mut self, state: &NewtonState) -> TerminationStatus {
+        if state.get_cost() <= self.tolerance {
+            TerminationStatus::Terminated(TerminationReason::SolverConverged)
+        } else {
+            TerminationStatus::NotTerminated
+        }
+    }
+}
+
+/// Outcome of one Newton solve.
+#[derive(Clone, Debug)]
+pub struct NewtonOutcome {
+    /// Final iterate.
+    pub x: Vec<f64>,
+    /// Whether the residual tolerance was reached.
+    pub converged: bool,
+    /// Iterations taken.
+    pub iterations: u64,
+    /// Final max-norm of the scaled residual.
+    pub residual: f64,
+}
+
+/// Run [`NewtonRaphson`] on `equations` from `start`.
+pub fn newton(
+    equations: &MomentEquations<f64>,
+    start: Vec<f64>,
+    tolerance: f64,
+    max_iters: u64,
+) -> NewtonOutcome {
+    let problem = NewtonProblem::new(equations);
+    let run = Executor::new(problem, NewtonRaphson::new(tolerance))
+        .configure(|s| s.param(start.clone()).max_iters(max_iters))
+        .run();
+    match run {
+        Ok(result) => {
+            let state = result.state;
+            let converged = matches!(
+                state.get_termination_reason(),
+                Some(TerminationReason::SolverConverged)
+            );
+            NewtonOutcome {
+                x: state.get_param().cloned().unwrap_or(start),
+                converged,
+                iterations: state.get_iter(),
+                residual: state.get_cost(),
+            }
+        }
+        Err(_) => NewtonOutcome {
+            x: start,
+            converged: false,
+            iterations: 0,
+            residual: f64::INFINITY,
+        },
+    }
+}
+
+/// Continuation in alpha along the physical branch, from `alpha = 1` downwards.
+#[derive(Clone, Debug)]
+pub struct Continuation {
+    /// Largest alpha step.
+    pub max_step: RBig,
+    /// Smallest alpha step before the branch is declared lost.
+    pub min_step: RBig,
+    /// Newton residual tolerance (max-norm of the scaled equations).
+    pub tolerance: f64,
+    /// Newton iteration limit per point.
+    pub max_iters: u64,
+}
+
+impl Default for Continuation {
+    fn default() -> Self {
+        Continuation {
+            max_step: RBig::from_parts(1.into(), 100u8.into()),
+            min_step: RBig::from_parts(1.into(), 100_000u32.into()),
+            tolerance: 1e-13,
+            max_iters: 40,
+        }
+    }
+}
+
+/// A point accepted on the branch.
+struct BranchPoint {
+    alpha: RBig,
+    x: Vec<f64>,
+    det_sign: f64,
+}
+
+impl Continuation {
+    /// Follow the physical branch of the nonlinear equations and return the solutions at
+    /// `alphas` (in the order given).
+    pub fn follow(
+        &self,
+        tensor: &CollisionTensor,
+        state: State,
+        alphas: &[Restitution],
+    ) -> Result<Vec<Solution>> {
+        let mut order: Vec<usize> = (0..alphas.len()).collect();
+        order.sort_by(|&i, &j| alphas[j].cmp(&alphas[i]));
+        let mut out: Vec<Option<Solution>> = vec![None; alphas.len()];
+
+        let unknowns = tensor.truncation().unknowns();
+        let elastic =
+            MomentEquations::<f64>::new(tensor, state, Scheme::Nonlinear, &Restitution::elastic())?;
+        let origin = vec![0.0; unknowns];
+        let mut current = BranchPoint {
+            alpha: RBig::ONE,
+            det_sign: determinant_sign(&elastic, &origin),
+            x: origin,
+        };
+        let mut previous: Option<BranchPoint> = None;
+        let mut lost: Option<f64> = None;
+        let mut step = self.max_step.clone();
+
+        for &index in &order {
+            let target = &alphas[index];
+            if let Some(at) = lost {
+                out[index] = Some(Solution::failed(target, Status::BranchLost { at }, 0));
+                continue;
+            }
+            let mut iterations = 0;
+            while &current.alpha > target.value() {
+                let gap = &current.alpha - target.value();
+                let h = if gap < step { gap } else { step.clone() };
+                let next_alpha = &current.alpha - &h;
+                let equations = MomentEquations::<f64>::new(
+                    tensor,
+                    state,
+                    Scheme::Nonlinear,
+                    &Restitution::new(next_alpha.clone())?,
+                )?;
+                let guess = predict(&current, previous.as_ref(), &next_alpha);
+                let outcome = newton(&equations, guess, self.tolerance, self.max_iters);
+                let sign = determinant_sign(&equations, &outcome.x);
+                if outcome.converged && sign == current.det_sign {
+                    iterations = outcome.iterations;
+                    previous = Some(std::mem::replace(
+                        &mut current,
+                        BranchPoint {
+                            alpha: next_alpha,
+                            x: outcome.x,
+                            det_sign: sign,
+                        },
+                    ));
+                    if h == step && step < self.max_step {
+                        step = &step * RBig::from(2);
+                    }
+                } else {
+                    step = &h / RBig::from(2);
+                    if step < self.min_step {
+                        lost = Some(to_f64(&current.alpha));
+                        break;
+                    }
+                }
+            }
+            out[index] = Some(match lost {
+                Some(at) => Solution::failed(target, Status::BranchLost { at }, iterations),
+                None => {
+                    let equations =
+                        MomentEquations::<f64>::new(tensor, state, Scheme::Nonlinear, target)?;
+                    let residual = max_norm(&equations.residual(&current.x));
+                    Solution {
+                        alpha: target.clone(),
+                        status: Status::Converged,
+                        gamma_ratio: Some(equations.gamma_ratio(&current.x)),
+                        coefficients: Some(current.x.clone()),
+                        exact: None,
+                        iterations,
+                        residual: Some(residual),
+                    }
+                }
+            });
+        }
+        out.into_iter()
+            .map(|s| s.ok_or_else(|| SonineError::Newton("continuation skipped a point".into())))
+            .collect()
+    }
+}
+
+/// Secant predictor from the last two branch points (the last point alone at the start).
+fn predict(current: &BranchPoint, previous: Option<&BranchPoint>, alpha: &RBig) -> Vec<f64> {
+    match previous {
+        None => current.x.clone(),
+        Some(prev) => {
+            let t = to_f64(&((alpha - &current.alpha) / (&current.alpha - &prev.alpha)));
+            current
+                .x
+                .iter()
+                .zip(&prev.x)
+                .map(|(c, p)| c + t * (c - p))
+                .collect()
+        }
+    }
+}
+
+fn determinant_sign(equations: &MomentEquations<f64>, x: &[f64]) -> f64 {
+    to_mat(&equations.jacobian(x)).determinant().signum()
+}
