@@ -12,6 +12,7 @@
 
 pub mod basis;
 pub mod collision;
+pub mod derived;
 pub mod equations;
 pub mod error;
 pub mod paper;

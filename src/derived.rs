@@ -1,0 +1,96 @@
+//! Quantities derived from the scaled distribution, in physical units (MATH.md, "Derived
+//! quantities"): the Enskog collision frequency (`eq:Efreq`), the stationary temperature of the
+//! white-noise heated state (`eq:Tstat0`, corrected by a Sonine `mu_2`) and its relaxation time.
+//!
+//! The dimensionless ratios (`gamma_ratio`) live with the equations
+//! ([`crate::equations::MomentEquations::gamma_ratio`]); this module turns them into physical
+//! numbers for a given system.
+
+use crate::error::{Result, SonineError};
+use crate::params::{Dimension, Restitution};
+
+/// Surface area of the unit sphere in `d` dimensions, `Omega_d = 2 pi^(d/2) / Γ(d/2)`.
+pub fn sphere_area(dim: &Dimension) -> f64 {
+    let d = dim.to_f64();
+    2.0 * std::f64::consts::PI.powf(d / 2.0) / libm::tgamma(d / 2.0)
+}
+
+/// `K_d = Omega_d / sqrt(2 pi)`, the factor every collision moment carries.
+pub fn collision_prefactor(dim: &Dimension) -> f64 {
+    sphere_area(dim) / (2.0 * std::f64::consts::PI).sqrt()
+}
+
+/// A system of inelastic hard spheres under a white-noise thermostat (`eq:random`), in any
+/// consistent units.
+#[derive(Clone, Debug)]
+pub struct HeatedSystem {
+    /// Dimension.
+    pub dim: Dimension,
+    /// Particle mass `m`.
+    pub mass: f64,
+    /// Diameter `sigma`.
+    pub diameter: f64,
+    /// Number density `n`.
+    pub density: f64,
+    /// Pair correlation at contact `chi`.
+    pub chi: f64,
+    /// Noise strength `xi_0^2`.
+    pub noise: f64,
+}
+
+impl HeatedSystem {
+    fn check(&self) -> Result<()> {
+        for (flag, value) in [
+            ("mass", self.mass),
+            ("diameter", self.diameter),
+            ("density", self.density),
+            ("chi", self.chi),
+            ("noise", self.noise),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(SonineError::invalid(
+                    flag,
+                    format!("must be a positive number, got {value}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `chi n sigma^(d-1)`.
+    fn collision_density(&self) -> f64 {
+        self.chi * self.density * self.diameter.powf(self.dim.to_f64() - 1.0)
+    }
+
+    /// Stationary temperature (`eq:Tstat0`, with `mu_2` = Maxwellian times `gamma_ratio`):
+    /// `T_0 = m (d xi_0^2 sqrt(pi) / (eps Omega_d chi n sigma^(d-1)))^(2/3) / gamma_ratio^(2/3)`.
+    /// `gamma_ratio = 1` is the paper's Maxwellian estimate. Undefined at `alpha = 1` (no
+    /// dissipation balances the heating).
+    pub fn temperature(&self, alpha: &Restitution, gamma_ratio: f64) -> Result<f64> {
+        self.check()?;
+        let a = alpha.to_f64();
+        let eps = 1.0 - a * a;
+        if eps <= 0.0 {
+            return Err(SonineError::invalid(
+                "alpha",
+                "the heated state has no stationary temperature at alpha = 1",
+            ));
+        }
+        let d = self.dim.to_f64();
+        let base = d * self.noise * std::f64::consts::PI.sqrt()
+            / (eps * sphere_area(&self.dim) * self.collision_density());
+        Ok(self.mass * (base / gamma_ratio).powf(2.0 / 3.0))
+    }
+
+    /// Temperature relaxation time `tau_0 = 2 T_0 / (3 m xi_0^2)`.
+    pub fn relaxation_time(&self, temperature: f64) -> f64 {
+        2.0 * temperature / (3.0 * self.mass * self.noise)
+    }
+
+    /// Enskog collision frequency at temperature `T` (`eq:Efreq`):
+    /// `omega_0 = (Omega_d / sqrt(2 pi)) chi n sigma^(d-1) v_0`, `T = m v_0^2 / 2`.
+    pub fn enskog_frequency(&self, temperature: f64) -> f64 {
+        let v0 = (2.0 * temperature / self.mass).sqrt();
+        collision_prefactor(&self.dim) * self.collision_density() * v0
+    }
+}

@@ -1,0 +1,120 @@
+//! The command line as a contract: CSV shape, exit codes, one-line errors naming the flag.
+
+use std::process::{Command, Output};
+
+fn sonine(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sonine"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn solve(extra: &[(&str, &str)]) -> Output {
+    let mut flags = vec![
+        ("--dim", "3"),
+        ("--state", "hcs"),
+        ("--scheme", "linear"),
+        ("--order", "3"),
+        ("--alpha", "0,0.5,1"),
+    ];
+    for (flag, value) in extra {
+        flags.retain(|(f, _)| f != flag);
+        flags.push((flag, value));
+    }
+    let args: Vec<&str> = std::iter::once("solve")
+        .chain(flags.iter().flat_map(|(f, v)| [*f, *v]))
+        .collect();
+    sonine(&args)
+}
+
+#[test]
+fn solve_prints_one_row_per_alpha_with_17_digits() {
+    let out = solve(&[("--alpha", "0:0.25:1")]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "dim,state,scheme,method,order,alpha,converged,status,iterations,residual,a2,a3,gamma_ratio"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 5);
+    assert_eq!(
+        rows[2][..9],
+        ["3", "hcs", "linear", "exact", "3", "0.5", "true", "ok", "0"]
+    );
+    // a2 at alpha = 0.5, N = 3 (exact rational, rounded once), 17 significant digits
+    let a2 = rows[2][10];
+    assert_eq!(
+        a2.split('e').next().unwrap().replace(['.', '-'], "").len(),
+        17,
+        "{a2}"
+    );
+    assert_eq!(rows[4][5], "1");
+    assert_eq!(rows[4][10].parse::<f64>().unwrap(), 0.0);
+}
+
+#[test]
+fn lost_branch_rows_are_flagged_and_empty_and_exit_3() {
+    let out = solve(&[
+        ("--scheme", "nonlinear"),
+        ("--order", "6"),
+        ("--alpha", "0,0.5"),
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows[0][6], "false");
+    assert!(rows[0][7].starts_with("branch-lost-below-alpha="));
+    assert!(rows[0][9..].iter().all(|c| c.is_empty()), "{:?}", rows[0]);
+    assert_eq!(rows[1][6], "true");
+    assert!(!text.contains("NaN") && !text.contains("nan"));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("alpha=0") && err.contains("branch-lost"),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line_naming_the_flag() {
+    let cases: [(&str, &str); 9] = [
+        ("--alpha", "1.5"),
+        ("--alpha", "-0.1"),
+        ("--alpha", "nan"),
+        ("--alpha", "0:0.1"),
+        ("--dim", "0.5"),
+        ("--dim", "three"),
+        ("--order", "1"),
+        ("--state", "boiling"),
+        ("--scheme", "quadratic"),
+    ];
+    for (flag, value) in cases {
+        let out = solve(&[(flag, value)]);
+        assert_eq!(out.status.code(), Some(2), "{flag} {value}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains(flag), "{flag}: {err}");
+        assert!(!err.contains("panicked"));
+        assert!(out.stdout.is_empty());
+    }
+}
+
+#[test]
+fn help_explains_every_flag() {
+    let out = sonine(&["solve", "--help"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    for flag in ["--dim", "--state", "--scheme", "--order", "--alpha"] {
+        assert!(text.contains(flag), "{flag} missing from help");
+    }
+    let out = sonine(&["table", "--help"]);
+    assert!(String::from_utf8(out.stdout).unwrap().contains("--out"));
+}

@@ -1,0 +1,191 @@
+//! The paper's closed forms and every number it states (MATH.md, "Numbers stated in the
+//! paper"), reproduced by the solver.
+
+use dashu::rational::RBig;
+use sonine::derived::HeatedSystem;
+use sonine::equations::{Scheme, State};
+use sonine::paper;
+use sonine::params::to_f64;
+use sonine::solve::{Expansion, Status};
+use sonine::{Dimension, Restitution, Truncation};
+
+fn r(n: i64, d: u64) -> RBig {
+    RBig::from_parts(n.into(), d.into())
+}
+
+fn linear2(dim: &Dimension, state: State) -> Expansion {
+    Expansion {
+        dim: dim.clone(),
+        state,
+        scheme: Scheme::Linear,
+        truncation: Truncation::new(2).unwrap(),
+    }
+}
+
+fn alphas(list: &str) -> Vec<Restitution> {
+    Restitution::parse_list(list).unwrap()
+}
+
+/// `N = 2`, linear: exactly `eq:a2` (cooling) and `eq:a2h` (heated), as rationals.
+#[test]
+fn order_two_linear_is_the_paper_exactly() {
+    let dims: Vec<Dimension> = (1..=5)
+        .map(|d| Dimension::integer(d).unwrap())
+        .chain([Dimension::parse("5/2").unwrap()])
+        .collect();
+    let grid = alphas("0,1/10,1/3,1/2,7/10,9/10,99/100,123/457,1");
+    for dim in &dims {
+        for state in [State::Cooling, State::Heated] {
+            let solutions = linear2(dim, state).solve(&grid).unwrap();
+            for s in &solutions {
+                let hard_rod_elastic = dim.to_f64() == 1.0 && s.alpha == Restitution::elastic();
+                if hard_rod_elastic {
+                    // d = 1, alpha = 1: eq:a2 and eq:a2h are 0/0 (elastic rods exchange
+                    // velocities; nothing relaxes) and the linear system is singular.
+                    assert_eq!(s.status, Status::Singular);
+                    continue;
+                }
+                let exact = s.exact.as_ref().expect("linear solutions are exact");
+                assert_eq!(
+                    exact[0],
+                    paper::a2(state, dim, &s.alpha),
+                    "d={dim} {state} alpha={}",
+                    s.alpha
+                );
+                // gamma_ratio = 1 + 3 a_2 / 16 (eq:gamma2), to the last bit.
+                assert_eq!(
+                    s.gamma_ratio.unwrap(),
+                    to_f64(&paper::gamma_ratio(&exact[0]))
+                );
+            }
+        }
+    }
+}
+
+/// The linear `a_2` vanishes at `alpha = 1/sqrt 2` in both states and every `d`.
+#[test]
+fn zero_at_one_over_root_two() {
+    for d in 1..=5 {
+        let dim = Dimension::integer(d).unwrap();
+        for state in [State::Cooling, State::Heated] {
+            let s = linear2(&dim, state)
+                .solve(&alphas("7071067/10000000,7071068/10000000"))
+                .unwrap();
+            let (below, above) = (
+                s[0].coefficients.as_ref().unwrap()[0],
+                s[1].coefficients.as_ref().unwrap()[0],
+            );
+            assert!(below > 0.0 && above < 0.0, "d={d} {state}: {below} {above}");
+            assert!(below < 1e-6 && above > -1e-6);
+        }
+    }
+}
+
+fn max_abs_a2(dim: &Dimension, state: State, grid: &str) -> (f64, f64) {
+    linear2(dim, state)
+        .solve(&alphas(grid))
+        .unwrap()
+        .iter()
+        .map(|s| (s.coefficients.as_ref().unwrap()[0].abs(), s.alpha.to_f64()))
+        .fold((0.0, 0.0), |m, x| if x.0 > m.0 { x } else { m })
+}
+
+/// HCS: `a_2(0) = 16/81` in 3D, `|a_2| <~ 0.2` for all alpha; Goldshtein–Shapiro's
+/// `|a_2| <~ 0.04`; on `0.6 <= alpha < 1` the formula gives 0.0387 (d = 2) and 0.0239 (d = 3)
+/// — the paper's text has the dimensions swapped.
+#[test]
+fn cooling_state_bounds() {
+    let d3 = Dimension::integer(3).unwrap();
+    let d2 = Dimension::integer(2).unwrap();
+    let at_zero = linear2(&d3, State::Cooling).solve(&alphas("0")).unwrap();
+    assert_eq!(at_zero[0].exact.as_ref().unwrap()[0], r(16, 81));
+    let (max3, at) = max_abs_a2(&d3, State::Cooling, "0:0.001:1");
+    assert!(max3 <= 0.2 && max3 > 0.19, "max |a_2| = {max3} at {at}");
+    let gs_max = alphas("0:0.001:1")
+        .iter()
+        .map(|a| to_f64(&paper::a2_goldshtein_shapiro(a)).abs())
+        .fold(0.0, f64::max);
+    assert!(gs_max <= 0.04 && gs_max > 0.035, "max |a_2^GS| = {gs_max}");
+
+    let (max2, at2) = max_abs_a2(&d2, State::Cooling, "0.6:0.001:0.999");
+    let (max3, at3) = max_abs_a2(&d3, State::Cooling, "0.6:0.001:0.999");
+    assert_eq!((at2, at3), (0.6, 0.6));
+    assert_eq!(format!("{max2:.4}"), "0.0387");
+    assert_eq!(format!("{max3:.4}"), "0.0239");
+}
+
+/// Heated: maxima at alpha = 0, `16/185 ≈ 0.0865` (d = 2) and `16/241 ≈ 0.0664` (d = 3); the
+/// text's 0.086 and 0.067 are rounded.
+#[test]
+fn heated_state_bounds() {
+    for (d, exact, text) in [(2, r(16, 185), 0.086), (3, r(16, 241), 0.067)] {
+        let dim = Dimension::integer(d).unwrap();
+        let s = linear2(&dim, State::Heated).solve(&alphas("0")).unwrap();
+        assert_eq!(s[0].exact.as_ref().unwrap()[0], exact);
+        let (max, at) = max_abs_a2(&dim, State::Heated, "0:0.001:1");
+        assert_eq!(at, 0.0);
+        assert!(
+            (max - text).abs() < 1e-3,
+            "d={d}: {max} vs the text's {text}"
+        );
+    }
+}
+
+/// `gamma = gamma_0 (1 - 3 eps / 128)` to first order in `eps` (3D), i.e. `-0.0234 eps`
+/// (Sela–Goldhirsch: `-0.0258 eps`).
+#[test]
+fn cooling_rate_to_first_order_in_eps() {
+    let dim = Dimension::integer(3).unwrap();
+    let s = linear2(&dim, State::Cooling)
+        .solve(&alphas("0.999999"))
+        .unwrap();
+    let alpha = 0.999999f64;
+    let eps = 1.0 - alpha * alpha;
+    let slope = (s[0].gamma_ratio.unwrap() - 1.0) / eps;
+    assert!((slope + 3.0 / 128.0).abs() < 1e-6, "slope {slope}");
+    assert_eq!(format!("{:.4}", slope), "-0.0234");
+}
+
+/// Peng–Ohta comparison (d = 2, m = 2, area fraction 0.16, L/sigma = 70.9, dV = 1e-3,
+/// tau_H = 2e-3, lengths in units of L): `T_0 = 1.15e-3` at alpha = 0.8, `c_0 ≈ 0.092`,
+/// `tau_0 = 2.3`, Enskog `omega_0 ≈ 1.17, 1.22, 1.33, 1.44` at alpha = 0.2, 0.4, 0.6, 0.7.
+#[test]
+fn peng_ohta_numbers() {
+    let phi = 0.16f64;
+    let sigma = 1.0 / 70.9;
+    let (dv, tau_h) = (1e-3f64, 2e-3f64);
+    let system = HeatedSystem {
+        dim: Dimension::integer(2).unwrap(),
+        mass: 2.0,
+        diameter: sigma,
+        density: 4.0 * phi / (std::f64::consts::PI * sigma * sigma),
+        chi: (1.0 - 7.0 * phi / 16.0) / (1.0 - phi).powi(2),
+        noise: dv * dv / (3.0 * tau_h),
+    };
+    assert_eq!(format!("{:.2}", system.chi), "1.32");
+    assert_eq!(format!("{:.3e}", system.noise), "1.667e-4");
+    let t0 = system
+        .temperature(&Restitution::parse("0.8").unwrap(), 1.0)
+        .unwrap();
+    assert_eq!(format!("{t0:.2e}"), "1.15e-3");
+    let eps = 1.0 - 0.8f64 * 0.8;
+    let c0 = t0 / (dv * dv / (tau_h * eps)).powf(2.0 / 3.0);
+    assert_eq!(format!("{c0:.3}"), "0.092");
+    assert_eq!(format!("{:.1}", system.relaxation_time(t0)), "2.3");
+    for (alpha, omega) in [
+        ("0.2", "1.17"),
+        ("0.4", "1.22"),
+        ("0.6", "1.33"),
+        ("0.7", "1.44"),
+    ] {
+        let t = system
+            .temperature(&Restitution::parse(alpha).unwrap(), 1.0)
+            .unwrap();
+        assert_eq!(
+            format!("{:.2}", system.enskog_frequency(t)),
+            omega,
+            "alpha = {alpha}"
+        );
+    }
+    assert!(system.temperature(&Restitution::elastic(), 1.0).is_err());
+}
