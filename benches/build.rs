@@ -1,1 +1,56 @@
-fn main() {}
+//! How the exact tensor build and the solves cost grow with the order N (d = 3).
+//!
+//! `cargo bench --bench build`; the README's table quotes these numbers.
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use sonine::collision::{CollisionTensor, Scope};
+use sonine::equations::{Scheme, State};
+use sonine::solve::Expansion;
+use sonine::{Dimension, Restitution, Truncation};
+use std::hint::black_box;
+use std::time::Duration;
+
+fn exact_build(c: &mut Criterion) {
+    let dim = Dimension::integer(3).unwrap();
+    let mut group = c.benchmark_group("exact_build");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(5));
+    for order in [2, 4, 8, 12] {
+        for (name, scope) in [("linear", Scope::Linear), ("quadratic", Scope::Quadratic)] {
+            group.bench_with_input(BenchmarkId::new(name, order), &order, |b, &n| {
+                b.iter(|| {
+                    CollisionTensor::build(black_box(&dim), Truncation::new(n).unwrap(), scope)
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+fn solves(c: &mut Criterion) {
+    let dim = Dimension::integer(3).unwrap();
+    let alphas = Restitution::parse_list("0.5").unwrap();
+    let mut group = c.benchmark_group("solve_alpha_0.5");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(5));
+    for order in [2, 4, 8] {
+        for scheme in [Scheme::Linear, Scheme::Nonlinear] {
+            let expansion = Expansion {
+                dim: dim.clone(),
+                state: State::Cooling,
+                scheme,
+                truncation: Truncation::new(order).unwrap(),
+            };
+            let tensor = CollisionTensor::build(&dim, expansion.truncation, scheme.scope());
+            group.bench_with_input(BenchmarkId::new(scheme.name(), order), &order, |b, _| {
+                b.iter(|| expansion.solve_with(black_box(&tensor), &alphas).unwrap())
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, exact_build, solves);
+criterion_main!(benches);

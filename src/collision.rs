@@ -94,7 +94,7 @@ impl CollisionTensor {
                 basis
                     .coefficients(k)
                     .iter()
-                    .map(|c| moments.ring.from_rational(&(c * &kf)))
+                    .map(|c| moments.ring.element(&(c * &kf)))
                     .collect()
             })
             .collect();
@@ -253,7 +253,7 @@ impl GaussianMoments {
                 } else {
                     RBig::ZERO
                 };
-                ring.from_rational(&x)
+                ring.element(&x)
             })
             .collect();
         let nu = (0..=max_power)
@@ -263,7 +263,7 @@ impl GaussianMoments {
                 } else {
                     RBig::ZERO
                 };
-                ring.from_rational(&x)
+                ring.element(&x)
             })
             .collect();
         let mut binomial: Vec<Vec<IBig>> = vec![vec![IBig::ONE]];
@@ -282,7 +282,7 @@ impl GaussianMoments {
         }
         let perp_half = (dim.value() - RBig::ONE) / RBig::from(2);
         let perp: Vec<Scaled> = (0..=2 * order)
-            .map(|m| ring.from_rational(&pochhammer(&perp_half, m)))
+            .map(|m| ring.element(&pochhammer(&perp_half, m)))
             .collect();
         let rho = (0..=2 * order)
             .map(|a| {
@@ -331,7 +331,7 @@ impl GaussianMoments {
             if e % 2 == 1 {
                 c.num = -c.num;
             }
-            let c = Ring::mul(&c, &self.ring.from_rational(&half_power_rational(f)));
+            let c = Ring::mul(&c, &self.ring.element(&half_power_rational(f)));
             let basis = self
                 .alpha_basis
                 .entry((e, f))
@@ -401,7 +401,7 @@ impl GaussianMoments {
             })
             .collect();
         let sum = self.ring.sum(&terms);
-        let value = Ring::mul(&sum, &self.ring.from_rational(&half_power_rational(r + s)));
+        let value = Ring::mul(&sum, &self.ring.element(&half_power_rational(r + s)));
         self.e_hat.insert((r, s, e, f), value.clone());
         value
     }

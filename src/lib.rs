@@ -8,7 +8,27 @@
 //! - [`equations`]: the moment equations of the cooling (`eq:mu2`) and heated (`eq:rec1`) states;
 //! - [`solve`]: the linear scheme (exact) and the nonlinear scheme (Newton + continuation);
 //! - [`paper`]: the paper's closed forms (`eq:a2`, `eq:a2h`, Goldshtein–Shapiro);
+//! - [`derived`]: physical quantities (Enskog frequency, stationary temperature);
 //! - [`report`]: CSV rows and the tables of `tables/`.
+//!
+//! ```
+//! use sonine::equations::{Scheme, State};
+//! use sonine::solve::Expansion;
+//! use sonine::{Dimension, Restitution, Truncation};
+//!
+//! let expansion = Expansion {
+//!     dim: Dimension::integer(3)?,
+//!     state: State::Cooling,
+//!     scheme: Scheme::Linear,
+//!     truncation: Truncation::new(2)?,
+//! };
+//! let rows = expansion.solve(&Restitution::parse_list("0,0.5")?)?;
+//! // eq:a2 exactly: a_2(alpha = 0) = 16/81 in three dimensions
+//! let a2 = &rows[0].exact.as_ref().unwrap()[0];
+//! assert_eq!(*a2, sonine::paper::a2(State::Cooling, &expansion.dim, &rows[0].alpha));
+//! assert_eq!(a2.to_string(), "16/81");
+//! # Ok::<(), sonine::SonineError>(())
+//! ```
 
 pub mod basis;
 pub mod collision;

@@ -46,7 +46,7 @@ impl Ring {
     }
 
     /// An element of the ring from an exact rational whose denominator divides a power of `b`.
-    pub fn from_rational(&self, x: &RBig) -> Scaled {
+    pub fn element(&self, x: &RBig) -> Scaled {
         let den = IBig::from(x.denominator().clone());
         let exp = (0..self.powers.len())
             .find(|&k| self.power(k) % &den == IBig::ZERO)
@@ -122,7 +122,7 @@ mod tests {
         let ring = Ring::new(UBig::from(6u8), 20);
         let x = RBig::from_parts(5.into(), 36u8.into());
         let y = RBig::from_parts((-7).into(), 12u8.into());
-        let (sx, sy) = (ring.from_rational(&x), ring.from_rational(&y));
+        let (sx, sy) = (ring.element(&x), ring.element(&y));
         let s = ring.sum(&[sx.clone(), Ring::mul(&sx, &sy)]);
         let back = ring.to_rationals(
             &ScaledPoly {

@@ -171,9 +171,9 @@ pub fn solve_rational(mut a: Vec<Vec<RBig>>, mut b: Vec<RBig>) -> Option<Vec<RBi
                 continue;
             }
             let factor = &a[r][col] * &inv;
-            for c in col..n {
-                let delta = &factor * &a[col][c];
-                a[r][c] -= delta;
+            let pivot_row = a[col].clone();
+            for (x, p) in a[r].iter_mut().zip(&pivot_row).skip(col) {
+                *x -= &factor * p;
             }
             let delta = &factor * &b[col];
             b[r] -= delta;

@@ -142,7 +142,7 @@ fn gauss_legendre(n: usize, lo: f64, hi: f64) -> Vec<(f64, f64)> {
 /// orthonormal Hermite recurrence for the `n/2` positive nodes of `exp(-t^2)` (initial guesses
 /// as in Numerical Recipes' `gauher`), mirrored, then scaled by `1/sqrt 2`.
 fn gauss_hermite_2(n: usize) -> Vec<(f64, f64)> {
-    assert!(n % 2 == 0 && n >= 4);
+    assert!(n.is_multiple_of(2) && n >= 4);
     let pi_quarter = std::f64::consts::PI.powf(-0.25);
     let mut roots: Vec<f64> = Vec::with_capacity(n / 2);
     let mut pairs = Vec::with_capacity(n);
