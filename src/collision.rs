@@ -41,8 +41,8 @@
 
 use crate::basis::{SonineBasis, factorial, pochhammer};
 use crate::error::{Result, SonineError};
-use crate::params::{Dimension, Truncation};
-use crate::poly::AlphaPoly;
+use crate::params::{Dimension, Restitution, Truncation};
+use crate::poly::{AlphaPoly, AlphaPowers, Scalar};
 use crate::scaled::{Ring, Scaled, ScaledPoly};
 use dashu::integer::{IBig, UBig};
 use dashu::rational::RBig;
@@ -69,6 +69,21 @@ pub struct CollisionTensor {
     /// `M_2[k][l] / (1 - alpha^2)`: the cooling-rate entries with their exact zero at
     /// `alpha = 1` divided out.
     cooling: Vec<Option<AlphaPoly>>,
+}
+
+/// The collision moments at one alpha, in units of `K_d`, indexed by position
+/// ([`position`]) in `{0, 2, .., N}`: what the moment equations are assembled from, whichever
+/// [`crate::method::Method`] built them. Entries outside `scope` are zero.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CollisionMoments<T> {
+    /// The truncation.
+    pub truncation: Truncation,
+    /// Which entries are present.
+    pub scope: Scope,
+    /// `mu[q-1][i][j] = M_{2q}[k_i][k_j] / K_d`, `q = 1..N`.
+    pub mu: Vec<Vec<Vec<T>>>,
+    /// `cooling[i][j] = M_2[k_i][k_j] / (K_d (1 - alpha^2))`, finite at `alpha = 1`.
+    pub cooling: Vec<Vec<T>>,
 }
 
 /// Position of Sonine index `k` among the tensor's indices `{0, 2, .., N}`.
@@ -207,6 +222,31 @@ impl CollisionTensor {
         self.cooling[position(k) * n + position(l)]
             .as_ref()
             .ok_or(SonineError::MissingEntry { p: 2, k, l })
+    }
+
+    /// The tensor at one alpha, every entry evaluated exactly and converted to `T` once.
+    pub fn at<T: Scalar>(&self, alpha: &Restitution) -> CollisionMoments<T> {
+        let powers = AlphaPowers::new(alpha.value(), self.max_degree());
+        let n = self.truncation.unknowns() + 1;
+        let evaluate = |entries: &[Option<AlphaPoly>]| -> Vec<Vec<T>> {
+            let mut m = vec![vec![T::zero(); n]; n];
+            for i in 0..n {
+                for j in i..n {
+                    if let Some(p) = &entries[i * n + j] {
+                        let v = T::from_rational(&p.eval(&powers));
+                        m[j][i] = v.clone();
+                        m[i][j] = v;
+                    }
+                }
+            }
+            m
+        };
+        CollisionMoments {
+            truncation: self.truncation,
+            scope: self.scope,
+            mu: self.entries.iter().map(|row| evaluate(row)).collect(),
+            cooling: evaluate(&self.cooling),
+        }
     }
 
     /// Highest alpha degree of any entry (`2N`).

@@ -15,10 +15,10 @@
 //! paper does); [`Scheme::Nonlinear`] keeps every term (quadratic `mu_p`, cubic right-hand side).
 
 use crate::basis::{SonineBasis, pochhammer};
-use crate::collision::{CollisionTensor, Scope, sonine_index};
+use crate::collision::{CollisionMoments, CollisionTensor, Scope, sonine_index};
 use crate::error::{Result, SonineError};
-use crate::params::Restitution;
-use crate::poly::{AlphaPowers, Scalar};
+use crate::params::{Dimension, Restitution};
+use crate::poly::Scalar;
 use dashu::rational::RBig;
 use std::fmt;
 use std::str::FromStr;
@@ -117,13 +117,10 @@ impl FromStr for Scheme {
 pub struct MomentEquations<T> {
     state: State,
     scheme: Scheme,
-    alpha: Restitution,
     /// `mu[q-1][i][j] = M_{2q}[k_i][k_j] / K_d`, `q = 1..N` (zero where not built).
     mu: Vec<Vec<Vec<T>>>,
     /// `M_2[k_i][k_j] / (K_d (1 - alpha^2))`.
     cooling: Vec<Vec<T>>,
-    /// `1 / (M_2[0][0] / (K_d (1 - alpha^2)))` (= 2, `eq:mu2app`).
-    maxwell_cooling_inverse: T,
     /// `rhs[q-2][i]`: `L_q(a) = sum_i rhs[q-2][i] a_i`, `q = 2..N`.
     rhs: Vec<Vec<T>>,
     /// `s_q`, `q = 2..N`.
@@ -131,54 +128,37 @@ pub struct MomentEquations<T> {
 }
 
 impl<T: Scalar> MomentEquations<T> {
-    /// The equations of `state` in `scheme`, from a tensor built for (at least) that scheme.
-    pub fn new(
+    /// The equations of `state` in `scheme` from the exact tensor evaluated at `alpha`.
+    pub fn exact(
         tensor: &CollisionTensor,
         state: State,
         scheme: Scheme,
         alpha: &Restitution,
     ) -> Result<Self> {
-        if scheme == Scheme::Nonlinear && tensor.scope() == Scope::Linear {
+        Self::new(&tensor.at(alpha), tensor.dim(), state, scheme)
+    }
+
+    /// The equations of `state` in `scheme` from collision moments evaluated at one alpha
+    /// (built by any [`crate::method::Method`], with at least the scope the scheme needs).
+    pub fn new(
+        moments: &CollisionMoments<T>,
+        dim: &Dimension,
+        state: State,
+        scheme: Scheme,
+    ) -> Result<Self> {
+        if scheme == Scheme::Nonlinear && moments.scope == Scope::Linear {
             return Err(SonineError::invalid(
                 "scheme",
                 "the nonlinear scheme needs a tensor built with Scope::Quadratic",
             ));
         }
-        let truncation = tensor.truncation();
+        let truncation = moments.truncation;
         let order = truncation.order;
         let n = truncation.unknowns() + 1;
-        let powers = AlphaPowers::new(alpha.value(), tensor.max_degree());
-        let needed = |i: usize, j: usize| scheme == Scheme::Nonlinear || i == 0 || j == 0;
-        let evaluate = |entry: Result<&crate::poly::AlphaPoly>| {
-            entry.map(|p| T::from_rational(&p.eval(&powers)))
-        };
-        let matrix = |get: &dyn Fn(usize, usize) -> Result<T>| -> Result<Vec<Vec<T>>> {
-            (0..n)
-                .map(|i| {
-                    (0..n)
-                        .map(|j| {
-                            if needed(i, j) {
-                                get(i, j)
-                            } else {
-                                Ok(T::zero())
-                            }
-                        })
-                        .collect()
-                })
-                .collect()
-        };
-        let mu = (1..=order)
-            .map(|q| {
-                matrix(&|i, j| evaluate(tensor.entry(2 * q, sonine_index(i), sonine_index(j))))
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let cooling =
-            matrix(&|i, j| evaluate(tensor.cooling_entry(sonine_index(i), sonine_index(j))))?;
-        let maxwell_cooling_inverse =
-            T::from_rational(&(RBig::ONE / tensor.cooling_entry(0, 0)?.eval(&powers)));
-
-        let basis = SonineBasis::new(tensor.dim(), truncation);
-        let d = tensor.dim().value();
+        let mu = moments.mu.clone();
+        let cooling = moments.cooling.clone();
+        let basis = SonineBasis::new(dim, truncation);
+        let d = dim.value();
         let half_d = d / RBig::from(2);
         let mut rhs = Vec::with_capacity(order - 1);
         let mut scale = Vec::with_capacity(order - 1);
@@ -205,10 +185,8 @@ impl<T: Scalar> MomentEquations<T> {
         Ok(MomentEquations {
             state,
             scheme,
-            alpha: alpha.clone(),
             mu,
             cooling,
-            maxwell_cooling_inverse,
             rhs,
             scale,
         })
@@ -222,11 +200,6 @@ impl<T: Scalar> MomentEquations<T> {
     /// The scheme.
     pub fn scheme(&self) -> Scheme {
         self.scheme
-    }
-
-    /// The alpha the coefficients were evaluated at.
-    pub fn alpha(&self) -> &Restitution {
-        &self.alpha
     }
 
     /// Number of unknowns `N - 1`.
@@ -336,7 +309,7 @@ impl<T: Scalar> MomentEquations<T> {
                 g[0][0].clone() + two * dot(&g[0][1..], x)
             }
         };
-        value * self.maxwell_cooling_inverse.clone()
+        value / g[0][0].clone()
     }
 }
 

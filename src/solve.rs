@@ -137,7 +137,7 @@ pub fn solve_linear(
     state: State,
     alpha: &Restitution,
 ) -> Result<Solution> {
-    let exact_eq = MomentEquations::<RBig>::new(tensor, state, Scheme::Linear, alpha)?;
+    let exact_eq = MomentEquations::<RBig>::exact(tensor, state, Scheme::Linear, alpha)?;
     let (r0, j0) = exact_eq.linearization();
     let rhs: Vec<RBig> = r0.into_iter().map(|r| -r).collect();
     let Some(exact) = solve_rational(j0, rhs) else {
@@ -145,7 +145,7 @@ pub fn solve_linear(
     };
     let coefficients: Vec<f64> = exact.iter().map(to_f64).collect();
     let gamma_ratio = to_f64(&exact_eq.gamma_ratio(&exact));
-    let float_eq = MomentEquations::<f64>::new(tensor, state, Scheme::Linear, alpha)?;
+    let float_eq = MomentEquations::<f64>::exact(tensor, state, Scheme::Linear, alpha)?;
     let residual = max_norm(&float_eq.residual(&coefficients));
     Ok(Solution {
         alpha: alpha.clone(),
@@ -444,8 +444,12 @@ impl Continuation {
         let mut out: Vec<Option<Solution>> = vec![None; alphas.len()];
 
         let unknowns = tensor.truncation().unknowns();
-        let elastic =
-            MomentEquations::<f64>::new(tensor, state, Scheme::Nonlinear, &Restitution::elastic())?;
+        let elastic = MomentEquations::<f64>::exact(
+            tensor,
+            state,
+            Scheme::Nonlinear,
+            &Restitution::elastic(),
+        )?;
         let origin = vec![0.0; unknowns];
         let mut current = BranchPoint {
             alpha: RBig::ONE,
@@ -467,7 +471,7 @@ impl Continuation {
                 let gap = &current.alpha - target.value();
                 let h = if gap < step { gap } else { step.clone() };
                 let next_alpha = &current.alpha - &h;
-                let equations = MomentEquations::<f64>::new(
+                let equations = MomentEquations::<f64>::exact(
                     tensor,
                     state,
                     Scheme::Nonlinear,
@@ -501,7 +505,7 @@ impl Continuation {
                 Some(at) => Solution::failed(target, Status::BranchLost { at }, iterations),
                 None => {
                     let equations =
-                        MomentEquations::<f64>::new(tensor, state, Scheme::Nonlinear, target)?;
+                        MomentEquations::<f64>::exact(tensor, state, Scheme::Nonlinear, target)?;
                     let residual = max_norm(&equations.residual(&current.x));
                     Solution {
                         alpha: target.clone(),

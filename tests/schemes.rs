@@ -46,7 +46,7 @@ fn nonlinear_residuals_are_below_1e_12_exactly() {
                     }
                     let Some(x) = &s.coefficients else { continue };
                     let exact =
-                        MomentEquations::<RBig>::new(&tensor, state, Scheme::Nonlinear, &s.alpha)
+                        MomentEquations::<RBig>::exact(&tensor, state, Scheme::Nonlinear, &s.alpha)
                             .unwrap();
                     let x_exact: Vec<RBig> =
                         x.iter().map(|v| RBig::try_from(*v).unwrap()).collect();
@@ -124,7 +124,7 @@ fn exact_linear_solve_matches_faer() {
                     .unwrap()
                     .remove(0);
                 let eq =
-                    MomentEquations::<f64>::new(&tensor, state, Scheme::Linear, &alpha).unwrap();
+                    MomentEquations::<f64>::exact(&tensor, state, Scheme::Linear, &alpha).unwrap();
                 let (r0, j0) = eq.linearization();
                 let n = r0.len();
                 let j = Mat::from_fn(n, n, |i, k| j0[i][k]);
@@ -159,7 +159,7 @@ fn order_two_nonlinear_is_the_physical_root_of_the_cubic() {
                     .solve_with(&tensor, std::slice::from_ref(&alpha))
                     .unwrap()
                     .remove(0);
-                let eq = MomentEquations::<RBig>::new(&tensor, state, Scheme::Nonlinear, &alpha)
+                let eq = MomentEquations::<RBig>::exact(&tensor, state, Scheme::Nonlinear, &alpha)
                     .unwrap();
                 let value = |x: i64| eq.residual(&[RBig::from(x)])[0].clone();
                 let (m1, z, p1, p2) = (value(-1), value(0), value(1), value(2));
@@ -259,7 +259,7 @@ fn cooling_branch_loss_is_reported_and_is_a_fold() {
             .remove(0);
         let x = s.coefficients.expect("on the branch above the fold");
         let eq =
-            MomentEquations::<f64>::new(&tensor, State::Cooling, Scheme::Nonlinear, &a).unwrap();
+            MomentEquations::<f64>::exact(&tensor, State::Cooling, Scheme::Nonlinear, &a).unwrap();
         let j = eq.jacobian(&x);
         let n = j.len();
         let m = Mat::from_fn(n, n, |i, k| j[i][k]);
