@@ -5,6 +5,7 @@
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use sonine::collision::{CollisionTensor, Scope};
 use sonine::equations::{Scheme, State};
+use sonine::method::Method;
 use sonine::solve::Expansion;
 use sonine::{Dimension, Restitution, Truncation};
 use std::hint::black_box;
@@ -42,6 +43,7 @@ fn solves(c: &mut Criterion) {
                 state: State::Cooling,
                 scheme,
                 truncation: Truncation::new(order).unwrap(),
+                method: Method::Exact,
             };
             let tensor = CollisionTensor::build(&dim, expansion.truncation, scheme.scope());
             group.bench_with_input(BenchmarkId::new(scheme.name(), order), &order, |b, _| {

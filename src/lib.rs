@@ -32,10 +32,13 @@
 
 pub mod basis;
 pub mod collision;
+pub mod convergence;
 pub mod derived;
 pub mod equations;
 pub mod error;
 pub mod integrand;
+pub mod method;
+pub mod montecarlo;
 pub mod paper;
 pub mod params;
 pub mod poly;

@@ -4,9 +4,10 @@
 
 use clap::{Parser, Subcommand};
 use sonine::equations::{Scheme, State};
-use sonine::report;
+use sonine::method::Method;
 use sonine::solve::Expansion;
 use sonine::{Dimension, Restitution, SonineError, Truncation};
+use sonine::{convergence, report};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -40,6 +41,47 @@ enum Command {
         /// start:step:stop (0:0.05:1). Decimals are taken as exact rationals.
         #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
         alpha: String,
+        #[command(flatten)]
+        method: MethodArgs,
+    },
+    /// Convergence reports at one alpha: error against run time of the three methods
+    /// (--over method), or the change of a_p and gamma_ratio with truncation order
+    /// (--over order, both schemes, orders 2..N).
+    Convergence {
+        /// Spatial dimension d >= 1.
+        #[arg(long, value_name = "D")]
+        dim: String,
+        /// hcs or heated.
+        #[arg(long, value_name = "STATE")]
+        state: String,
+        /// Truncation order N (--over order: the highest order).
+        #[arg(long, value_name = "N")]
+        order: String,
+        /// One coefficient of restitution in [0, 1].
+        #[arg(long, value_name = "A")]
+        alpha: String,
+        /// The scheme of the solved a_p in --over method (linear or nonlinear).
+        #[arg(long, value_name = "SCHEME", default_value = "linear")]
+        scheme: String,
+        /// method (quadrature nodes 1..3N+4 and Monte Carlo 1e3..4.1e6 samples against exact)
+        /// or order.
+        #[arg(long, value_name = "WHAT", default_value = "method")]
+        over: String,
+        /// Monte Carlo seed.
+        #[arg(
+            long,
+            value_name = "S",
+            default_value = "1",
+            allow_hyphen_values = true
+        )]
+        seed: String,
+        /// Write the CSV here instead of stdout (--over method also writes FILE's stem +
+        /// "_summary.csv"; without --out the summary goes to stderr).
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+        /// --over method: also draw error against time as an SVG.
+        #[arg(long, value_name = "FILE.svg")]
+        plot: Option<PathBuf>,
     },
     /// Regenerate the CSV tables of tables/ (a_2, a_3 against alpha for d = 2, 3, both states,
     /// orders 2..8, linear and nonlinear, beside the paper's closed form).
@@ -48,6 +90,66 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "tables")]
         out: PathBuf,
     },
+}
+
+/// How the collision moments are built.
+#[derive(clap::Args)]
+struct MethodArgs {
+    /// exact (rational polynomials in alpha; the reference), quadrature (Gauss rules, exact to
+    /// rounding from --nodes 3N+1) or montecarlo (seeded sampling, with standard errors).
+    #[arg(long, value_name = "METHOD", default_value = "exact")]
+    method: String,
+    /// Quadrature: nodes per one-dimensional rule [default: 3N+1, where it is exact].
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
+    nodes: Option<String>,
+    /// Monte Carlo: number of samples.
+    #[arg(
+        long,
+        value_name = "M",
+        default_value = "100000",
+        allow_hyphen_values = true
+    )]
+    samples: String,
+    /// Monte Carlo: seed (same seed, same numbers, on any number of threads).
+    #[arg(
+        long,
+        value_name = "S",
+        default_value = "1",
+        allow_hyphen_values = true
+    )]
+    seed: String,
+}
+
+fn parse_count(flag: &'static str, text: &str, min: u64) -> sonine::Result<u64> {
+    match text.trim().parse::<u64>() {
+        Ok(n) if n >= min => Ok(n),
+        _ => Err(SonineError::invalid(
+            flag,
+            format!("'{text}' is not a whole number >= {min}"),
+        )),
+    }
+}
+
+impl MethodArgs {
+    fn method(&self, truncation: Truncation) -> sonine::Result<Method> {
+        match self.method.as_str() {
+            "exact" => Ok(Method::Exact),
+            "quadrature" => Ok(Method::Quadrature {
+                nodes: match &self.nodes {
+                    Some(k) => parse_count("nodes", k, 1)? as usize,
+                    None => Method::exact_nodes(truncation),
+                },
+            }),
+            "montecarlo" => Ok(Method::MonteCarlo {
+                samples: parse_count("samples", &self.samples, 2)?,
+                seed: parse_count("seed", &self.seed, 0)?,
+            }),
+            other => Err(SonineError::invalid(
+                "method",
+                format!("unknown method '{other}' (expected exact, quadrature or montecarlo)"),
+            )),
+        }
+    }
 }
 
 fn parse_order(text: &str) -> sonine::Result<Truncation> {
@@ -65,12 +167,15 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             scheme,
             order,
             alpha,
+            method,
         } => {
+            let truncation = parse_order(&order)?;
             let expansion = Expansion {
                 dim: Dimension::parse(&dim)?,
                 state: state.parse::<State>()?,
                 scheme: scheme.parse::<Scheme>()?,
-                truncation: parse_order(&order)?,
+                truncation,
+                method: method.method(truncation)?,
             };
             let alphas = Restitution::parse_list(&alpha)?;
             let solutions = expansion.solve(&alphas)?;
@@ -90,6 +195,76 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                 failed.join(", ")
             );
             Ok(ExitCode::from(3))
+        }
+        Command::Convergence {
+            dim,
+            state,
+            order,
+            alpha,
+            scheme,
+            over,
+            seed,
+            out,
+            plot,
+        } => {
+            let dim = Dimension::parse(&dim)?;
+            let state = state.parse::<State>()?;
+            let truncation = parse_order(&order)?;
+            let alpha = Restitution::parse(&alpha)?;
+            let create = |path: &PathBuf| {
+                std::fs::File::create(path).map_err(|source| SonineError::Io {
+                    path: path.display().to_string(),
+                    source,
+                })
+            };
+            match over.as_str() {
+                "method" => {
+                    let expansion = Expansion {
+                        dim,
+                        state,
+                        scheme: scheme.parse::<Scheme>()?,
+                        truncation,
+                        method: Method::Exact,
+                    };
+                    let settings =
+                        convergence::default_settings(truncation, parse_count("seed", &seed, 0)?);
+                    let study = convergence::MethodStudy::run(&expansion, &alpha, &settings)?;
+                    match &out {
+                        Some(path) => {
+                            study.write(create(path)?)?;
+                            let summary = path.with_file_name(format!(
+                                "{}_summary.csv",
+                                path.file_stem()
+                                    .and_then(|s| s.to_str())
+                                    .unwrap_or("convergence")
+                            ));
+                            study.write_summary(create(&summary)?)?;
+                        }
+                        None => {
+                            study.write(std::io::stdout().lock())?;
+                            study.write_summary(std::io::stderr().lock())?;
+                        }
+                    }
+                    if let Some(svg) = &plot {
+                        study.plot(svg)?;
+                    }
+                }
+                "order" => {
+                    let study =
+                        convergence::OrderStudy::run(&dim, state, &alpha, truncation.order)?;
+                    match &out {
+                        Some(path) => study.write(create(path)?)?,
+                        None => study.write(std::io::stdout().lock())?,
+                    }
+                }
+                other => {
+                    return Err(SonineError::invalid(
+                        "over",
+                        format!("unknown '{other}' (expected method or order)"),
+                    ));
+                }
+            }
+            Ok(ExitCode::SUCCESS)
         }
         Command::Table { out } => {
             for path in report::write_tables(&out)? {

@@ -6,6 +6,7 @@
 
 use crate::equations::{Scheme, State};
 use crate::error::{Result, SonineError};
+use crate::method::Method;
 use crate::paper;
 use crate::params::{Dimension, Restitution, Truncation, to_f64};
 use crate::solve::{Expansion, Solution};
@@ -21,13 +22,16 @@ fn cell(x: Option<f64>) -> String {
     x.map(format_float).unwrap_or_default()
 }
 
-/// The CSV header of `sonine solve` for order `N`.
-pub fn solution_header(truncation: Truncation) -> Vec<String> {
+/// The CSV header of `sonine solve`: the coefficients `a2 .. aN`, `gamma_ratio`, and for Monte
+/// Carlo the standard errors `a2_err .. aN_err`.
+pub fn solution_header(expansion: &Expansion) -> Vec<String> {
+    let truncation = expansion.truncation;
     let mut header: Vec<String> = [
         "dim",
         "state",
         "scheme",
         "method",
+        "setting",
         "order",
         "alpha",
         "converged",
@@ -40,7 +44,14 @@ pub fn solution_header(truncation: Truncation) -> Vec<String> {
     .collect();
     header.extend((2..=truncation.order).map(|p| format!("a{p}")));
     header.push("gamma_ratio".into());
+    if has_errors(expansion) {
+        header.extend((2..=truncation.order).map(|p| format!("a{p}_err")));
+    }
     header
+}
+
+fn has_errors(expansion: &Expansion) -> bool {
+    matches!(expansion.method, Method::MonteCarlo { .. })
 }
 
 /// One CSV record of `sonine solve`.
@@ -49,7 +60,8 @@ pub fn solution_record(expansion: &Expansion, solution: &Solution) -> Vec<String
         expansion.dim.to_string(),
         expansion.state.name().to_string(),
         expansion.scheme.name().to_string(),
-        "exact".to_string(),
+        expansion.method.name().to_string(),
+        expansion.method.setting(),
         expansion.truncation.order.to_string(),
         solution.alpha.to_string(),
         solution.converged().to_string(),
@@ -58,11 +70,17 @@ pub fn solution_record(expansion: &Expansion, solution: &Solution) -> Vec<String
         cell(solution.residual),
     ];
     let unknowns = expansion.truncation.unknowns();
-    match &solution.coefficients {
-        Some(a) => record.extend(a.iter().map(|x| format_float(*x))),
-        None => record.extend(std::iter::repeat_n(String::new(), unknowns)),
-    }
+    let cells = |values: &Option<Vec<f64>>| -> Vec<String> {
+        match values {
+            Some(a) => a.iter().map(|x| format_float(*x)).collect(),
+            None => vec![String::new(); unknowns],
+        }
+    };
+    record.extend(cells(&solution.coefficients));
     record.push(cell(solution.gamma_ratio));
+    if has_errors(expansion) {
+        record.extend(cells(&solution.errors));
+    }
     record
 }
 
@@ -73,7 +91,7 @@ pub fn write_solutions<W: Write>(
     solutions: &[Solution],
 ) -> Result<()> {
     let mut writer = csv::Writer::from_writer(out);
-    writer.write_record(solution_header(expansion.truncation))?;
+    writer.write_record(solution_header(expansion))?;
     for s in solutions {
         writer.write_record(solution_record(expansion, s))?;
     }
@@ -115,6 +133,7 @@ impl CumulantTable {
                     state,
                     scheme,
                     truncation: Truncation::new(order)?,
+                    method: Method::Exact,
                 };
                 let solutions = expansion.solve(alphas)?;
                 let coefficient =

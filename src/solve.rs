@@ -14,10 +14,12 @@
 //! argmin has no Newton method for square systems (its Gauss–Newton forms `J^T J`, squaring
 //! the condition number), hence [`NewtonRaphson`] here.
 
-use crate::collision::CollisionTensor;
+use crate::collision::{CollisionMoments, CollisionTensor};
 use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::{Result, SonineError};
+use crate::method::Method;
 use crate::params::{Dimension, Restitution, Truncation, to_f64};
+use crate::{montecarlo, quadrature};
 use argmin::core::{
     CostFunction, Error as ArgminError, Executor, Gradient, IterState, Jacobian, KV, Operator,
     Problem, Solver, State as ArgminState, TerminationReason, TerminationStatus,
@@ -73,6 +75,8 @@ pub struct Solution {
     pub iterations: u64,
     /// Max-norm of the scaled residual at the reported coefficients (`f64` evaluation).
     pub residual: Option<f64>,
+    /// Standard errors of `a_2 .. a_N` (Monte Carlo only: delete-one-group jackknife).
+    pub errors: Option<Vec<f64>>,
 }
 
 impl Solution {
@@ -90,6 +94,7 @@ impl Solution {
             gamma_ratio: None,
             iterations,
             residual: None,
+            errors: None,
         }
     }
 }
@@ -105,17 +110,46 @@ pub struct Expansion {
     pub scheme: Scheme,
     /// Order `N`.
     pub truncation: Truncation,
+    /// How the collision moments are built.
+    pub method: Method,
 }
 
 impl Expansion {
-    /// Build the tensor this expansion needs (only the linear entries for the linear scheme)
-    /// and solve at every alpha, in the order given.
+    /// Build the collision moments this expansion needs (only the linear entries for the
+    /// linear scheme) by its method, and solve at every alpha, in the order given.
     pub fn solve(&self, alphas: &[Restitution]) -> Result<Vec<Solution>> {
-        let tensor = CollisionTensor::build(&self.dim, self.truncation, self.scheme.scope());
-        self.solve_with(&tensor, alphas)
+        let scope = self.scheme.scope();
+        match self.method {
+            Method::Exact => {
+                let tensor = CollisionTensor::build(&self.dim, self.truncation, scope);
+                self.solve_with(&tensor, alphas)
+            }
+            Method::Quadrature { nodes } => alphas
+                .iter()
+                .map(|a| {
+                    let moments = quadrature::moments(&self.dim, self.truncation, scope, a, nodes);
+                    solve_moments(&moments, &self.dim, self.state, self.scheme, a)
+                })
+                .collect(),
+            Method::MonteCarlo { samples, seed } => alphas
+                .iter()
+                .map(|a| {
+                    let mc =
+                        montecarlo::moments(&self.dim, self.truncation, scope, a, samples, seed);
+                    let mut solution =
+                        solve_moments(&mc.mean, &self.dim, self.state, self.scheme, a)?;
+                    if solution.converged() {
+                        solution.errors =
+                            jackknife_errors(&mc.jackknife, &self.dim, self.state, self.scheme, a)?;
+                    }
+                    Ok(solution)
+                })
+                .collect(),
+        }
     }
 
-    /// As [`Expansion::solve`], with a tensor already built (of at least the needed scope).
+    /// As [`Expansion::solve`] for the exact method, with a tensor already built (of at least
+    /// the needed scope).
     pub fn solve_with(
         &self,
         tensor: &CollisionTensor,
@@ -129,6 +163,89 @@ impl Expansion {
             Scheme::Nonlinear => Continuation::default().follow(tensor, self.state, alphas),
         }
     }
+}
+
+/// Solve from collision moments in `f64` (quadrature, Monte Carlo): the linear scheme by faer's
+/// partially pivoted LU; the nonlinear scheme by [`newton`] started from that linear solution
+/// (the physical root, where it exists; an approximate tensor at one alpha carries no path to
+/// continue along — use the exact method for continuation).
+pub fn solve_moments(
+    moments: &CollisionMoments<f64>,
+    dim: &Dimension,
+    state: State,
+    scheme: Scheme,
+    alpha: &Restitution,
+) -> Result<Solution> {
+    let linear = MomentEquations::new(moments, dim, state, Scheme::Linear)?;
+    let (r0, j0) = linear.linearization();
+    let n = r0.len();
+    let rhs = Mat::from_fn(n, 1, |i, _| -r0[i]);
+    let x = to_mat(&j0).partial_piv_lu().solve(&rhs);
+    let start: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
+    if start.iter().any(|v| !v.is_finite()) {
+        return Ok(Solution::failed(alpha, Status::Singular, 0));
+    }
+    let (equations, x, iterations) = match scheme {
+        Scheme::Linear => (linear, start, 0),
+        Scheme::Nonlinear => {
+            let equations = MomentEquations::new(moments, dim, state, Scheme::Nonlinear)?;
+            let outcome = newton(
+                &equations,
+                start,
+                Continuation::default().tolerance,
+                Continuation::default().max_iters,
+            );
+            if !outcome.converged {
+                return Ok(Solution::failed(
+                    alpha,
+                    Status::NotConverged,
+                    outcome.iterations,
+                ));
+            }
+            (equations, outcome.x, outcome.iterations)
+        }
+    };
+    Ok(Solution {
+        alpha: alpha.clone(),
+        status: Status::Converged,
+        residual: Some(max_norm(&equations.residual(&x))),
+        gamma_ratio: Some(equations.gamma_ratio(&x)),
+        coefficients: Some(x),
+        exact: None,
+        iterations,
+        errors: None,
+    })
+}
+
+/// Delete-one-group jackknife standard errors of `a_2 .. a_N`:
+/// `sqrt((G-1)/G sum_g (a_(g) - mean)^2)`; `None` if a replica has no solution.
+fn jackknife_errors(
+    replicas: &[CollisionMoments<f64>],
+    dim: &Dimension,
+    state: State,
+    scheme: Scheme,
+    alpha: &Restitution,
+) -> Result<Option<Vec<f64>>> {
+    let mut values = Vec::with_capacity(replicas.len());
+    for m in replicas {
+        match solve_moments(m, dim, state, scheme, alpha)?.coefficients {
+            Some(a) => values.push(a),
+            None => return Ok(None),
+        }
+    }
+    if values.len() < 2 {
+        return Ok(None);
+    }
+    let g = values.len() as f64;
+    let unknowns = values[0].len();
+    Ok(Some(
+        (0..unknowns)
+            .map(|p| {
+                let mean = values.iter().map(|a| a[p]).sum::<f64>() / g;
+                ((g - 1.0) / g * values.iter().map(|a| (a[p] - mean).powi(2)).sum::<f64>()).sqrt()
+            })
+            .collect(),
+    ))
 }
 
 /// The linear scheme at one alpha, exactly: `J(0) a = -R(0)` by rational Gaussian elimination.
@@ -155,6 +272,7 @@ pub fn solve_linear(
         gamma_ratio: Some(gamma_ratio),
         iterations: 0,
         residual: Some(residual),
+        errors: None,
     })
 }
 
@@ -515,6 +633,7 @@ impl Continuation {
                         exact: None,
                         iterations,
                         residual: Some(residual),
+                        errors: None,
                     }
                 }
             });

@@ -39,23 +39,25 @@ fn solve_prints_one_row_per_alpha_with_17_digits() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "dim,state,scheme,method,order,alpha,converged,status,iterations,residual,a2,a3,gamma_ratio"
+        "dim,state,scheme,method,setting,order,alpha,converged,status,iterations,residual,a2,a3,gamma_ratio"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 5);
     assert_eq!(
-        rows[2][..9],
-        ["3", "hcs", "linear", "exact", "3", "0.5", "true", "ok", "0"]
+        rows[2][..10],
+        [
+            "3", "hcs", "linear", "exact", "", "3", "0.5", "true", "ok", "0"
+        ]
     );
     // a2 at alpha = 0.5, N = 3 (exact rational, rounded once), 17 significant digits
-    let a2 = rows[2][10];
+    let a2 = rows[2][11];
     assert_eq!(
         a2.split('e').next().unwrap().replace(['.', '-'], "").len(),
         17,
         "{a2}"
     );
-    assert_eq!(rows[4][5], "1");
-    assert_eq!(rows[4][10].parse::<f64>().unwrap(), 0.0);
+    assert_eq!(rows[4][6], "1");
+    assert_eq!(rows[4][11].parse::<f64>().unwrap(), 0.0);
 }
 
 #[test]
@@ -72,10 +74,10 @@ fn lost_branch_rows_are_flagged_and_empty_and_exit_3() {
         .skip(1)
         .map(|l| l.split(',').collect())
         .collect();
-    assert_eq!(rows[0][6], "false");
-    assert!(rows[0][7].starts_with("branch-lost-below-alpha="));
-    assert!(rows[0][9..].iter().all(|c| c.is_empty()), "{:?}", rows[0]);
-    assert_eq!(rows[1][6], "true");
+    assert_eq!(rows[0][7], "false");
+    assert!(rows[0][8].starts_with("branch-lost-below-alpha="));
+    assert!(rows[0][10..].iter().all(|c| c.is_empty()), "{:?}", rows[0]);
+    assert_eq!(rows[1][7], "true");
     assert!(!text.contains("NaN") && !text.contains("nan"));
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(
@@ -86,7 +88,11 @@ fn lost_branch_rows_are_flagged_and_empty_and_exit_3() {
 
 #[test]
 fn bad_input_exits_2_with_one_line_naming_the_flag() {
-    let cases: [(&str, &str); 9] = [
+    let cases: [(&str, &str); 13] = [
+        ("--method", "magic"),
+        ("--nodes", "0"),
+        ("--samples", "many"),
+        ("--seed", "-1"),
         ("--alpha", "1.5"),
         ("--alpha", "-0.1"),
         ("--alpha", "nan"),
@@ -98,7 +104,16 @@ fn bad_input_exits_2_with_one_line_naming_the_flag() {
         ("--scheme", "quadratic"),
     ];
     for (flag, value) in cases {
-        let out = solve(&[(flag, value)]);
+        let method = match flag {
+            "--nodes" => "quadrature",
+            "--samples" | "--seed" => "montecarlo",
+            _ => "exact",
+        };
+        let out = if flag == "--method" {
+            solve(&[(flag, value)])
+        } else {
+            solve(&[("--method", method), (flag, value)])
+        };
         assert_eq!(out.status.code(), Some(2), "{flag} {value}");
         let err = String::from_utf8(out.stderr).unwrap();
         assert_eq!(err.lines().count(), 1, "{err}");
@@ -117,4 +132,101 @@ fn help_explains_every_flag() {
     }
     let out = sonine(&["table", "--help"]);
     assert!(String::from_utf8(out.stdout).unwrap().contains("--out"));
+}
+
+#[test]
+fn methods_on_the_command_line() {
+    let quad = solve(&[("--method", "quadrature"), ("--alpha", "0.5")]);
+    assert!(quad.status.success());
+    let text = String::from_utf8(quad.stdout).unwrap();
+    let row: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(row[3..5], ["quadrature", "nodes=10"]);
+    let mc = solve(&[
+        ("--method", "montecarlo"),
+        ("--samples", "20000"),
+        ("--seed", "5"),
+        ("--alpha", "0.5"),
+    ]);
+    assert!(mc.status.success());
+    let text = String::from_utf8(mc.stdout).unwrap();
+    let mut lines = text.lines();
+    assert!(lines.next().unwrap().ends_with("gamma_ratio,a2_err,a3_err"));
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(row[3..5], ["montecarlo", "samples=20000;seed=5"]);
+    assert!(row[row.len() - 1].parse::<f64>().unwrap() > 0.0);
+    // same seed, same output
+    let again = solve(&[
+        ("--method", "montecarlo"),
+        ("--samples", "20000"),
+        ("--seed", "5"),
+        ("--alpha", "0.5"),
+    ]);
+    assert_eq!(text, String::from_utf8(again.stdout).unwrap());
+}
+
+#[test]
+fn convergence_over_order_and_method() {
+    let out = sonine(&[
+        "convergence",
+        "--dim",
+        "2",
+        "--state",
+        "heated",
+        "--order",
+        "4",
+        "--alpha",
+        "0.5",
+        "--over",
+        "order",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.lines().count(), 1 + 2 * 3, "{text}");
+    assert!(text.lines().next().unwrap().contains("delta_a2"));
+    let dir = std::env::temp_dir().join(format!("sonine-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("study.csv");
+    let svg = dir.join("study.svg");
+    let out = sonine(&[
+        "convergence",
+        "--dim",
+        "3",
+        "--state",
+        "hcs",
+        "--order",
+        "2",
+        "--alpha",
+        "0.5",
+        "--out",
+        csv.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary = std::fs::read_to_string(dir.join("study_summary.csv")).unwrap();
+    assert!(summary.contains("quadrature,cheapest_setting_reaching_1e-12,nodes="));
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    let bad = sonine(&[
+        "convergence",
+        "--dim",
+        "3",
+        "--state",
+        "hcs",
+        "--order",
+        "2",
+        "--alpha",
+        "0.5",
+        "--over",
+        "time",
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -4,6 +4,7 @@
 use dashu::rational::RBig;
 use sonine::derived::HeatedSystem;
 use sonine::equations::{Scheme, State};
+use sonine::method::Method;
 use sonine::paper;
 use sonine::params::to_f64;
 use sonine::solve::{Expansion, Status};
@@ -19,6 +20,7 @@ fn linear2(dim: &Dimension, state: State) -> Expansion {
         state,
         scheme: Scheme::Linear,
         truncation: Truncation::new(2).unwrap(),
+        method: Method::Exact,
     }
 }
 

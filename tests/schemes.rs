@@ -16,6 +16,7 @@ fn expansion(d: u32, state: State, scheme: Scheme, order: usize) -> Expansion {
         state,
         scheme,
         truncation: Truncation::new(order).unwrap(),
+        method: Method::Exact,
     }
 }
 

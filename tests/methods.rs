@@ -1,0 +1,275 @@
+//! The three builders of the collision moments: quadrature reaches the exact tensor to
+//! rounding, Monte Carlo is unbiased with honest, n^{-1/2} standard errors and reproducible on
+//! any thread count, and the linear scope builds only what it needs.
+
+use sonine::collision::{CollisionMoments, CollisionTensor, Scope};
+use sonine::convergence::{MethodStudy, default_settings};
+use sonine::equations::{Scheme, State};
+use sonine::method::Method;
+use sonine::solve::Expansion;
+use sonine::{Dimension, Restitution, Truncation, montecarlo, quadrature};
+
+fn entries(m: &CollisionMoments<f64>) -> Vec<f64> {
+    m.mu.iter()
+        .flatten()
+        .flatten()
+        .chain(m.cooling.iter().flatten())
+        .copied()
+        .collect()
+}
+
+#[test]
+fn quadrature_with_enough_nodes_equals_exact_to_1e_13_on_every_entry() {
+    let t = Truncation::new(6).unwrap();
+    for d in [2, 3] {
+        let dim = Dimension::integer(d).unwrap();
+        let tensor = CollisionTensor::build(&dim, t, Scope::Quadratic);
+        for alpha in ["0.3", "0.8", "1"] {
+            let alpha = Restitution::parse(alpha).unwrap();
+            let exact = entries(&tensor.at::<f64>(&alpha));
+            let quad = entries(&quadrature::moments(
+                &dim,
+                t,
+                Scope::Quadratic,
+                &alpha,
+                Method::exact_nodes(t),
+            ));
+            for (k, (q, e)) in quad.iter().zip(&exact).enumerate() {
+                // exact zeros (M_2 at alpha = 1): double-double rounding only
+                let tolerance = if *e == 0.0 { 1e-25 } else { 1e-13 * e.abs() };
+                assert!(
+                    (q - e).abs() <= tolerance,
+                    "d={d} alpha={alpha} entry {k}: {q} vs {e}"
+                );
+            }
+            // too few nodes is visibly wrong: the rules are not silently padded
+            let coarse = entries(&quadrature::moments(&dim, t, Scope::Quadratic, &alpha, 6));
+            let worst = coarse
+                .iter()
+                .zip(&exact)
+                .map(|(q, e)| (q - e).abs())
+                .fold(0.0, f64::max);
+            assert!(worst > 1e-6, "6 nodes cannot be exact at N = 6");
+        }
+    }
+}
+
+#[test]
+fn quadrature_in_real_dimension() {
+    // d = 5/2: the perpendicular rule is a generalized Laguerre rule with parameter -1/4
+    let t = Truncation::new(4).unwrap();
+    let dim = Dimension::parse("5/2").unwrap();
+    let alpha = Restitution::parse("0.6").unwrap();
+    let exact = entries(&CollisionTensor::build(&dim, t, Scope::Quadratic).at::<f64>(&alpha));
+    let quad = entries(&quadrature::moments(
+        &dim,
+        t,
+        Scope::Quadratic,
+        &alpha,
+        Method::exact_nodes(t),
+    ));
+    for (q, e) in quad.iter().zip(&exact) {
+        assert!((q - e).abs() <= 1e-13 * e.abs().max(1e-300), "{q} vs {e}");
+    }
+}
+
+#[test]
+fn monte_carlo_is_within_4_standard_errors_and_errors_shrink_as_n_to_the_minus_half() {
+    let t = Truncation::new(4).unwrap();
+    for d in [2, 3] {
+        let dim = Dimension::integer(d).unwrap();
+        let alpha = Restitution::parse("0.5").unwrap();
+        let exact = entries(&CollisionTensor::build(&dim, t, Scope::Quadratic).at::<f64>(&alpha));
+        let small = montecarlo::moments(&dim, t, Scope::Quadratic, &alpha, 100_000, 7);
+        let large = montecarlo::moments(&dim, t, Scope::Quadratic, &alpha, 400_000, 7);
+        for mc in [&small, &large] {
+            let (mean, err) = (entries(&mc.mean), entries(&mc.stderr));
+            for (k, ((m, s), e)) in mean.iter().zip(&err).zip(&exact).enumerate() {
+                if *s == 0.0 {
+                    // entries the scheme does not touch, and M_2 at alpha = 1 only
+                    assert_eq!(*m, *e);
+                    continue;
+                }
+                assert!(
+                    (m - e).abs() <= 4.0 * s,
+                    "d={d} n={} entry {k}: {m} ± {s} vs {e}",
+                    mc.samples
+                );
+            }
+        }
+        // 4x the samples: every standard error about halves
+        let ratios: Vec<f64> = entries(&small.stderr)
+            .iter()
+            .zip(entries(&large.stderr))
+            .filter(|(a, _)| **a > 0.0)
+            .map(|(a, b)| a / b)
+            .collect();
+        let mut sorted = ratios.clone();
+        sorted.sort_by(f64::total_cmp);
+        let median = sorted[sorted.len() / 2];
+        assert!(
+            (1.8..2.2).contains(&median),
+            "d={d}: median stderr ratio {median}"
+        );
+        assert!(
+            sorted[0] > 1.4 && sorted[sorted.len() - 1] < 2.8,
+            "d={d}: ratios {sorted:?}"
+        );
+    }
+}
+
+#[test]
+fn monte_carlo_is_reproducible_on_any_thread_count() {
+    let t = Truncation::new(3).unwrap();
+    let dim = Dimension::integer(3).unwrap();
+    let alpha = Restitution::parse("0.7").unwrap();
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| montecarlo::moments(&dim, t, Scope::Quadratic, &alpha, 50_000, 42))
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(entries(&one.mean), entries(&two.mean));
+    assert_eq!(entries(&one.stderr), entries(&two.stderr));
+    let other_seed = montecarlo::moments(&dim, t, Scope::Quadratic, &alpha, 50_000, 43);
+    assert_ne!(entries(&one.mean), entries(&other_seed.mean));
+}
+
+#[test]
+fn linear_scope_builds_only_the_first_row() {
+    let t = Truncation::new(4).unwrap();
+    let dim = Dimension::integer(2).unwrap();
+    let alpha = Restitution::parse("0.4").unwrap();
+    let full = quadrature::moments(&dim, t, Scope::Quadratic, &alpha, 13);
+    let lin = quadrature::moments(&dim, t, Scope::Linear, &alpha, 13);
+    let mc = montecarlo::moments(&dim, t, Scope::Linear, &alpha, 10_000, 1).mean;
+    for m in [&lin, &mc] {
+        for q in 0..t.order {
+            for i in 0..t.order {
+                for j in 0..t.order {
+                    if i == 0 || j == 0 {
+                        if std::ptr::eq(m, &lin) {
+                            assert_eq!(m.mu[q][i][j], full.mu[q][i][j]);
+                        }
+                    } else {
+                        assert_eq!(
+                            m.mu[q][i][j], 0.0,
+                            "entry ({i},{j}) outside the linear scope"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Solutions from quadrature equal the exact ones; Monte Carlo ones carry jackknife errors that
+/// cover the exact value.
+#[test]
+fn solves_by_every_method() {
+    let t = Truncation::new(3).unwrap();
+    let alphas = Restitution::parse_list("0.3,0.9").unwrap();
+    for scheme in [Scheme::Linear, Scheme::Nonlinear] {
+        let make = |method| Expansion {
+            dim: Dimension::integer(3).unwrap(),
+            state: State::Heated,
+            scheme,
+            truncation: t,
+            method,
+        };
+        let exact = make(Method::Exact).solve(&alphas).unwrap();
+        let quad = make(Method::Quadrature { nodes: 10 })
+            .solve(&alphas)
+            .unwrap();
+        let mc = make(Method::MonteCarlo {
+            samples: 400_000,
+            seed: 3,
+        })
+        .solve(&alphas)
+        .unwrap();
+        for ((e, q), m) in exact.iter().zip(&quad).zip(&mc) {
+            let (e, q, m) = (
+                e.coefficients.as_ref().unwrap(),
+                q.coefficients.as_ref().unwrap(),
+                m,
+            );
+            for (x, y) in e.iter().zip(q) {
+                assert!(
+                    (x - y).abs() <= 1e-13 * x.abs(),
+                    "{scheme}: quadrature {y} vs exact {x}"
+                );
+            }
+            let errors = m.errors.as_ref().expect("Monte Carlo rows carry errors");
+            for ((x, y), s) in e.iter().zip(m.coefficients.as_ref().unwrap()).zip(errors) {
+                assert!(
+                    *s > 0.0 && (x - y).abs() <= 4.0 * s,
+                    "{scheme}: Monte Carlo {y} ± {s} vs exact {x}"
+                );
+            }
+        }
+    }
+}
+
+/// The error-against-time study: quadrature saturates at rounding, the Monte Carlo standard
+/// error falls as samples^{-1/2} (slope against the sample count, which unlike time is exact).
+#[test]
+fn method_study_shows_saturation_and_the_half_power_law() {
+    let t = Truncation::new(4).unwrap();
+    let expansion = Expansion {
+        dim: Dimension::integer(3).unwrap(),
+        state: State::Cooling,
+        scheme: Scheme::Linear,
+        truncation: t,
+        method: Method::Exact,
+    };
+    let alpha = Restitution::parse("0.5").unwrap();
+    let settings: Vec<Method> = default_settings(t, 1)
+        .into_iter()
+        .filter(|m| !matches!(m, Method::MonteCarlo { samples, .. } if *samples > 300_000))
+        .collect();
+    let study = MethodStudy::run(&expansion, &alpha, &settings).unwrap();
+    let quad: Vec<_> = study
+        .points
+        .iter()
+        .filter(|p| p.method.name() == "quadrature")
+        .collect();
+    let exact_from = quad
+        .iter()
+        .position(|p| p.tensor_error <= 4.0 * f64::EPSILON)
+        .expect("quadrature reaches rounding");
+    assert!(
+        quad[exact_from..]
+            .iter()
+            .all(|p| p.worst_coefficient_error().unwrap() <= 1e-12)
+    );
+    assert!(quad[0].tensor_error > 1e-2);
+    let mc: Vec<(f64, f64)> = study
+        .points
+        .iter()
+        .filter_map(|p| match p.method {
+            Method::MonteCarlo { samples, .. } if samples >= 16_000 => {
+                Some(((samples as f64).ln(), p.tensor_stderr.unwrap().ln()))
+            }
+            _ => None,
+        })
+        .collect();
+    let n = mc.len() as f64;
+    let (mx, my) = (
+        mc.iter().map(|p| p.0).sum::<f64>() / n,
+        mc.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let slope = mc.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
+        / mc.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    assert!(
+        (slope + 0.5).abs() < 0.1,
+        "stderr slope against samples: {slope}"
+    );
+    let fastest = study.fastest(&[1e-9]);
+    let quad_hit = fastest
+        .iter()
+        .find(|(name, _, _)| *name == "quadrature")
+        .unwrap();
+    assert!(quad_hit.2.is_some());
+}
