@@ -1,4 +1,5 @@
-//! How the exact tensor build and the solves cost grow with the order N (d = 3).
+//! How the builders of the collision moments (exact, quadrature, Monte Carlo), the solves and
+//! a full `sonine table` cost, against the order N (d = 3).
 //!
 //! `cargo bench --bench build`; the README's table quotes these numbers.
 
@@ -7,7 +8,7 @@ use sonine::collision::{CollisionTensor, Scope};
 use sonine::equations::{Scheme, State};
 use sonine::method::Method;
 use sonine::solve::Expansion;
-use sonine::{Dimension, Restitution, Truncation};
+use sonine::{Dimension, Restitution, Truncation, montecarlo, quadrature};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -26,6 +27,45 @@ fn exact_build(c: &mut Criterion) {
             });
         }
     }
+    group.finish();
+}
+
+fn numerical_builds(c: &mut Criterion) {
+    let dim = Dimension::integer(3).unwrap();
+    let alpha = Restitution::parse("0.5").unwrap();
+    let mut group = c.benchmark_group("numerical_build");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(4));
+    for order in [2, 4, 8, 12] {
+        let t = Truncation::new(order).unwrap();
+        for (name, scope) in [("linear", Scope::Linear), ("quadratic", Scope::Quadratic)] {
+            group.bench_with_input(
+                BenchmarkId::new(format!("quadrature_3N+1/{name}"), order),
+                &order,
+                |b, _| {
+                    b.iter(|| quadrature::moments(&dim, t, scope, &alpha, Method::exact_nodes(t)))
+                },
+            );
+            group.bench_with_input(
+                BenchmarkId::new(format!("montecarlo_1e4/{name}"), order),
+                &order,
+                |b, _| b.iter(|| montecarlo::moments(&dim, t, scope, &alpha, 10_000, 1)),
+            );
+        }
+    }
+    group.finish();
+}
+
+fn table(c: &mut Criterion) {
+    let mut group = c.benchmark_group("table");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(60));
+    let dir = std::env::temp_dir().join("sonine-bench-tables");
+    group.bench_function("sonine_table", |b| {
+        b.iter(|| sonine::report::write_tables(&dir).unwrap())
+    });
     group.finish();
 }
 
@@ -54,5 +94,5 @@ fn solves(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, exact_build, solves);
+criterion_group!(benches, exact_build, numerical_builds, solves, table);
 criterion_main!(benches);

@@ -19,6 +19,9 @@ use crate::{montecarlo, quadrature};
 use std::io::Write;
 use std::time::Instant;
 
+/// A quantity read off a point.
+type Metric<'a> = &'a dyn Fn(&MethodPoint) -> Option<f64>;
+
 /// Smallest Monte Carlo run included in the fitted slopes.
 pub const SLOPE_MIN_SAMPLES: u64 = 64_000;
 
@@ -345,7 +348,7 @@ impl MethodStudy {
             source: std::io::Error::other(e),
         };
         let floor = 1e-17;
-        let series = |name: &str, y: &dyn Fn(&MethodPoint) -> Option<f64>| -> Vec<(f64, f64)> {
+        let series = |name: &str, y: Metric| -> Vec<(f64, f64)> {
             self.points
                 .iter()
                 .filter(|p| p.method.name() == name)
@@ -387,7 +390,7 @@ impl MethodStudy {
             .x_label_formatter(&|x| format!("{x:.0e}"))
             .draw()
             .map_err(|e| io(e.to_string()))?;
-        let lines: [(&str, &str, &dyn Fn(&MethodPoint) -> Option<f64>, RGBColor); 4] = [
+        let lines: [(&str, &str, Metric, RGBColor); 4] = [
             (
                 "quadrature",
                 "quadrature: tensor",

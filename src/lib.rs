@@ -13,6 +13,7 @@
 //!
 //! ```
 //! use sonine::equations::{Scheme, State};
+//! use sonine::method::Method;
 //! use sonine::solve::Expansion;
 //! use sonine::{Dimension, Restitution, Truncation};
 //!
@@ -21,6 +22,7 @@
 //!     state: State::Cooling,
 //!     scheme: Scheme::Linear,
 //!     truncation: Truncation::new(2)?,
+//!     method: Method::Exact,
 //! };
 //! let rows = expansion.solve(&Restitution::parse_list("0,0.5")?)?;
 //! // eq:a2 exactly: a_2(alpha = 0) = 16/81 in three dimensions

@@ -211,12 +211,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             let state = state.parse::<State>()?;
             let truncation = parse_order(&order)?;
             let alpha = Restitution::parse(&alpha)?;
-            let create = |path: &PathBuf| {
-                std::fs::File::create(path).map_err(|source| SonineError::Io {
-                    path: path.display().to_string(),
-                    source,
-                })
-            };
+            let create = |path: &PathBuf| report::create_file(path);
             match over.as_str() {
                 "method" => {
                     let expansion = Expansion {

@@ -4,6 +4,7 @@
 //! the inputs `dim` and `alpha` are echoed in their shortest round-trip form. A cell with no
 //! value (a row that did not converge) is empty, never `NaN`.
 
+use crate::convergence;
 use crate::equations::{Scheme, State};
 use crate::error::{Result, SonineError};
 use crate::method::Method;
@@ -196,6 +197,36 @@ pub fn table_alphas() -> Vec<Restitution> {
     Restitution::parse_list("0:0.01:1").expect("the table grid is valid")
 }
 
+/// Create (truncate) a file, with the path in the error.
+pub fn create_file(path: &Path) -> Result<std::fs::File> {
+    std::fs::File::create(path).map_err(|source| SonineError::Io {
+        path: path.display().to_string(),
+        source,
+    })
+}
+
+/// The error-against-time study of `tables/`: d = 3, cooling state, linear scheme, N = 6,
+/// alpha = 0.5, Monte Carlo seed 1.
+pub fn convergence_case() -> (Expansion, Restitution) {
+    (
+        Expansion {
+            dim: Dimension::integer(3).expect("3 is a valid dimension"),
+            state: State::Cooling,
+            scheme: Scheme::Linear,
+            truncation: Truncation::new(6).expect("6 is a valid order"),
+            method: Method::Exact,
+        },
+        Restitution::parse("0.5").expect("0.5 is a valid alpha"),
+    )
+}
+
+/// File stem of the error-against-time study in `tables/`.
+pub const CONVERGENCE_STEM: &str = "convergence_d3_hcs_N6_alpha0.5";
+/// File of the truncation-order study in `tables/` (d = 3, cooling, alpha = 0.5, N = 2..12).
+pub const ORDER_FILE: &str = "convergence_order_d3_hcs_alpha0.5.csv";
+/// Highest order of the truncation-order study in `tables/`.
+pub const ORDER_MAX: usize = 12;
+
 /// Compute and write every table into `dir`; returns the paths written.
 pub fn write_tables(dir: &Path) -> Result<Vec<String>> {
     std::fs::create_dir_all(dir).map_err(|source| SonineError::Io {
@@ -207,12 +238,22 @@ pub fn write_tables(dir: &Path) -> Result<Vec<String>> {
     for (dim, state) in table_cases() {
         let table = CumulantTable::compute(&dim, state, &alphas)?;
         let path = dir.join(CumulantTable::file_name(&dim, state));
-        let file = std::fs::File::create(&path).map_err(|source| SonineError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
-        table.write(file)?;
-        written.push(path.display().to_string());
+        table.write(create_file(&path)?)?;
+        written.push(path);
     }
-    Ok(written)
+    let (expansion, alpha) = convergence_case();
+    let settings = convergence::default_settings(expansion.truncation, 1);
+    let study = convergence::MethodStudy::run(&expansion, &alpha, &settings)?;
+    let csv = dir.join(format!("{CONVERGENCE_STEM}.csv"));
+    let summary = dir.join(format!("{CONVERGENCE_STEM}_summary.csv"));
+    let svg = dir.join(format!("{CONVERGENCE_STEM}.svg"));
+    study.write(create_file(&csv)?)?;
+    study.write_summary(create_file(&summary)?)?;
+    study.plot(&svg)?;
+    written.extend([csv, summary, svg]);
+    let order = convergence::OrderStudy::run(&expansion.dim, expansion.state, &alpha, ORDER_MAX)?;
+    let path = dir.join(ORDER_FILE);
+    order.write(create_file(&path)?)?;
+    written.push(path);
+    Ok(written.iter().map(|p| p.display().to_string()).collect())
 }

@@ -7,6 +7,7 @@ use faer::Mat;
 use faer::linalg::solvers::Solve;
 use sonine::collision::{CollisionTensor, Scope};
 use sonine::equations::{MomentEquations, Scheme, State};
+use sonine::method::Method;
 use sonine::solve::{Expansion, Status};
 use sonine::{Dimension, Restitution, Truncation};
 

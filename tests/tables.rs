@@ -1,46 +1,115 @@
 //! The checked-in tables of `tables/` are what the code produces now.
 //!
-//! Regenerate with `cargo run --release -- table`. Cells are compared to 1e-12 relative
-//! (the linear columns are exact rationals rounded once; the nonlinear ones come from Newton in
-//! `f64`, whose last bits may depend on the machine's SIMD paths); empty cells must match
-//! exactly.
+//! Regenerate with `cargo run --release -- table`. Numbers are compared to 1e-12 relative (the
+//! linear columns are exact rationals rounded once; nonlinear ones come from Newton in `f64`,
+//! whose last bits may depend on the machine's SIMD paths); errors that are both at rounding
+//! level (< 1e-12) count as equal; wall-clock columns (`seconds`, and the summary's fitted
+//! slopes of error against time) are not compared; empty cells must match exactly.
 
-use sonine::report::{CumulantTable, table_alphas, table_cases};
+use sonine::convergence::{MethodStudy, OrderStudy, default_settings};
+use sonine::report::{
+    CONVERGENCE_STEM, CumulantTable, ORDER_FILE, ORDER_MAX, convergence_case, table_alphas,
+    table_cases,
+};
 use std::path::Path;
 
-#[test]
-fn checked_in_tables_are_current() {
-    let alphas = table_alphas();
-    for (dim, state) in table_cases() {
-        let name = CumulantTable::file_name(&dim, state);
-        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("tables")
-            .join(&name);
-        let checked_in =
-            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let table = CumulantTable::compute(&dim, state, &alphas).unwrap();
-        let mut fresh = Vec::new();
-        table.write(&mut fresh).unwrap();
-        let fresh = String::from_utf8(fresh).unwrap();
-        let (old, new): (Vec<&str>, Vec<&str>) =
-            (checked_in.lines().collect(), fresh.lines().collect());
-        assert_eq!(
-            old.len(),
-            new.len(),
-            "{name}: row count differs; regenerate with `sonine table`"
-        );
-        assert_eq!(old[0], new[0], "{name}: header differs");
-        for (row, (a, b)) in old.iter().zip(&new).enumerate().skip(1) {
-            for (col, (x, y)) in a.split(',').zip(b.split(',')).enumerate() {
-                let same = match (x.parse::<f64>(), y.parse::<f64>()) {
-                    (Ok(x), Ok(y)) => (x - y).abs() <= 1e-12 * x.abs().max(y.abs()),
-                    _ => x == y,
-                };
+fn checked_in(name: &str) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tables")
+        .join(name);
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn same_number(x: &str, y: &str) -> bool {
+    match (x.parse::<f64>(), y.parse::<f64>()) {
+        (Ok(x), Ok(y)) => {
+            (x - y).abs() <= 1e-12 * x.abs().max(y.abs()) || (x.abs() < 1e-12 && y.abs() < 1e-12)
+        }
+        _ => x == y,
+    }
+}
+
+/// Compare two CSV texts cell by cell, skipping the named columns and rows whose second
+/// field contains `skip_rows_with`.
+fn assert_same_csv(
+    name: &str,
+    old: &str,
+    new: &str,
+    skip_columns: &[&str],
+    skip_rows_with: Option<&str>,
+) {
+    let (old, new): (Vec<&str>, Vec<&str>) = (old.lines().collect(), new.lines().collect());
+    assert_eq!(
+        old.len(),
+        new.len(),
+        "{name}: row count differs; regenerate with `sonine table`"
+    );
+    assert_eq!(
+        old[0], new[0],
+        "{name}: header differs; regenerate with `sonine table`"
+    );
+    let skip: Vec<usize> = old[0]
+        .split(',')
+        .enumerate()
+        .filter(|(_, h)| skip_columns.contains(h))
+        .map(|(i, _)| i)
+        .collect();
+    for (row, (a, b)) in old.iter().zip(&new).enumerate().skip(1) {
+        if skip_rows_with.is_some_and(|s| a.split(',').nth(1).is_some_and(|m| m.contains(s))) {
+            continue;
+        }
+        for (col, (x, y)) in a.split(',').zip(b.split(',')).enumerate() {
+            if !skip.contains(&col) {
                 assert!(
-                    same,
+                    same_number(x, y),
                     "{name} row {row} column {col}: checked in {x}, now {y}; regenerate with `sonine table`"
                 );
             }
         }
     }
+}
+
+fn render(write: impl FnOnce(&mut Vec<u8>)) -> String {
+    let mut out = Vec::new();
+    write(&mut out);
+    String::from_utf8(out).unwrap()
+}
+
+#[test]
+fn cumulant_tables_are_current() {
+    let alphas = table_alphas();
+    for (dim, state) in table_cases() {
+        let name = CumulantTable::file_name(&dim, state);
+        let table = CumulantTable::compute(&dim, state, &alphas).unwrap();
+        let fresh = render(|out| table.write(out).unwrap());
+        assert_same_csv(&name, &checked_in(&name), &fresh, &[], None);
+    }
+}
+
+#[test]
+fn convergence_tables_are_current() {
+    let (expansion, alpha) = convergence_case();
+    let study = MethodStudy::run(
+        &expansion,
+        &alpha,
+        &default_settings(expansion.truncation, 1),
+    )
+    .unwrap();
+    let name = format!("{CONVERGENCE_STEM}.csv");
+    let fresh = render(|out| study.write(out).unwrap());
+    assert_same_csv(&name, &checked_in(&name), &fresh, &["seconds"], None);
+    let name = format!("{CONVERGENCE_STEM}_summary.csv");
+    let fresh = render(|out| study.write_summary(out).unwrap());
+    assert_same_csv(
+        &name,
+        &checked_in(&name),
+        &fresh,
+        &["seconds"],
+        Some("slope"),
+    );
+    assert!(checked_in(&format!("{CONVERGENCE_STEM}.svg")).contains("<svg"));
+
+    let order = OrderStudy::run(&expansion.dim, expansion.state, &alpha, ORDER_MAX).unwrap();
+    let fresh = render(|out| order.write(out).unwrap());
+    assert_same_csv(ORDER_FILE, &checked_in(ORDER_FILE), &fresh, &[], None);
 }
