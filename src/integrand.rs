@@ -15,14 +15,18 @@
 //! factor `A* + B* - A - B = -(1 - alpha^2) u^2` divided out.
 
 use crate::basis::SonineBasis;
-use crate::collision::sonine_index;
 use crate::real::{Real, from_rational};
 
-/// Evaluates Sonine polynomials and collisional changes of `c^{2q}` at points.
+/// Evaluates Sonine polynomials and collisional changes of `c^{2q}` at points. The
+/// polynomials come from the Laguerre recurrence
+/// `(k+1) S_{k+1} = (2k + 1 + β - x) S_k - (k + β) S_{k-1}`, `β = d/2 - 1` — `O(N)` per point
+/// and free of the cancellation of the alternating monomial coefficients.
 #[derive(Clone, Debug)]
 pub struct CollisionIntegrand<R> {
-    /// Coefficients of `S_k` for the positions `{0, 2, .., N}`.
-    sonine: Vec<Vec<R>>,
+    /// `(2k + 1 + β, k + β, 1/(k+1))` for `k = 0 .. N-1`.
+    recurrence: Vec<(R, R, R)>,
+    /// `1 + β = d/2`: `S_1(x) = d/2 - x`.
+    half_d: R,
     order: usize,
     alpha: R,
 }
@@ -39,34 +43,47 @@ pub struct ParticleValues<R> {
 impl<R: Real> CollisionIntegrand<R> {
     /// For the basis of a truncation and one alpha.
     pub fn new(basis: &SonineBasis, alpha: &dashu::rational::RBig) -> Self {
+        use dashu::rational::RBig;
         let order = basis.order();
-        let sonine = (0..order)
-            .map(|pos| {
-                basis
-                    .coefficients(sonine_index(pos))
-                    .iter()
-                    .map(from_rational)
-                    .collect()
+        let beta = basis.dim().value() / RBig::from(2) - RBig::ONE;
+        let recurrence = (0..order)
+            .map(|k| {
+                let kk = RBig::from(k);
+                (
+                    from_rational(&(RBig::from(2 * k + 1) + &beta)),
+                    from_rational(&(&kk + &beta)),
+                    from_rational(&(RBig::ONE / (kk + RBig::ONE))),
+                )
             })
             .collect();
         CollisionIntegrand {
-            sonine,
+            recurrence,
+            half_d: from_rational(&(beta + RBig::ONE)),
             order,
             alpha: from_rational(alpha),
         }
     }
 
-    /// Values for particle 1 at `(u, v, P1)`; particle 2 is particle 1 at `(-u, v, P2)`.
-    pub fn particle(&self, u: R, v: R, p: R, out: &mut ParticleValues<R>) {
+    /// Values for particle 1 at `(u, v, P1)`, Sonine polynomials at the first `positions`
+    /// positions only; particle 2 is particle 1 at `(-u, v, P2)`.
+    pub fn particle(&self, u: R, v: R, p: R, positions: usize, out: &mut ParticleValues<R>) {
         let half = R::from_f64(0.5);
         let before = half * (v + u) * (v + u) + p;
         let after = half * (v - self.alpha * u) * (v - self.alpha * u) + p;
         out.sonine.clear();
-        out.sonine.extend(self.sonine.iter().map(|c| {
-            c.iter()
-                .rev()
-                .fold(R::from_f64(0.0), |acc, ci| acc * before + *ci)
-        }));
+        out.sonine.push(R::from_f64(1.0));
+        if positions > 1 {
+            let (mut previous, mut current) = (R::from_f64(1.0), self.half_d - before);
+            // iteration k computes S_{k+1}, the polynomial at position k
+            for &(a, b, inverse) in self.recurrence.iter().skip(1) {
+                if out.sonine.len() == positions {
+                    break;
+                }
+                let next = ((a - before) * current - b * previous) * inverse;
+                (previous, current) = (current, next);
+                out.sonine.push(current);
+            }
+        }
         out.change.clear();
         let (mut pa, mut pb) = (R::from_f64(1.0), R::from_f64(1.0));
         for _ in 0..self.order {
@@ -78,7 +95,7 @@ impl<R: Real> CollisionIntegrand<R> {
 
     /// Number of positions `{0, 2, .., N}`.
     pub fn positions(&self) -> usize {
-        self.sonine.len()
+        self.order
     }
 
     /// The truncation order `N`.

@@ -121,9 +121,9 @@ pub fn moments(
                 for (s, sign) in [1.0, -1.0].into_iter().enumerate() {
                     one[s].clear();
                     two[s].clear();
-                    integrand.particle(sign * u, v, p1, &mut values);
+                    integrand.particle(sign * u, v, p1, positions, &mut values);
                     one[s].add(1.0, &values);
-                    integrand.particle(-sign * u, v, p2, &mut values);
+                    integrand.particle(-sign * u, v, p2, positions, &mut values);
                     two[s].add(1.0, &values);
                 }
                 for (e, &(i, j)) in pairs.iter().enumerate() {

@@ -137,7 +137,7 @@ impl AlphaPoly {
 }
 
 /// The number types the moment equations are evaluated in: exact rationals (the linear scheme
-/// at rational alpha) and `f64` (Newton's method).
+/// at rational alpha), `f64` (Newton's method) and double-double `fx128` (refinement).
 pub trait Scalar:
     Clone
     + PartialEq
@@ -160,6 +160,15 @@ impl Scalar for f64 {
     }
     fn from_rational(x: &RBig) -> Self {
         x.to_f64().value()
+    }
+}
+
+impl Scalar for faer::fx128 {
+    fn zero() -> Self {
+        faer::fx128::ZERO
+    }
+    fn from_rational(x: &RBig) -> Self {
+        crate::real::from_rational(x)
     }
 }
 

@@ -12,7 +12,9 @@
 //! With `K` nodes per rule the result is exact (to rounding) once `2K - 1` reaches the
 //! polynomial degree: degree `<= 3N` in `t`, `<= 6N` in `v`, `<= 2N` in `P`, so `K >= 3N + 1`
 //! suffices. The sum over `P1`, `P2` factorizes at each `(u, v)` node, so the cost is
-//! `O(K^3 N^2 + K^2 N^3)` (`O(K^3 N^2)` for the linear scope).
+//! `O(K^3 N^2 + K^2 N^3)`. The linear scope needs only `S_0 = 1` of the second particle and no
+//! `N^3` outer products, but the `K^3 N^2` sums over the first particle are the same: it saves
+//! about half, not an order (unlike the exact and Monte Carlo builders).
 //!
 //! # The rules
 //!
@@ -268,6 +270,7 @@ pub fn moments_in<R: Real>(
     let rules = FrameRules::<R>::new(dim, nodes);
     let (positions, order) = (integrand.positions(), integrand.order());
     let pairs = scope_pairs(scope, positions);
+    let second = if scope == Scope::Linear { 1 } else { positions };
     let zero = R::from_f64(0.0);
     let mut mu_sums = vec![zero; pairs.len() * order];
     let mut cooling_sums = vec![zero; pairs.len()];
@@ -282,13 +285,20 @@ pub fn moments_in<R: Real>(
             one.clear();
             two.clear();
             for (&p, &wp) in rules.p.nodes.iter().zip(&rules.p.weights) {
-                integrand.particle(u, v, p, &mut values);
+                integrand.particle(u, v, p, positions, &mut values);
                 one.add(wp, &values);
-                integrand.particle(-u, v, p, &mut values);
+                integrand.particle(-u, v, p, second, &mut values);
                 two.add(wp, &values);
             }
             let w = wu * wv;
             for (e, &(i, j)) in pairs.iter().enumerate() {
+                // linear scope: the entry (0, j) is computed as its mirror (j, 0), which needs
+                // only S_0 = 1 of the second particle
+                let (i, j) = if scope == Scope::Linear {
+                    (j, i)
+                } else {
+                    (i, j)
+                };
                 for q in 0..order {
                     mu_sums[e * order + q] += w * one.pair(&two, q, i, j);
                 }
