@@ -7,7 +7,7 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use sonine::collision::{CollisionTensor, Scope};
 use sonine::equations::{Scheme, State};
 use sonine::method::Method;
-use sonine::solve::Expansion;
+use sonine::solve::{Expansion, Precision};
 use sonine::{Dimension, Restitution, Truncation, montecarlo, quadrature};
 use std::hint::black_box;
 use std::time::Duration;
@@ -84,6 +84,7 @@ fn solves(c: &mut Criterion) {
                 scheme,
                 truncation: Truncation::new(order).unwrap(),
                 method: Method::Exact,
+                precision: Precision::Double,
             };
             let tensor = CollisionTensor::build(&dim, expansion.truncation, scheme.scope());
             group.bench_with_input(BenchmarkId::new(scheme.name(), order), &order, |b, _| {

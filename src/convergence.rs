@@ -14,7 +14,7 @@ use crate::error::{Result, SonineError};
 use crate::method::Method;
 use crate::params::{Dimension, Restitution, Truncation};
 use crate::report::format_float;
-use crate::solve::{Expansion, Solution, solve_moments};
+use crate::solve::{Expansion, Precision, Solution, solve_moments};
 use crate::{montecarlo, quadrature};
 use std::io::Write;
 use std::time::Instant;
@@ -142,6 +142,7 @@ impl MethodStudy {
         let exact_seconds = start.elapsed().as_secs_f64();
         let exact = Expansion {
             method: Method::Exact,
+            precision: Precision::Double,
             ..expansion.clone()
         }
         .solve_with(&tensor, std::slice::from_ref(alpha))?
@@ -487,6 +488,7 @@ impl OrderStudy {
                     scheme,
                     truncation: Truncation::new(order)?,
                     method: Method::Exact,
+                    precision: Precision::Double,
                 };
                 let s = expansion.solve(std::slice::from_ref(alpha))?.remove(0);
                 rows.push((scheme, order, s));

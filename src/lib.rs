@@ -14,7 +14,7 @@
 //! ```
 //! use sonine::equations::{Scheme, State};
 //! use sonine::method::Method;
-//! use sonine::solve::Expansion;
+//! use sonine::solve::{Expansion, Precision};
 //! use sonine::{Dimension, Restitution, Truncation};
 //!
 //! let expansion = Expansion {
@@ -23,6 +23,7 @@
 //!     scheme: Scheme::Linear,
 //!     truncation: Truncation::new(2)?,
 //!     method: Method::Exact,
+//!     precision: Precision::Double,
 //! };
 //! let rows = expansion.solve(&Restitution::parse_list("0,0.5")?)?;
 //! // eq:a2 exactly: a_2(alpha = 0) = 16/81 in three dimensions

@@ -5,7 +5,7 @@
 use clap::{Parser, Subcommand};
 use sonine::equations::{Scheme, State};
 use sonine::method::Method;
-use sonine::solve::Expansion;
+use sonine::solve::{Expansion, Precision};
 use sonine::{Dimension, Restitution, SonineError, Truncation};
 use sonine::{convergence, report};
 use std::path::PathBuf;
@@ -43,6 +43,10 @@ enum Command {
         alpha: String,
         #[command(flatten)]
         method: MethodArgs,
+        /// Bits of the nonlinear solve: 53 (f64 Newton with continuation) or 106 (then Newton
+        /// in double-double at each alpha). Every row's `digits` estimates its correct digits.
+        #[arg(long, value_name = "BITS", default_value = "53")]
+        precision: String,
     },
     /// Convergence reports at one alpha: error against run time of the three methods
     /// (--over method), or the change of a_p and gamma_ratio with truncation order
@@ -168,6 +172,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             order,
             alpha,
             method,
+            precision,
         } => {
             let truncation = parse_order(&order)?;
             let expansion = Expansion {
@@ -176,6 +181,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                 scheme: scheme.parse::<Scheme>()?,
                 truncation,
                 method: method.method(truncation)?,
+                precision: precision.parse::<Precision>()?,
             };
             let alphas = Restitution::parse_list(&alpha)?;
             let solutions = expansion.solve(&alphas)?;
@@ -189,7 +195,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                 return Ok(ExitCode::SUCCESS);
             }
             eprintln!(
-                "sonine: {} of {} rows have no solution: {}. Try a lower order, or the linear scheme; see the README on the cooling state at strong inelasticity.",
+                "sonine: {} of {} rows have no solution: {}. A lost branch is a property of the truncated equations (try a lower order or the linear scheme; README, \"The cooling state at strong inelasticity\"); an unresolved row needs --precision 106 or a lower order; newton-failed: a smaller --alpha spacing.",
                 failed.len(),
                 solutions.len(),
                 failed.join(", ")
@@ -220,6 +226,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                         scheme: scheme.parse::<Scheme>()?,
                         truncation,
                         method: Method::Exact,
+                        precision: Precision::Double,
                     };
                     let settings =
                         convergence::default_settings(truncation, parse_count("seed", &seed, 0)?);

@@ -152,6 +152,8 @@ pub trait Scalar:
     fn zero() -> Self;
     /// The nearest value of an exact rational.
     fn from_rational(x: &RBig) -> Self;
+    /// `|x|` as `f64`, for choosing pivots.
+    fn magnitude(&self) -> f64;
 }
 
 impl Scalar for f64 {
@@ -160,6 +162,9 @@ impl Scalar for f64 {
     }
     fn from_rational(x: &RBig) -> Self {
         x.to_f64().value()
+    }
+    fn magnitude(&self) -> f64 {
+        self.abs()
     }
 }
 
@@ -170,6 +175,9 @@ impl Scalar for faer::fx128 {
     fn from_rational(x: &RBig) -> Self {
         crate::real::from_rational(x)
     }
+    fn magnitude(&self) -> f64 {
+        (self.0 + self.1).abs()
+    }
 }
 
 impl Scalar for RBig {
@@ -178,6 +186,9 @@ impl Scalar for RBig {
     }
     fn from_rational(x: &RBig) -> Self {
         x.clone()
+    }
+    fn magnitude(&self) -> f64 {
+        self.to_f64().value().abs()
     }
 }
 

@@ -10,7 +10,7 @@ use crate::error::{Result, SonineError};
 use crate::method::Method;
 use crate::paper;
 use crate::params::{Dimension, Restitution, Truncation, to_f64};
-use crate::solve::{Expansion, Solution};
+use crate::solve::{Expansion, Precision, Solution};
 use std::io::Write;
 use std::path::Path;
 
@@ -39,6 +39,7 @@ pub fn solution_header(expansion: &Expansion) -> Vec<String> {
         "status",
         "iterations",
         "residual",
+        "digits",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -69,6 +70,7 @@ pub fn solution_record(expansion: &Expansion, solution: &Solution) -> Vec<String
         solution.status.label(),
         solution.iterations.to_string(),
         cell(solution.residual),
+        solution.digits.map(|d| format!("{d:.1}")).unwrap_or_default(),
     ];
     let unknowns = expansion.truncation.unknowns();
     let cells = |values: &Option<Vec<f64>>| -> Vec<String> {
@@ -135,6 +137,7 @@ impl CumulantTable {
                     scheme,
                     truncation: Truncation::new(order)?,
                     method: Method::Exact,
+                    precision: Precision::Double,
                 };
                 let solutions = expansion.solve(alphas)?;
                 let coefficient =
@@ -215,6 +218,7 @@ pub fn convergence_case() -> (Expansion, Restitution) {
             scheme: Scheme::Linear,
             truncation: Truncation::new(6).expect("6 is a valid order"),
             method: Method::Exact,
+            precision: Precision::Double,
         },
         Restitution::parse("0.5").expect("0.5 is a valid alpha"),
     )

@@ -19,6 +19,7 @@ use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::{Result, SonineError};
 use crate::method::Method;
 use crate::params::{Dimension, Restitution, Truncation, to_f64};
+use crate::poly::Scalar;
 use crate::{montecarlo, quadrature};
 use argmin::core::{
     CostFunction, Error as ArgminError, Executor, Gradient, IterState, Jacobian, KV, Operator,
@@ -44,6 +45,11 @@ pub enum Status {
         /// The last alpha at which the branch was still followed.
         at: f64,
     },
+    /// Converged, but with fewer than one correct digit in this precision.
+    Unresolved {
+        /// The estimated digits.
+        digits: f64,
+    },
 }
 
 impl Status {
@@ -54,6 +60,7 @@ impl Status {
             Status::Singular => "singular".into(),
             Status::NotConverged => "newton-failed".into(),
             Status::BranchLost { at } => format!("branch-lost-below-alpha={at}"),
+            Status::Unresolved { digits } => format!("unresolved-digits={digits:.1}"),
         }
     }
 }
@@ -77,7 +84,15 @@ pub struct Solution {
     pub residual: Option<f64>,
     /// Standard errors of `a_2 .. a_N` (Monte Carlo only: delete-one-group jackknife).
     pub errors: Option<Vec<f64>>,
+    /// Estimated number of correct significant digits of the printed coefficients (norm-wise):
+    /// `-log10(|δa| / |a|)` with `|δa| <= |R(a)| / σ_min(J)`, the residual evaluated in
+    /// double-double on the exact tensor, plus the final rounding to `f64`. Exact rationals
+    /// rounded once carry [`F64_DIGITS`].
+    pub digits: Option<f64>,
 }
+
+/// Significant decimal digits of a correctly rounded `f64`: `53 log10(2)`.
+pub const F64_DIGITS: f64 = 15.95;
 
 impl Solution {
     /// Whether coefficients are present.
@@ -95,6 +110,7 @@ impl Solution {
             iterations,
             residual: None,
             errors: None,
+            digits: None,
         }
     }
 }
@@ -112,6 +128,44 @@ pub struct Expansion {
     pub truncation: Truncation,
     /// How the collision moments are built.
     pub method: Method,
+    /// Arithmetic of the nonlinear solve (exact method).
+    pub precision: Precision,
+}
+
+/// Arithmetic of Newton's method for the nonlinear scheme.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Precision {
+    /// `f64` (53 bits): argmin Newton with continuation.
+    Double,
+    /// Double-double (106 bits, [`faer::fx128`]): the `f64` continuation, then Newton in
+    /// double-double at every requested alpha, on the exact tensor evaluated in double-double.
+    DoubleDouble,
+}
+
+impl Precision {
+    /// Bits of the significand.
+    pub fn bits(self) -> u32 {
+        match self {
+            Precision::Double => 53,
+            Precision::DoubleDouble => 106,
+        }
+    }
+}
+
+impl std::str::FromStr for Precision {
+    type Err = SonineError;
+    fn from_str(s: &str) -> Result<Self> {
+        match s.trim() {
+            "53" => Ok(Precision::Double),
+            "106" => Ok(Precision::DoubleDouble),
+            other => Err(SonineError::invalid(
+                "precision",
+                format!(
+                    "{other} bits is not available: 53 (f64) or 106 (double-double); arbitrary MPFR precisions are not built in"
+                ),
+            )),
+        }
+    }
 }
 
 impl Expansion {
@@ -160,7 +214,11 @@ impl Expansion {
                 .iter()
                 .map(|a| solve_linear(tensor, self.state, a))
                 .collect(),
-            Scheme::Nonlinear => Continuation::default().follow(tensor, self.state, alphas),
+            Scheme::Nonlinear => Continuation {
+                precision: self.precision,
+                ..Continuation::default()
+            }
+            .follow(tensor, self.state, alphas),
         }
     }
 }
@@ -214,6 +272,7 @@ pub fn solve_moments(
         exact: None,
         iterations,
         errors: None,
+        digits: None,
     })
 }
 
@@ -257,7 +316,7 @@ pub fn solve_linear(
     let exact_eq = MomentEquations::<RBig>::exact(tensor, state, Scheme::Linear, alpha)?;
     let (r0, j0) = exact_eq.linearization();
     let rhs: Vec<RBig> = r0.into_iter().map(|r| -r).collect();
-    let Some(exact) = solve_rational(j0, rhs) else {
+    let Some(exact) = solve_dense(j0, rhs) else {
         return Ok(Solution::failed(alpha, Status::Singular, 0));
     };
     let coefficients: Vec<f64> = exact.iter().map(to_f64).collect();
@@ -273,34 +332,37 @@ pub fn solve_linear(
         iterations: 0,
         residual: Some(residual),
         errors: None,
+        digits: Some(F64_DIGITS),
     })
 }
 
-/// Solve `A x = b` exactly; `None` if `A` is singular.
-pub fn solve_rational(mut a: Vec<Vec<RBig>>, mut b: Vec<RBig>) -> Option<Vec<RBig>> {
+/// Solve `A x = b` by Gaussian elimination with partial pivoting (largest magnitude) in any
+/// [`Scalar`]: exactly in rationals, or in double-double (faer's LU panics in its SIMD matmul
+/// kernel for non-native types beyond small sizes). `None` if `A` is singular.
+pub fn solve_dense<T: Scalar>(mut a: Vec<Vec<T>>, mut b: Vec<T>) -> Option<Vec<T>> {
     let n = b.len();
     for col in 0..n {
-        let pivot = (col..n).find(|&r| a[r][col] != RBig::ZERO)?;
+        let pivot = (col..n)
+            .filter(|&r| a[r][col] != T::zero())
+            .max_by(|&r, &s| a[r][col].magnitude().total_cmp(&a[s][col].magnitude()))?;
         a.swap(col, pivot);
         b.swap(col, pivot);
-        let inv = RBig::ONE / &a[col][col];
         for r in col + 1..n {
-            if a[r][col] == RBig::ZERO {
+            if a[r][col] == T::zero() {
                 continue;
             }
-            let factor = &a[r][col] * &inv;
+            let factor = a[r][col].clone() / a[col][col].clone();
             let pivot_row = a[col].clone();
             for (x, p) in a[r].iter_mut().zip(&pivot_row).skip(col) {
-                *x -= &factor * p;
+                *x = x.clone() - factor.clone() * p.clone();
             }
-            let delta = &factor * &b[col];
-            b[r] -= delta;
+            b[r] = b[r].clone() - factor * b[col].clone();
         }
     }
-    let mut x = vec![RBig::ZERO; n];
+    let mut x = vec![T::zero(); n];
     for r in (0..n).rev() {
-        let s = (r + 1..n).fold(b[r].clone(), |acc, c| acc - &a[r][c] * &x[c]);
-        x[r] = s / &a[r][r];
+        let s = (r + 1..n).fold(b[r].clone(), |acc, c| acc - a[r][c].clone() * x[c].clone());
+        x[r] = s / a[r][r].clone();
     }
     Some(x)
 }
@@ -528,6 +590,8 @@ pub struct Continuation {
     pub tolerance: f64,
     /// Newton iteration limit per point.
     pub max_iters: u64,
+    /// Arithmetic at the requested alphas.
+    pub precision: Precision,
 }
 
 impl Default for Continuation {
@@ -537,7 +601,41 @@ impl Default for Continuation {
             min_step: RBig::from_parts(1.into(), 100_000u32.into()),
             tolerance: 1e-13,
             max_iters: 40,
+            precision: Precision::Double,
         }
+    }
+}
+
+impl Continuation {
+    /// The row for a converged `x` at `alpha`: assessed (and refined) on the exact tensor;
+    /// fewer than one correct digit is reported as [`Status::Unresolved`], without coefficients.
+    fn finish(
+        &self,
+        tensor: &CollisionTensor,
+        state: State,
+        alpha: &Restitution,
+        x: &[f64],
+        iterations: u64,
+    ) -> Result<Solution> {
+        let assessed = assess(tensor, state, alpha, x, self.precision)?;
+        if assessed.digits < 1.0 {
+            return Ok(Solution {
+                digits: Some(assessed.digits),
+                ..Solution::failed(alpha, Status::Unresolved { digits: assessed.digits }, iterations)
+            });
+        }
+        let equations = MomentEquations::<f64>::exact(tensor, state, Scheme::Nonlinear, alpha)?;
+        Ok(Solution {
+            alpha: alpha.clone(),
+            status: Status::Converged,
+            gamma_ratio: Some(equations.gamma_ratio(&assessed.x)),
+            residual: Some(max_norm(&equations.residual(&assessed.x))),
+            coefficients: Some(assessed.x),
+            exact: None,
+            iterations: iterations + assessed.iterations,
+            errors: None,
+            digits: Some(assessed.digits),
+        })
     }
 }
 
@@ -569,9 +667,26 @@ impl Continuation {
             &Restitution::elastic(),
         )?;
         let origin = vec![0.0; unknowns];
+        let det_sign = determinant_sign(&elastic, &origin);
+        if det_sign == 0.0 || det_sign.is_nan() {
+            // d = 1: elastic rods only exchange velocities, every distribution is stationary and
+            // the Jacobian at (alpha = 1, a = 0) is singular — there is no branch to start from.
+            // Solve each alpha by Newton from its own linear solution instead.
+            return alphas
+                .iter()
+                .map(|a| {
+                    let moments = tensor.at::<f64>(a);
+                    let s = solve_moments(&moments, tensor.dim(), state, Scheme::Nonlinear, a)?;
+                    match &s.coefficients {
+                        Some(x) => self.finish(tensor, state, a, x, s.iterations),
+                        None => Ok(s),
+                    }
+                })
+                .collect();
+        }
         let mut current = BranchPoint {
             alpha: RBig::ONE,
-            det_sign: determinant_sign(&elastic, &origin),
+            det_sign,
             x: origin,
         };
         let mut previous: Option<BranchPoint> = None;
@@ -621,27 +736,84 @@ impl Continuation {
             }
             out[index] = Some(match lost {
                 Some(at) => Solution::failed(target, Status::BranchLost { at }, iterations),
-                None => {
-                    let equations =
-                        MomentEquations::<f64>::exact(tensor, state, Scheme::Nonlinear, target)?;
-                    let residual = max_norm(&equations.residual(&current.x));
-                    Solution {
-                        alpha: target.clone(),
-                        status: Status::Converged,
-                        gamma_ratio: Some(equations.gamma_ratio(&current.x)),
-                        coefficients: Some(current.x.clone()),
-                        exact: None,
-                        iterations,
-                        residual: Some(residual),
-                        errors: None,
-                    }
-                }
+                None => self.finish(tensor, state, target, &current.x, iterations)?,
             });
         }
         out.into_iter()
             .map(|s| s.ok_or_else(|| SonineError::Newton("continuation skipped a point".into())))
             .collect()
     }
+}
+
+/// A solution checked (and, in double-double, refined) on the exact tensor.
+struct Assessed {
+    x: Vec<f64>,
+    digits: f64,
+    iterations: u64,
+}
+
+/// Check `x` against the exact nonlinear equations at `alpha` evaluated in double-double:
+/// with [`Precision::DoubleDouble`] first refine it by Newton in double-double ([`solve_dense`]
+/// for the steps); then bound the error by `|R(x)| / σ_min(J(x))` and count the digits.
+fn assess(
+    tensor: &CollisionTensor,
+    state: State,
+    alpha: &Restitution,
+    x: &[f64],
+    precision: Precision,
+) -> Result<Assessed> {
+    use crate::real::Real;
+    use faer::fx128;
+    let eq = MomentEquations::<fx128>::exact(tensor, state, Scheme::Nonlinear, alpha)?;
+    let mut xd: Vec<fx128> = x.iter().map(|v| fx128::from_f64(*v)).collect();
+    let mut iterations = 0;
+    if precision == Precision::DoubleDouble {
+        let mut previous = f64::INFINITY;
+        for _ in 0..10 {
+            let r = eq.residual(&xd);
+            let rhs: Vec<fx128> = r.into_iter().map(|v| -v).collect();
+            let Some(step) = solve_dense(eq.jacobian(&xd), rhs) else {
+                return Err(SonineError::Newton(format!("singular Jacobian in double-double at alpha = {alpha}")));
+            };
+            let mut largest = 0.0f64;
+            for (xk, sk) in xd.iter_mut().zip(&step) {
+                *xk += *sk;
+                largest = largest.max(sk.to_f64().abs());
+            }
+            iterations += 1;
+            if !largest.is_finite() {
+                return Err(SonineError::Newton(format!("double-double Newton diverged at alpha = {alpha}")));
+            }
+            let scale = xd.iter().map(|v| v.to_f64().abs()).fold(0.0, f64::max);
+            // converged, or at the double-double rounding floor (steps no longer shrink)
+            if largest <= 1e-30 * scale.max(1e-300) || largest > 0.5 * previous {
+                break;
+            }
+            previous = largest;
+        }
+    }
+    let r: Vec<f64> = eq.residual(&xd).iter().map(|v| v.to_f64()).collect();
+    let j = eq.jacobian(&xd);
+    let n = r.len();
+    let sigma_min = Mat::from_fn(n, n, |a, b| j[a][b].to_f64())
+        .singular_values()
+        .map_err(|e| SonineError::Newton(format!("SVD of the Jacobian failed: {e:?}")))?
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+    let out: Vec<f64> = xd.iter().map(|v| v.to_f64()).collect();
+    let norm = out.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let error = r.iter().map(|v| v * v).sum::<f64>().sqrt() / sigma_min;
+    let digits = if norm == 0.0 {
+        // the elastic point a = 0: exact when the residual vanishes
+        if error == 0.0 { F64_DIGITS } else { 0.0 }
+    } else {
+        (-(error / norm + 10f64.powf(-F64_DIGITS)).log10()).clamp(0.0, F64_DIGITS)
+    };
+    Ok(Assessed {
+        x: out,
+        digits,
+        iterations,
+    })
 }
 
 /// Secant predictor from the last two branch points (the last point alone at the start).

@@ -39,7 +39,7 @@ fn solve_prints_one_row_per_alpha_with_17_digits() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "dim,state,scheme,method,setting,order,alpha,converged,status,iterations,residual,a2,a3,gamma_ratio"
+        "dim,state,scheme,method,setting,order,alpha,converged,status,iterations,residual,digits,a2,a3,gamma_ratio"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 5);
@@ -50,14 +50,14 @@ fn solve_prints_one_row_per_alpha_with_17_digits() {
         ]
     );
     // a2 at alpha = 0.5, N = 3 (exact rational, rounded once), 17 significant digits
-    let a2 = rows[2][11];
+    let a2 = rows[2][12];
     assert_eq!(
         a2.split('e').next().unwrap().replace(['.', '-'], "").len(),
         17,
         "{a2}"
     );
     assert_eq!(rows[4][6], "1");
-    assert_eq!(rows[4][11].parse::<f64>().unwrap(), 0.0);
+    assert_eq!(rows[4][12].parse::<f64>().unwrap(), 0.0);
 }
 
 #[test]

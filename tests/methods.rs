@@ -6,7 +6,7 @@ use sonine::collision::{CollisionMoments, CollisionTensor, Scope};
 use sonine::convergence::{MethodStudy, default_settings};
 use sonine::equations::{Scheme, State};
 use sonine::method::Method;
-use sonine::solve::Expansion;
+use sonine::solve::{Expansion, Precision};
 use sonine::{Dimension, Restitution, Truncation, montecarlo, quadrature};
 
 fn entries(m: &CollisionMoments<f64>) -> Vec<f64> {
@@ -223,6 +223,7 @@ fn method_study_shows_saturation_and_the_half_power_law() {
         scheme: Scheme::Linear,
         truncation: t,
         method: Method::Exact,
+        precision: Precision::Double,
     };
     let alpha = Restitution::parse("0.5").unwrap();
     let settings: Vec<Method> = default_settings(t, 1)

@@ -7,7 +7,7 @@ use sonine::equations::{Scheme, State};
 use sonine::method::Method;
 use sonine::paper;
 use sonine::params::to_f64;
-use sonine::solve::{Expansion, Status};
+use sonine::solve::{Expansion, Precision, Status};
 use sonine::{Dimension, Restitution, Truncation};
 
 fn r(n: i64, d: u64) -> RBig {
@@ -21,6 +21,7 @@ fn linear2(dim: &Dimension, state: State) -> Expansion {
         scheme: Scheme::Linear,
         truncation: Truncation::new(2).unwrap(),
         method: Method::Exact,
+        precision: Precision::Double,
     }
 }
 

@@ -8,7 +8,7 @@ use faer::linalg::solvers::Solve;
 use sonine::collision::{CollisionTensor, Scope};
 use sonine::equations::{MomentEquations, Scheme, State};
 use sonine::method::Method;
-use sonine::solve::{Expansion, Status};
+use sonine::solve::{Expansion, Precision, Status};
 use sonine::{Dimension, Restitution, Truncation};
 
 fn expansion(d: u32, state: State, scheme: Scheme, order: usize) -> Expansion {
@@ -18,6 +18,7 @@ fn expansion(d: u32, state: State, scheme: Scheme, order: usize) -> Expansion {
         scheme,
         truncation: Truncation::new(order).unwrap(),
         method: Method::Exact,
+        precision: Precision::Double,
     }
 }
 
