@@ -30,6 +30,26 @@ fn exact_build(c: &mut Criterion) {
     group.finish();
 }
 
+fn high_order_build(c: &mut Criterion) {
+    let dim = Dimension::integer(3).unwrap();
+    let mut group = c.benchmark_group("exact_build_high_order");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(30));
+    for order in [16, 24, 30] {
+        group.bench_with_input(BenchmarkId::new("quadratic", order), &order, |b, &n| {
+            b.iter(|| {
+                CollisionTensor::build(
+                    black_box(&dim),
+                    Truncation::new(n).unwrap(),
+                    Scope::Quadratic,
+                )
+            })
+        });
+    }
+    group.finish();
+}
+
 fn numerical_builds(c: &mut Criterion) {
     let dim = Dimension::integer(3).unwrap();
     let alpha = Restitution::parse("0.5").unwrap();
@@ -95,5 +115,12 @@ fn solves(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, exact_build, numerical_builds, solves, table);
+criterion_group!(
+    benches,
+    exact_build,
+    high_order_build,
+    numerical_builds,
+    solves,
+    table
+);
 criterion_main!(benches);

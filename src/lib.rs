@@ -48,8 +48,10 @@ pub mod poly;
 pub mod quadrature;
 pub mod real;
 pub mod report;
+pub mod roots;
 mod scaled;
 pub mod solve;
+pub mod stability;
 
 pub use error::{Result, SonineError};
 pub use params::{Dimension, Restitution, Truncation};

@@ -87,6 +87,46 @@ enum Command {
         #[arg(long, value_name = "FILE.svg")]
         plot: Option<PathBuf>,
     },
+    /// All the real roots the search finds of the nonlinear equations at one alpha, each
+    /// marked physical (the branch continued from alpha = 1) or spurious, with residuals.
+    Roots {
+        /// Spatial dimension d >= 1.
+        #[arg(long, value_name = "D")]
+        dim: String,
+        /// hcs or heated.
+        #[arg(long, value_name = "STATE")]
+        state: String,
+        /// Truncation order N >= 2.
+        #[arg(long, value_name = "N")]
+        order: String,
+        /// One coefficient of restitution in [0, 1].
+        #[arg(long, value_name = "A")]
+        alpha: String,
+        /// Random Newton starts (besides a = 0, the linear solution and the branch).
+        #[arg(
+            long,
+            value_name = "K",
+            default_value = "200",
+            allow_hyphen_values = true
+        )]
+        starts: String,
+        /// Seed of the random starts.
+        #[arg(
+            long,
+            value_name = "S",
+            default_value = "1",
+            allow_hyphen_values = true
+        )]
+        seed: String,
+    },
+    /// The stability report: stiff and extreme cases (alpha = 0, alpha = 1 - 1e-12, d = 1,
+    /// d = 20, high order, a lost branch) in f64 and double-double, with condition numbers,
+    /// residuals, digits and the f64-versus-double-double difference.
+    Stability {
+        /// Where to write the CSV.
+        #[arg(long, value_name = "FILE", default_value = "tables/stability.csv")]
+        out: PathBuf,
+    },
     /// Regenerate the CSV tables of tables/ (a_2, a_3 against alpha for d = 2, 3, both states,
     /// orders 2..8, linear and nonlinear, beside the paper's closed form).
     Table {
@@ -266,6 +306,37 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                     ));
                 }
             }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Roots {
+            dim,
+            state,
+            order,
+            alpha,
+            starts,
+            seed,
+        } => {
+            let search = sonine::roots::RootSearch::run(
+                &Dimension::parse(&dim)?,
+                state.parse::<State>()?,
+                parse_order(&order)?,
+                &Restitution::parse(&alpha)?,
+                parse_count("starts", &starts, 0)? as usize,
+                parse_count("seed", &seed, 0)?,
+            )?;
+            search.write(std::io::stdout().lock())?;
+            if let sonine::solve::Status::BranchLost { at } = search.branch.status {
+                eprintln!(
+                    "sonine: the physical branch was lost below alpha = {at}; every root listed is spurious"
+                );
+                return Ok(ExitCode::from(3));
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Stability { out } => {
+            let rows = sonine::stability::run(&sonine::stability::default_cases())?;
+            sonine::stability::write(&rows, report::create_file(&out)?)?;
+            eprintln!("wrote {}", out.display());
             Ok(ExitCode::SUCCESS)
         }
         Command::Table { out } => {

@@ -70,7 +70,10 @@ pub fn solution_record(expansion: &Expansion, solution: &Solution) -> Vec<String
         solution.status.label(),
         solution.iterations.to_string(),
         cell(solution.residual),
-        solution.digits.map(|d| format!("{d:.1}")).unwrap_or_default(),
+        solution
+            .digits
+            .map(|d| format!("{d:.1}"))
+            .unwrap_or_default(),
     ];
     let unknowns = expansion.truncation.unknowns();
     let cells = |values: &Option<Vec<f64>>| -> Vec<String> {
@@ -228,6 +231,8 @@ pub fn convergence_case() -> (Expansion, Restitution) {
 pub const CONVERGENCE_STEM: &str = "convergence_d3_hcs_N6_alpha0.5";
 /// File of the truncation-order study in `tables/` (d = 3, cooling, alpha = 0.5, N = 2..12).
 pub const ORDER_FILE: &str = "convergence_order_d3_hcs_alpha0.5.csv";
+/// The stability report in `tables/`.
+pub const STABILITY_FILE: &str = "stability.csv";
 /// Highest order of the truncation-order study in `tables/`.
 pub const ORDER_MAX: usize = 12;
 
@@ -258,6 +263,12 @@ pub fn write_tables(dir: &Path) -> Result<Vec<String>> {
     let order = convergence::OrderStudy::run(&expansion.dim, expansion.state, &alpha, ORDER_MAX)?;
     let path = dir.join(ORDER_FILE);
     order.write(create_file(&path)?)?;
+    written.push(path);
+    let path = dir.join(STABILITY_FILE);
+    crate::stability::write(
+        &crate::stability::run(&crate::stability::default_cases())?,
+        create_file(&path)?,
+    )?;
     written.push(path);
     Ok(written.iter().map(|p| p.display().to_string()).collect())
 }

@@ -178,13 +178,26 @@ impl Expansion {
                 let tensor = CollisionTensor::build(&self.dim, self.truncation, scope);
                 self.solve_with(&tensor, alphas)
             }
-            Method::Quadrature { nodes } => alphas
-                .iter()
-                .map(|a| {
-                    let moments = quadrature::moments(&self.dim, self.truncation, scope, a, nodes);
-                    solve_moments(&moments, &self.dim, self.state, self.scheme, a)
-                })
-                .collect(),
+            Method::Quadrature { nodes } => {
+                // digits of a quadrature row: measured against the exact equations
+                let exact = CollisionTensor::build(&self.dim, self.truncation, scope);
+                alphas
+                    .iter()
+                    .map(|a| {
+                        let moments =
+                            quadrature::moments(&self.dim, self.truncation, scope, a, nodes);
+                        let mut solution =
+                            solve_moments(&moments, &self.dim, self.state, self.scheme, a)?;
+                        if let Some(x) = &solution.coefficients {
+                            solution.digits = Some(
+                                assess(&exact, self.state, self.scheme, a, x, Precision::Double)?
+                                    .digits,
+                            );
+                        }
+                        Ok(solution)
+                    })
+                    .collect()
+            }
             Method::MonteCarlo { samples, seed } => alphas
                 .iter()
                 .map(|a| {
@@ -195,6 +208,11 @@ impl Expansion {
                     if solution.converged() {
                         solution.errors =
                             jackknife_errors(&mc.jackknife, &self.dim, self.state, self.scheme, a)?;
+                        // statistical digits: -log10(|error| / |a|)
+                        solution.digits = match (&solution.errors, &solution.coefficients) {
+                            (Some(e), Some(x)) => Some(digits_of(norm(e), norm(x))),
+                            _ => None,
+                        };
                     }
                     Ok(solution)
                 })
@@ -617,11 +635,17 @@ impl Continuation {
         x: &[f64],
         iterations: u64,
     ) -> Result<Solution> {
-        let assessed = assess(tensor, state, alpha, x, self.precision)?;
+        let assessed = assess(tensor, state, Scheme::Nonlinear, alpha, x, self.precision)?;
         if assessed.digits < 1.0 {
             return Ok(Solution {
                 digits: Some(assessed.digits),
-                ..Solution::failed(alpha, Status::Unresolved { digits: assessed.digits }, iterations)
+                ..Solution::failed(
+                    alpha,
+                    Status::Unresolved {
+                        digits: assessed.digits,
+                    },
+                    iterations,
+                )
             });
         }
         let equations = MomentEquations::<f64>::exact(tensor, state, Scheme::Nonlinear, alpha)?;
@@ -752,19 +776,33 @@ struct Assessed {
     iterations: u64,
 }
 
-/// Check `x` against the exact nonlinear equations at `alpha` evaluated in double-double:
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// Correct significant digits of a vector of norm `size` with error of norm `error`, including
+/// the final rounding to `f64`, in `[0, F64_DIGITS]`.
+fn digits_of(error: f64, size: f64) -> f64 {
+    if size == 0.0 {
+        return if error == 0.0 { F64_DIGITS } else { 0.0 };
+    }
+    (-(error / size + 10f64.powf(-F64_DIGITS)).log10()).clamp(0.0, F64_DIGITS)
+}
+
+/// Check `x` against the exact equations of `scheme` at `alpha` evaluated in double-double:
 /// with [`Precision::DoubleDouble`] first refine it by Newton in double-double ([`solve_dense`]
 /// for the steps); then bound the error by `|R(x)| / σ_min(J(x))` and count the digits.
 fn assess(
     tensor: &CollisionTensor,
     state: State,
+    scheme: Scheme,
     alpha: &Restitution,
     x: &[f64],
     precision: Precision,
 ) -> Result<Assessed> {
     use crate::real::Real;
     use faer::fx128;
-    let eq = MomentEquations::<fx128>::exact(tensor, state, Scheme::Nonlinear, alpha)?;
+    let eq = MomentEquations::<fx128>::exact(tensor, state, scheme, alpha)?;
     let mut xd: Vec<fx128> = x.iter().map(|v| fx128::from_f64(*v)).collect();
     let mut iterations = 0;
     if precision == Precision::DoubleDouble {
@@ -773,7 +811,9 @@ fn assess(
             let r = eq.residual(&xd);
             let rhs: Vec<fx128> = r.into_iter().map(|v| -v).collect();
             let Some(step) = solve_dense(eq.jacobian(&xd), rhs) else {
-                return Err(SonineError::Newton(format!("singular Jacobian in double-double at alpha = {alpha}")));
+                return Err(SonineError::Newton(format!(
+                    "singular Jacobian in double-double at alpha = {alpha}"
+                )));
             };
             let mut largest = 0.0f64;
             for (xk, sk) in xd.iter_mut().zip(&step) {
@@ -782,7 +822,9 @@ fn assess(
             }
             iterations += 1;
             if !largest.is_finite() {
-                return Err(SonineError::Newton(format!("double-double Newton diverged at alpha = {alpha}")));
+                return Err(SonineError::Newton(format!(
+                    "double-double Newton diverged at alpha = {alpha}"
+                )));
             }
             let scale = xd.iter().map(|v| v.to_f64().abs()).fold(0.0, f64::max);
             // converged, or at the double-double rounding floor (steps no longer shrink)
@@ -801,17 +843,9 @@ fn assess(
         .into_iter()
         .fold(f64::INFINITY, f64::min);
     let out: Vec<f64> = xd.iter().map(|v| v.to_f64()).collect();
-    let norm = out.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let error = r.iter().map(|v| v * v).sum::<f64>().sqrt() / sigma_min;
-    let digits = if norm == 0.0 {
-        // the elastic point a = 0: exact when the residual vanishes
-        if error == 0.0 { F64_DIGITS } else { 0.0 }
-    } else {
-        (-(error / norm + 10f64.powf(-F64_DIGITS)).log10()).clamp(0.0, F64_DIGITS)
-    };
     Ok(Assessed {
+        digits: digits_of(norm(&r) / sigma_min, norm(&out)),
         x: out,
-        digits,
         iterations,
     })
 }

@@ -178,6 +178,7 @@ fn solves_by_every_method() {
             scheme,
             truncation: t,
             method,
+            precision: Precision::Double,
         };
         let exact = make(Method::Exact).solve(&alphas).unwrap();
         let quad = make(Method::Quadrature { nodes: 10 })

@@ -8,8 +8,8 @@
 
 use sonine::convergence::{MethodStudy, OrderStudy, default_settings};
 use sonine::report::{
-    CONVERGENCE_STEM, CumulantTable, ORDER_FILE, ORDER_MAX, convergence_case, table_alphas,
-    table_cases,
+    CONVERGENCE_STEM, CumulantTable, ORDER_FILE, ORDER_MAX, STABILITY_FILE, convergence_case,
+    table_alphas, table_cases,
 };
 use std::path::Path;
 
@@ -112,4 +112,34 @@ fn convergence_tables_are_current() {
     let order = OrderStudy::run(&expansion.dim, expansion.state, &alpha, ORDER_MAX).unwrap();
     let fresh = render(|out| order.write(out).unwrap());
     assert_same_csv(ORDER_FILE, &checked_in(ORDER_FILE), &fresh, &[], None);
+}
+
+#[test]
+fn stability_table_is_current_and_its_digits_are_honest() {
+    let rows = sonine::stability::run(&sonine::stability::default_cases()).unwrap();
+    let fresh = render(|out| sonine::stability::write(&rows, out).unwrap());
+    assert_same_csv(
+        STABILITY_FILE,
+        &checked_in(STABILITY_FILE),
+        &fresh,
+        &["seconds"],
+        None,
+    );
+    for r in &rows {
+        if let (Some(d), Some(diff)) = (r.double.digits, r.difference) {
+            assert!(
+                diff <= 10f64.powf(-d),
+                "{}: f64 claims {d} digits, differs from double-double by {diff:e}",
+                r.case.name
+            );
+        }
+        // every converged case resolves to a full f64 in double-double
+        if r.double.converged() {
+            assert!(r.double_double.digits.unwrap() > 15.9, "{}", r.case.name);
+        }
+    }
+    assert!(
+        rows.iter().any(|r| !r.double.converged()),
+        "the lost-branch case is reported"
+    );
 }

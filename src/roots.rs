@@ -1,0 +1,198 @@
+//! The real roots of the nonlinear truncated equations at one alpha.
+//!
+//! The nonlinear system (quadratic `mu_p`, cubic right-hand sides) has several real roots; only
+//! one is physical — the branch that starts at `a = 0` for `alpha = 1`, followed by continuation
+//! ([`crate::solve::Continuation`]). This module searches for all the real roots it can: Newton
+//! ([`crate::solve::newton`]) from the linear solution, from `a = 0`, and from seeded random
+//! starts spread over several decades of size, keeping distinct converged roots. Each root is
+//! classified as the physical one (it coincides with the continued branch) or spurious. The
+//! search is not a proof of completeness; at `N = 2` the count is checked against the cubic's
+//! discriminant in the tests.
+
+use crate::collision::{CollisionTensor, Scope};
+use crate::equations::{MomentEquations, Scheme, State};
+use crate::error::Result;
+use crate::method::Method;
+use crate::params::{Dimension, Restitution, Truncation};
+use crate::report::format_float;
+use crate::solve::{Continuation, Expansion, Precision, Solution, newton};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::io::Write;
+
+/// How a root relates to the physical branch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RootClass {
+    /// The root on the branch continued from `alpha = 1`.
+    Physical,
+    /// Any other real root.
+    Spurious,
+}
+
+impl RootClass {
+    /// CSV label.
+    pub fn label(self) -> &'static str {
+        match self {
+            RootClass::Physical => "physical",
+            RootClass::Spurious => "spurious",
+        }
+    }
+}
+
+/// One real root.
+#[derive(Clone, Debug)]
+pub struct Root {
+    /// `a_2 .. a_N`.
+    pub x: Vec<f64>,
+    /// Max-norm of the scaled residual.
+    pub residual: f64,
+    /// Physical or spurious.
+    pub class: RootClass,
+    /// How many starts converged to it.
+    pub hits: usize,
+}
+
+/// The roots found at one alpha.
+#[derive(Clone, Debug)]
+pub struct RootSearch {
+    /// Dimension.
+    pub dim: Dimension,
+    /// State.
+    pub state: State,
+    /// Order.
+    pub truncation: Truncation,
+    /// Alpha.
+    pub alpha: Restitution,
+    /// The continued branch at alpha (its status says if it was lost).
+    pub branch: Solution,
+    /// Distinct roots, physical first, then by size.
+    pub roots: Vec<Root>,
+    /// Starts tried.
+    pub starts: usize,
+}
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    let scale = 1.0 + a.iter().chain(b).fold(0.0f64, |m, v| m.max(v.abs()));
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
+}
+
+impl RootSearch {
+    /// Search with `starts` random starts from `seed`.
+    pub fn run(
+        dim: &Dimension,
+        state: State,
+        truncation: Truncation,
+        alpha: &Restitution,
+        starts: usize,
+        seed: u64,
+    ) -> Result<Self> {
+        let tensor = CollisionTensor::build(dim, truncation, Scope::Quadratic);
+        let expansion = Expansion {
+            dim: dim.clone(),
+            state,
+            scheme: Scheme::Nonlinear,
+            truncation,
+            method: Method::Exact,
+            precision: Precision::Double,
+        };
+        let branch = expansion
+            .solve_with(&tensor, std::slice::from_ref(alpha))?
+            .remove(0);
+        let equations = MomentEquations::<f64>::exact(&tensor, state, Scheme::Nonlinear, alpha)?;
+        let linear = expansion_linear(&expansion)
+            .solve_with(&tensor, std::slice::from_ref(alpha))?
+            .remove(0);
+        let n = truncation.unknowns();
+        let mut guesses: Vec<Vec<f64>> = vec![vec![0.0; n]];
+        guesses.extend(linear.coefficients.clone());
+        guesses.extend(branch.coefficients.clone());
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        for _ in 0..starts {
+            // sizes from 1e-3 to 1e4, random signs, per coefficient
+            guesses.push(
+                (0..n)
+                    .map(|_| {
+                        let size = 10f64.powf(rng.random_range(-3.0..4.0));
+                        if rng.random_bool(0.5) { size } else { -size }
+                    })
+                    .collect(),
+            );
+        }
+        let settings = Continuation::default();
+        let mut roots: Vec<Root> = Vec::new();
+        for start in guesses {
+            let outcome = newton(&equations, start, settings.tolerance, 100);
+            if !outcome.converged {
+                continue;
+            }
+            match roots.iter_mut().find(|r| distance(&r.x, &outcome.x) < 1e-8) {
+                Some(r) => r.hits += 1,
+                None => roots.push(Root {
+                    class: match &branch.coefficients {
+                        Some(b) if distance(b, &outcome.x) < 1e-8 => RootClass::Physical,
+                        _ => RootClass::Spurious,
+                    },
+                    residual: outcome.residual,
+                    x: outcome.x,
+                    hits: 1,
+                }),
+            }
+        }
+        roots.sort_by(|a, b| {
+            let size = |r: &Root| r.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            (a.class != RootClass::Physical)
+                .cmp(&(b.class != RootClass::Physical))
+                .then(size(a).total_cmp(&size(b)))
+        });
+        Ok(RootSearch {
+            dim: dim.clone(),
+            state,
+            truncation,
+            alpha: alpha.clone(),
+            branch,
+            roots,
+            starts,
+        })
+    }
+
+    /// The roots as CSV.
+    pub fn write<W: Write>(&self, out: W) -> Result<()> {
+        let mut w = csv::Writer::from_writer(out);
+        let mut header: Vec<String> = [
+            "dim", "state", "order", "alpha", "root", "class", "hits", "residual",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        header.extend((2..=self.truncation.order).map(|p| format!("a{p}")));
+        w.write_record(&header)?;
+        for (i, r) in self.roots.iter().enumerate() {
+            let mut record = vec![
+                self.dim.to_string(),
+                self.state.to_string(),
+                self.truncation.order.to_string(),
+                self.alpha.to_string(),
+                (i + 1).to_string(),
+                r.class.label().to_string(),
+                r.hits.to_string(),
+                format_float(r.residual),
+            ];
+            record.extend(r.x.iter().map(|v| format_float(*v)));
+            w.write_record(record)?;
+        }
+        w.flush().map_err(|source| crate::error::SonineError::Io {
+            path: "<roots>".into(),
+            source,
+        })
+    }
+}
+
+fn expansion_linear(e: &Expansion) -> Expansion {
+    Expansion {
+        scheme: Scheme::Linear,
+        ..e.clone()
+    }
+}

@@ -1,0 +1,217 @@
+//! The stability report: stiff and extreme cases, each solved in `f64` and in double-double,
+//! with the condition number of the Newton Jacobian, the residual, the estimated digits and the
+//! measured difference between the two precisions.
+
+use crate::collision::CollisionTensor;
+use crate::equations::{MomentEquations, Scheme, State};
+use crate::error::{Result, SonineError};
+use crate::method::Method;
+use crate::params::{Dimension, Restitution, Truncation};
+use crate::report::format_float;
+use crate::solve::{Expansion, Precision, Solution};
+use faer::Mat;
+use std::io::Write;
+use std::time::Instant;
+
+/// One case of the report.
+#[derive(Clone, Debug)]
+pub struct StabilityCase {
+    /// Short name.
+    pub name: &'static str,
+    /// What is solved (precision ignored: both are run).
+    pub expansion: Expansion,
+    /// Alpha.
+    pub alpha: Restitution,
+}
+
+/// One row of the report.
+#[derive(Clone, Debug)]
+pub struct StabilityRow {
+    /// The case.
+    pub case: StabilityCase,
+    /// The `f64` solution.
+    pub double: Solution,
+    /// The double-double solution.
+    pub double_double: Solution,
+    /// 2-norm condition number of the Jacobian at the `f64` solution.
+    pub condition: Option<f64>,
+    /// `|a_f64 - a_dd| / |a_dd|`.
+    pub difference: Option<f64>,
+    /// Wall time of the `f64` build and solve, seconds.
+    pub seconds: f64,
+}
+
+fn case(
+    name: &'static str,
+    d: &str,
+    state: State,
+    scheme: Scheme,
+    order: usize,
+    alpha: RationalText,
+) -> StabilityCase {
+    StabilityCase {
+        name,
+        expansion: Expansion {
+            dim: Dimension::parse(d).expect("case dimension"),
+            state,
+            scheme,
+            truncation: Truncation::new(order).expect("case order"),
+            method: Method::Exact,
+            precision: Precision::Double,
+        },
+        alpha: Restitution::parse(alpha).expect("case alpha"),
+    }
+}
+
+type RationalText = &'static str;
+
+/// The cases of `tables/stability.csv`.
+pub fn default_cases() -> Vec<StabilityCase> {
+    use Scheme::{Linear, Nonlinear};
+    use State::{Cooling, Heated};
+    vec![
+        case("alpha=0", "3", Cooling, Nonlinear, 4, "0"),
+        case("alpha=0", "3", Heated, Nonlinear, 8, "0"),
+        case(
+            "alpha=1-1e-12",
+            "3",
+            Cooling,
+            Nonlinear,
+            6,
+            "999999999999/1000000000000",
+        ),
+        case(
+            "alpha=1-1e-12",
+            "3",
+            Heated,
+            Linear,
+            8,
+            "999999999999/1000000000000",
+        ),
+        case("hard rods d=1", "1", Cooling, Nonlinear, 4, "0.5"),
+        case("hard rods d=1", "1", Heated, Linear, 4, "0.5"),
+        case("large d=20", "20", Cooling, Nonlinear, 6, "0.5"),
+        case("large d=20", "20", Heated, Nonlinear, 6, "0"),
+        case("high order", "3", Heated, Nonlinear, 20, "0.5"),
+        case("high order", "3", Cooling, Nonlinear, 12, "0.5"),
+        case("high order", "2", Cooling, Linear, 20, "0.5"),
+        case("lost branch", "3", Cooling, Nonlinear, 8, "0.1"),
+    ]
+}
+
+fn condition(
+    tensor: &CollisionTensor,
+    e: &Expansion,
+    alpha: &Restitution,
+    s: &Solution,
+) -> Result<Option<f64>> {
+    let Some(x) = &s.coefficients else {
+        return Ok(None);
+    };
+    let eq = MomentEquations::<f64>::exact(tensor, e.state, e.scheme, alpha)?;
+    let j = eq.jacobian(x);
+    let n = j.len();
+    let sv = Mat::from_fn(n, n, |a, b| j[a][b])
+        .singular_values()
+        .map_err(|err| SonineError::Newton(format!("SVD failed: {err:?}")))?;
+    let (max, min) = sv.iter().fold((0.0f64, f64::INFINITY), |(hi, lo), v| {
+        (hi.max(*v), lo.min(*v))
+    });
+    Ok(Some(max / min))
+}
+
+impl StabilityRow {
+    /// Solve one case in both precisions.
+    pub fn run(case: &StabilityCase) -> Result<Self> {
+        let alphas = std::slice::from_ref(&case.alpha);
+        let start = Instant::now();
+        let tensor = CollisionTensor::build(
+            &case.expansion.dim,
+            case.expansion.truncation,
+            case.expansion.scheme.scope(),
+        );
+        let double = case.expansion.solve_with(&tensor, alphas)?.remove(0);
+        let seconds = start.elapsed().as_secs_f64();
+        let refined = Expansion {
+            precision: Precision::DoubleDouble,
+            ..case.expansion.clone()
+        };
+        let double_double = refined.solve_with(&tensor, alphas)?.remove(0);
+        let difference = match (&double.coefficients, &double_double.coefficients) {
+            (Some(x), Some(y)) => {
+                let norm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
+                let diff = x
+                    .iter()
+                    .zip(y)
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                Some(if norm == 0.0 { diff } else { diff / norm })
+            }
+            _ => None,
+        };
+        Ok(StabilityRow {
+            condition: condition(&tensor, &case.expansion, &case.alpha, &double)?,
+            case: case.clone(),
+            double,
+            double_double,
+            difference,
+            seconds,
+        })
+    }
+}
+
+/// Run every case.
+pub fn run(cases: &[StabilityCase]) -> Result<Vec<StabilityRow>> {
+    cases.iter().map(StabilityRow::run).collect()
+}
+
+/// The report as CSV.
+pub fn write<W: Write>(rows: &[StabilityRow], out: W) -> Result<()> {
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record([
+        "case",
+        "dim",
+        "state",
+        "scheme",
+        "order",
+        "alpha",
+        "converged",
+        "status",
+        "condition",
+        "residual",
+        "digits",
+        "digits_dd",
+        "f64_vs_dd",
+        "a2",
+        "a2_dd",
+        "seconds",
+    ])?;
+    let cell = |x: Option<f64>| x.map(format_float).unwrap_or_default();
+    let digits = |x: Option<f64>| x.map(|d| format!("{d:.1}")).unwrap_or_default();
+    for r in rows {
+        let e = &r.case.expansion;
+        w.write_record([
+            r.case.name.to_string(),
+            e.dim.to_string(),
+            e.state.to_string(),
+            e.scheme.to_string(),
+            e.truncation.order.to_string(),
+            r.case.alpha.to_string(),
+            r.double.converged().to_string(),
+            r.double.status.label(),
+            cell(r.condition),
+            cell(r.double.residual),
+            digits(r.double.digits),
+            digits(r.double_double.digits),
+            cell(r.difference),
+            cell(r.double.coefficients.as_ref().map(|a| a[0])),
+            cell(r.double_double.coefficients.as_ref().map(|a| a[0])),
+            format!("{:.6e}", r.seconds),
+        ])?;
+    }
+    w.flush().map_err(|source| SonineError::Io {
+        path: "<stability>".into(),
+        source,
+    })
+}

@@ -1,0 +1,106 @@
+//! `sonine roots` against an independent count: at N = 2 the nonlinear equation is a cubic
+//! (cooling) or a quadratic (heated, where `<c^2>` does not involve `a_2`) in `a_2`, whose number
+//! of real roots follows from the sign of its discriminant, computed here in exact rationals.
+
+use dashu::rational::RBig;
+use sonine::collision::{CollisionTensor, Scope};
+use sonine::equations::{MomentEquations, Scheme, State};
+use sonine::roots::{RootClass, RootSearch};
+use sonine::{Dimension, Restitution, Truncation};
+
+/// Exact coefficients `c0..c3` of the order-2 residual, by Lagrange interpolation through
+/// `a_2 = -1, 0, 1, 2`.
+fn cubic(d: u32, state: State, alpha: &Restitution) -> [RBig; 4] {
+    let tensor = CollisionTensor::build(
+        &Dimension::integer(d).unwrap(),
+        Truncation::new(2).unwrap(),
+        Scope::Quadratic,
+    );
+    let eq = MomentEquations::<RBig>::exact(&tensor, state, Scheme::Nonlinear, alpha).unwrap();
+    let value = |x: i64| eq.residual(&[RBig::from(x)])[0].clone();
+    let (m1, z, p1, p2) = (value(-1), value(0), value(1), value(2));
+    let c2 = (&p1 + &m1) / RBig::from(2) - &z;
+    let c3 = (&p2 - RBig::from(3) * &p1 + RBig::from(3) * &z - &m1) / RBig::from(6);
+    let c1 = &p1 - &z - &c2 - &c3;
+    [z, c1, c2, c3]
+}
+
+/// Number of distinct real roots from the discriminant.
+fn real_roots([d, c, b, a]: [RBig; 4]) -> usize {
+    let zero = RBig::ZERO;
+    if a == zero {
+        let disc = &c * &c - RBig::from(4) * &b * &d;
+        return if b == zero {
+            1
+        } else if disc > zero {
+            2
+        } else if disc == zero {
+            1
+        } else {
+            0
+        };
+    }
+    let disc = RBig::from(18) * &a * &b * &c * &d - RBig::from(4) * &b * &b * &b * &d
+        + &b * &b * &c * &c
+        - RBig::from(4) * &a * &c * &c * &c
+        - RBig::from(27) * &a * &a * &d * &d;
+    if disc > zero {
+        3
+    } else if disc == zero {
+        2
+    } else {
+        1
+    }
+}
+
+#[test]
+fn order_two_root_count_matches_the_discriminant() {
+    for d in [2, 3] {
+        for state in [State::Cooling, State::Heated] {
+            for alpha in Restitution::parse_list("0,0.3,0.5,0.7,0.9").unwrap() {
+                let expected = real_roots(cubic(d, state, &alpha));
+                let search = RootSearch::run(
+                    &Dimension::integer(d).unwrap(),
+                    state,
+                    Truncation::new(2).unwrap(),
+                    &alpha,
+                    300,
+                    9,
+                )
+                .unwrap();
+                assert_eq!(
+                    search.roots.len(),
+                    expected,
+                    "d={d} {state} alpha={alpha}: {:?}",
+                    search.roots
+                );
+                let physical: Vec<_> = search
+                    .roots
+                    .iter()
+                    .filter(|r| r.class == RootClass::Physical)
+                    .collect();
+                assert_eq!(physical.len(), 1);
+                assert!(search.roots.iter().all(|r| r.residual < 1e-12));
+                // the physical root is the continued branch
+                let branch = search.branch.coefficients.as_ref().unwrap();
+                assert!((physical[0].x[0] - branch[0]).abs() < 1e-10);
+            }
+        }
+    }
+}
+
+/// Where the cooling branch is lost (d = 3, N = 6, alpha = 0.1) no root is marked physical.
+#[test]
+fn no_physical_root_after_the_fold() {
+    let search = RootSearch::run(
+        &Dimension::integer(3).unwrap(),
+        State::Cooling,
+        Truncation::new(6).unwrap(),
+        &Restitution::parse("0.1").unwrap(),
+        100,
+        1,
+    )
+    .unwrap();
+    assert!(search.branch.coefficients.is_none());
+    assert!(search.roots.iter().all(|r| r.class == RootClass::Spurious));
+}
