@@ -69,6 +69,63 @@ pub struct CollisionTensor {
     /// `M_2[k][l] / (1 - alpha^2)`: the cooling-rate entries with their exact zero at
     /// `alpha = 1` divided out.
     cooling: Vec<Option<AlphaPoly>>,
+    /// `F[k][l] = E[S_k(A) S_l(B)]`: the collision frequency `omega / omega_0` of the truncated
+    /// distribution is `sum_{k,l} a_k a_l F[k][l]` (`eq:omega2` at first order, N = 2).
+    frequency: Vec<Option<AlphaPoly>>,
+}
+
+/// Which Sonine rows and columns a scope needs, and the scaled Sonine coefficients.
+struct Layout {
+    /// `p! s_{p,i}` in `Z[1/b]`.
+    sonine: Vec<Vec<Scaled>>,
+    /// The Sonine indices `0, 2, .., N`.
+    rows: Vec<usize>,
+    /// For each row `k`, the columns `l >= k` needed.
+    columns: Vec<Vec<usize>>,
+    /// Positions.
+    n: usize,
+}
+
+impl Layout {
+    /// `T[k][l] = sum_{i,j} s_{k,i} s_{l,j} W[i][j] / scale` in two passes
+    /// (`X[k][j] = sum_i s_{k,i} W[i][j]`, then `sum_j s_{l,j} X[k][j]`), for the monomial
+    /// matrix `W[i][j] = monomial(i, j)` (symmetric, computed once per pair).
+    fn transform(
+        &self,
+        moments: &mut GaussianMoments,
+        scale: IBig,
+        monomial: &mut dyn FnMut(&mut GaussianMoments, usize, usize) -> ScaledPoly,
+    ) -> Vec<Option<AlphaPoly>> {
+        let n = self.n;
+        let mut w: HashMap<(usize, usize), ScaledPoly> = HashMap::new();
+        let mut row = vec![None; n * n];
+        for (&k, ls) in self.rows.iter().zip(&self.columns) {
+            let Some(&l_max) = ls.last() else { continue };
+            let mut x = Vec::with_capacity(l_max + 1);
+            for j in 0..=l_max {
+                let mut acc = ScaledPoly::default();
+                for (i, sk) in self.sonine[k].iter().enumerate() {
+                    let wij = w
+                        .entry((i.min(j), i.max(j)))
+                        .or_insert_with(|| monomial(moments, i, j));
+                    moments.ring.add_scaled(&mut acc, sk, wij);
+                }
+                x.push(acc);
+            }
+            for &l in ls {
+                let mut sum = ScaledPoly::default();
+                for (j, sl) in self.sonine[l].iter().enumerate() {
+                    moments.ring.add_scaled(&mut sum, sl, &x[j]);
+                }
+                let divisor = &scale * factorial_int(k) * factorial_int(l);
+                let entry =
+                    AlphaPoly::from_coefficients(&moments.ring.to_rationals(&sum, &divisor));
+                row[position(k) * n + position(l)] = Some(entry.clone());
+                row[position(l) * n + position(k)] = Some(entry);
+            }
+        }
+        row
+    }
 }
 
 /// The collision moments at one alpha, in units of `K_d`, indexed by position
@@ -84,6 +141,8 @@ pub struct CollisionMoments<T> {
     pub mu: Vec<Vec<Vec<T>>>,
     /// `cooling[i][j] = M_2[k_i][k_j] / (K_d (1 - alpha^2))`, finite at `alpha = 1`.
     pub cooling: Vec<Vec<T>>,
+    /// `frequency[i][j] = E[S_{k_i}(A) S_{k_j}(B)]` (collision frequency; empty when not built).
+    pub frequency: Vec<Vec<T>>,
 }
 
 /// Position of Sonine index `k` among the tensor's indices `{0, 2, .., N}`.
@@ -127,44 +186,32 @@ impl CollisionTensor {
             })
             .collect();
 
-        let mut entries = Vec::with_capacity(order);
-        for q in 1..=order {
-            // W_q[i][j] = V_q[i][j] + V_q[j][i]; then M = -(1/2) S W S^T in two passes,
-            // X[k][j] = sum_i s_{k,i} W[i][j] and M[k][l] = -(1/2) sum_j s_{l,j} X[k][j].
-            let mut w: HashMap<(usize, usize), ScaledPoly> = HashMap::new();
-            let mut row = vec![None; n * n];
-            for (&k, ls) in rows.iter().zip(&columns) {
-                let Some(&l_max) = ls.last() else { continue };
-                let mut x = Vec::with_capacity(l_max + 1);
-                for j in 0..=l_max {
-                    let mut acc = ScaledPoly::default();
-                    for (i, sk) in sonine[k].iter().enumerate() {
-                        let wij = w.entry((i.min(j), i.max(j))).or_insert_with(|| {
-                            let mut sum = moments.gain_minus_loss(i, j, q);
-                            let other = moments.gain_minus_loss(j, i, q);
-                            moments
-                                .ring
-                                .add_scaled(&mut sum, &Ring::integer(IBig::ONE), &other);
-                            sum
-                        });
-                        moments.ring.add_scaled(&mut acc, sk, wij);
-                    }
-                    x.push(acc);
-                }
-                for &l in ls {
-                    let mut sum = ScaledPoly::default();
-                    for (j, sl) in sonine[l].iter().enumerate() {
-                        moments.ring.add_scaled(&mut sum, sl, &x[j]);
-                    }
-                    let divisor = IBig::from(-2) * factorial_int(k) * factorial_int(l);
-                    let entry =
-                        AlphaPoly::from_coefficients(&moments.ring.to_rationals(&sum, &divisor));
-                    row[position(k) * n + position(l)] = Some(entry.clone());
-                    row[position(l) * n + position(k)] = Some(entry);
-                }
+        let layout = Layout {
+            sonine,
+            rows,
+            columns,
+            n,
+        };
+        let entries: Vec<Vec<Option<AlphaPoly>>> = (1..=order)
+            .map(|q| {
+                // W_q[i][j] = V_q[i][j] + V_q[j][i]; M = -(1/2) S W S^T
+                layout.transform(&mut moments, IBig::from(-2), &mut |m, i, j| {
+                    let mut sum = m.gain_minus_loss(i, j, q);
+                    let other = m.gain_minus_loss(j, i, q);
+                    m.ring
+                        .add_scaled(&mut sum, &Ring::integer(IBig::ONE), &other);
+                    sum
+                })
+            })
+            .collect();
+        // collision frequency: F = S E[A^i B^j] S^T (E[A^i B^j] is symmetric under u -> -u)
+        let frequency = layout.transform(&mut moments, IBig::ONE, &mut |m, i, j| {
+            let d = m.d(i, j, 0, 0);
+            ScaledPoly {
+                nums: vec![d.num],
+                exp: d.exp,
             }
-            entries.push(row);
-        }
+        });
         let cooling = entries[0]
             .iter()
             .map(|e| {
@@ -180,6 +227,7 @@ impl CollisionTensor {
             scope,
             entries,
             cooling,
+            frequency,
         }
     }
 
@@ -246,6 +294,7 @@ impl CollisionTensor {
             scope: self.scope,
             mu: self.entries.iter().map(|row| evaluate(row)).collect(),
             cooling: evaluate(&self.cooling),
+            frequency: evaluate(&self.frequency),
         }
     }
 

@@ -544,7 +544,7 @@ impl OrderStudy {
                 s.status.label(),
             ];
             record.extend(ps.iter().map(|&p| cell(value(s, p))));
-            record.push(cell(s.gamma_ratio));
+            record.push(cell(s.gamma_ratio()));
             // a coefficient absent at the previous order counts as zero there
             let delta = |now: Option<f64>, before: Option<f64>, existed: bool| match (now, previous)
             {
@@ -561,8 +561,8 @@ impl OrderStudy {
                 ))
             }));
             record.push(cell(delta(
-                s.gamma_ratio,
-                previous.and_then(|prev| prev.gamma_ratio),
+                s.gamma_ratio(),
+                previous.and_then(|prev| prev.gamma_ratio()),
                 true,
             )));
             w.write_record(record)?;

@@ -6,6 +6,7 @@
 //! ([`crate::equations::MomentEquations::gamma_ratio`]); this module turns them into physical
 //! numbers for a given system.
 
+use crate::equations::{MomentEquations, State};
 use crate::error::{Result, SonineError};
 use crate::params::{Dimension, Restitution};
 
@@ -18,6 +19,91 @@ pub fn sphere_area(dim: &Dimension) -> f64 {
 /// `K_d = Omega_d / sqrt(2 pi)`, the factor every collision moment carries.
 pub fn collision_prefactor(dim: &Dimension) -> f64 {
     sphere_area(dim) / (2.0 * std::f64::consts::PI).sqrt()
+}
+
+/// `beta_1 = pi^((d-1)/2) / Γ((d+1)/2)` (`eq:beta` at n = 1).
+pub fn beta_1(dim: &Dimension) -> f64 {
+    let d = dim.to_f64();
+    std::f64::consts::PI.powf((d - 1.0) / 2.0) / libm::tgamma((d + 1.0) / 2.0)
+}
+
+/// The dimensionless `mu_2 = K_d (eps / 2) gamma_ratio` (`eq:mu2app`).
+pub fn mu_2(dim: &Dimension, alpha: &Restitution, gamma_ratio: f64) -> f64 {
+    let a = alpha.to_f64();
+    collision_prefactor(dim) * 0.5 * (1.0 - a * a) * gamma_ratio
+}
+
+/// Coefficient `A` of the high-energy tail: HCS `f ~ exp(-A c)`, `A = beta_1 d / mu_2`;
+/// heated `f ~ exp(-A c^(3/2))`, `A = (2/3) sqrt(2 d beta_1 / mu_2)`. `None` at `alpha = 1`
+/// (no dissipation, no tail).
+pub fn tail_coefficient(
+    state: State,
+    dim: &Dimension,
+    alpha: &Restitution,
+    gamma_ratio: f64,
+) -> Option<f64> {
+    let mu2 = mu_2(dim, alpha, gamma_ratio);
+    if mu2 <= 0.0 || !mu2.is_finite() {
+        return None;
+    }
+    let (d, b) = (dim.to_f64(), beta_1(dim));
+    Some(match state {
+        State::Cooling => b * d / mu2,
+        State::Heated => 2.0 / 3.0 * (2.0 * d * b / mu2).sqrt(),
+    })
+}
+
+/// Stationary temperature of the heated state relative to the paper's Maxwellian estimate
+/// (`eq:Tstat0`): `(mu_2(Maxwellian) / mu_2)^(2/3) = gamma_ratio^(-2/3)`.
+pub fn temperature_ratio(gamma_ratio: f64) -> f64 {
+    gamma_ratio.powf(-2.0 / 3.0)
+}
+
+/// The derived quantities of one solution.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Derived {
+    /// `gamma / gamma_0`.
+    pub gamma_ratio: f64,
+    /// `omega / omega_0`.
+    pub omega_ratio: f64,
+    /// Heated state: `T / T_0(Maxwellian)`.
+    pub temperature_ratio: Option<f64>,
+    /// Tail coefficient `A`.
+    pub tail_coefficient: Option<f64>,
+}
+
+impl Derived {
+    /// From a solution `x` of `equations` (the scheme's convention: linearized or full).
+    pub fn of(
+        equations: &MomentEquations<f64>,
+        x: &[f64],
+        dim: &Dimension,
+        alpha: &Restitution,
+    ) -> Self {
+        Self::from_ratios(
+            equations.state(),
+            dim,
+            alpha,
+            equations.gamma_ratio(x),
+            equations.omega_ratio(x),
+        )
+    }
+
+    /// From the cooling-rate and collision-frequency ratios.
+    pub fn from_ratios(
+        state: State,
+        dim: &Dimension,
+        alpha: &Restitution,
+        gamma_ratio: f64,
+        omega_ratio: f64,
+    ) -> Self {
+        Derived {
+            gamma_ratio,
+            omega_ratio,
+            temperature_ratio: (state == State::Heated).then(|| temperature_ratio(gamma_ratio)),
+            tail_coefficient: tail_coefficient(state, dim, alpha, gamma_ratio),
+        }
+    }
 }
 
 /// A system of inelastic hard spheres under a white-noise thermostat (`eq:random`), in any

@@ -121,6 +121,8 @@ pub struct MomentEquations<T> {
     mu: Vec<Vec<Vec<T>>>,
     /// `M_2[k_i][k_j] / (K_d (1 - alpha^2))`.
     cooling: Vec<Vec<T>>,
+    /// `E[S_{k_i}(A) S_{k_j}(B)]`, the collision-frequency matrix.
+    frequency: Vec<Vec<T>>,
     /// `rhs[q-2][i]`: `L_q(a) = sum_i rhs[q-2][i] a_i`, `q = 2..N`.
     rhs: Vec<Vec<T>>,
     /// `s_q`, `q = 2..N`.
@@ -157,6 +159,7 @@ impl<T: Scalar> MomentEquations<T> {
         let n = truncation.unknowns() + 1;
         let mu = moments.mu.clone();
         let cooling = moments.cooling.clone();
+        let frequency = moments.frequency.clone();
         let basis = SonineBasis::new(dim, truncation);
         let d = dim.value();
         let half_d = d / RBig::from(2);
@@ -187,6 +190,7 @@ impl<T: Scalar> MomentEquations<T> {
             scheme,
             mu,
             cooling,
+            frequency,
             rhs,
             scale,
         })
@@ -300,8 +304,19 @@ impl<T: Scalar> MomentEquations<T> {
     /// term in the nonlinear one, `a^T M_2 a / M_2[0][0]`. Finite at `alpha = 1`, where the
     /// common factor `1 - alpha^2` is divided out exactly.
     pub fn gamma_ratio(&self, x: &[T]) -> T {
+        self.ratio(&self.cooling, x)
+    }
+
+    /// Collision-frequency ratio `omega / omega_0` of the truncated distribution (`eq:omega2`,
+    /// `1 - a_2/16` at first order and N = 2): `sum a_k a_l F[k][l]` with
+    /// `F[k][l] = E[S_k(A) S_l(B)]`, linearized in the linear scheme.
+    pub fn omega_ratio(&self, x: &[T]) -> T {
+        self.ratio(&self.frequency, x)
+    }
+
+    /// `a^T G a / G[0][0]` (nonlinear) or `1 + 2 sum_k a_k G[0][k] / G[0][0]` (linear).
+    fn ratio(&self, g: &[Vec<T>], x: &[T]) -> T {
         let a = self.full(x);
-        let g = &self.cooling;
         let value = match self.scheme {
             Scheme::Nonlinear => Self::quadratic(g, &a).0,
             Scheme::Linear => {

@@ -75,8 +75,8 @@ pub fn moments(
     let integrand = CollisionIntegrand::<f64>::new(&basis, alpha.value());
     let (positions, order) = (integrand.positions(), integrand.order());
     let pairs = scope_pairs(scope, positions);
-    // entries: (pair, q) for mu, then one cooling entry per pair
-    let entries = pairs.len() * (order + 1);
+    // entries: (pair, q) for mu, then one cooling and one frequency entry per pair
+    let entries = pairs.len() * (order + 2);
     let shape = (dim.to_f64() - 1.0) / 2.0;
     let perpendicular = (shape > 0.0).then(|| Gamma::new(shape, 1.0).expect("shape > 0"));
     let chunks = samples.div_ceil(CHUNK);
@@ -176,6 +176,12 @@ pub fn moments(
                 set_symmetric(&mut out.mu[q], i, j, flat[e * order + q]);
             }
             set_symmetric(&mut out.cooling, i, j, flat[pairs.len() * order + e]);
+            set_symmetric(
+                &mut out.frequency,
+                i,
+                j,
+                flat[pairs.len() * (order + 1) + e],
+            );
         }
         out
     };

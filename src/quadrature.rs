@@ -235,6 +235,7 @@ pub(crate) fn empty_moments(truncation: Truncation, scope: Scope) -> CollisionMo
         scope,
         mu: vec![vec![vec![0.0; n]; n]; truncation.order],
         cooling: vec![vec![0.0; n]; n],
+        frequency: vec![vec![0.0; n]; n],
     }
 }
 
@@ -274,6 +275,7 @@ pub fn moments_in<R: Real>(
     let zero = R::from_f64(0.0);
     let mut mu_sums = vec![zero; pairs.len() * order];
     let mut cooling_sums = vec![zero; pairs.len()];
+    let mut frequency_sums = vec![zero; pairs.len()];
     let mut one = ParticleSums::new(positions, order);
     let mut two = ParticleSums::new(positions, order);
     let mut values = ParticleValues {
@@ -302,7 +304,9 @@ pub fn moments_in<R: Real>(
                 for q in 0..order {
                     mu_sums[e * order + q] += w * one.pair(&two, q, i, j);
                 }
-                cooling_sums[e] += w * u * u * one.y[i] * two.y[j];
+                let both = w * one.y[i] * two.y[j];
+                cooling_sums[e] += u * u * both;
+                frequency_sums[e] += both;
             }
         }
     }
@@ -312,6 +316,7 @@ pub fn moments_in<R: Real>(
             set_symmetric(&mut out.mu[q], i, j, -0.5 * mu_sums[e * order + q].to_f64());
         }
         set_symmetric(&mut out.cooling, i, j, 0.5 * cooling_sums[e].to_f64());
+        set_symmetric(&mut out.frequency, i, j, frequency_sums[e].to_f64());
     }
     out
 }

@@ -45,7 +45,7 @@ pub fn solution_header(expansion: &Expansion) -> Vec<String> {
     .map(|s| s.to_string())
     .collect();
     header.extend((2..=truncation.order).map(|p| format!("a{p}")));
-    header.push("gamma_ratio".into());
+    header.extend(["gamma_ratio", "omega_ratio", "temperature_ratio", "tail_A"].map(String::from));
     if has_errors(expansion) {
         header.extend((2..=truncation.order).map(|p| format!("a{p}_err")));
     }
@@ -83,7 +83,11 @@ pub fn solution_record(expansion: &Expansion, solution: &Solution) -> Vec<String
         }
     };
     record.extend(cells(&solution.coefficients));
-    record.push(cell(solution.gamma_ratio));
+    let d = solution.derived.as_ref();
+    record.push(cell(d.map(|d| d.gamma_ratio)));
+    record.push(cell(d.map(|d| d.omega_ratio)));
+    record.push(cell(d.and_then(|d| d.temperature_ratio)));
+    record.push(cell(d.and_then(|d| d.tail_coefficient)));
     if has_errors(expansion) {
         record.extend(cells(&solution.errors));
     }

@@ -15,6 +15,7 @@
 //! the condition number), hence [`NewtonRaphson`] here.
 
 use crate::collision::{CollisionMoments, CollisionTensor};
+use crate::derived::Derived;
 use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::{Result, SonineError};
 use crate::method::Method;
@@ -76,8 +77,9 @@ pub struct Solution {
     pub coefficients: Option<Vec<f64>>,
     /// The exact rational `a_2 .. a_N` (linear scheme only).
     pub exact: Option<Vec<RBig>>,
-    /// `gamma / gamma_0`, in the scheme's convention (present only when converged).
-    pub gamma_ratio: Option<f64>,
+    /// `gamma / gamma_0`, `omega / omega_0`, temperature ratio and tail coefficient, in the
+    /// scheme's convention (present only when converged).
+    pub derived: Option<Derived>,
     /// Newton iterations at this alpha (0 for the linear scheme).
     pub iterations: u64,
     /// Max-norm of the scaled residual at the reported coefficients (`f64` evaluation).
@@ -100,13 +102,18 @@ impl Solution {
         self.status == Status::Converged
     }
 
+    /// `gamma / gamma_0`, when converged.
+    pub fn gamma_ratio(&self) -> Option<f64> {
+        self.derived.as_ref().map(|d| d.gamma_ratio)
+    }
+
     fn failed(alpha: &Restitution, status: Status, iterations: u64) -> Self {
         Solution {
             alpha: alpha.clone(),
             status,
             coefficients: None,
             exact: None,
-            gamma_ratio: None,
+            derived: None,
             iterations,
             residual: None,
             errors: None,
@@ -285,7 +292,7 @@ pub fn solve_moments(
         alpha: alpha.clone(),
         status: Status::Converged,
         residual: Some(max_norm(&equations.residual(&x))),
-        gamma_ratio: Some(equations.gamma_ratio(&x)),
+        derived: Some(Derived::of(&equations, &x, dim, alpha)),
         coefficients: Some(x),
         exact: None,
         iterations,
@@ -338,7 +345,13 @@ pub fn solve_linear(
         return Ok(Solution::failed(alpha, Status::Singular, 0));
     };
     let coefficients: Vec<f64> = exact.iter().map(to_f64).collect();
-    let gamma_ratio = to_f64(&exact_eq.gamma_ratio(&exact));
+    let derived = Derived::from_ratios(
+        state,
+        tensor.dim(),
+        alpha,
+        to_f64(&exact_eq.gamma_ratio(&exact)),
+        to_f64(&exact_eq.omega_ratio(&exact)),
+    );
     let float_eq = MomentEquations::<f64>::exact(tensor, state, Scheme::Linear, alpha)?;
     let residual = max_norm(&float_eq.residual(&coefficients));
     Ok(Solution {
@@ -346,7 +359,7 @@ pub fn solve_linear(
         status: Status::Converged,
         coefficients: Some(coefficients),
         exact: Some(exact),
-        gamma_ratio: Some(gamma_ratio),
+        derived: Some(derived),
         iterations: 0,
         residual: Some(residual),
         errors: None,
@@ -652,7 +665,7 @@ impl Continuation {
         Ok(Solution {
             alpha: alpha.clone(),
             status: Status::Converged,
-            gamma_ratio: Some(equations.gamma_ratio(&assessed.x)),
+            derived: Some(Derived::of(&equations, &assessed.x, tensor.dim(), alpha)),
             residual: Some(max_norm(&equations.residual(&assessed.x))),
             coefficients: Some(assessed.x),
             exact: None,

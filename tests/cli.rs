@@ -39,7 +39,7 @@ fn solve_prints_one_row_per_alpha_with_17_digits() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "dim,state,scheme,method,setting,order,alpha,converged,status,iterations,residual,digits,a2,a3,gamma_ratio"
+        "dim,state,scheme,method,setting,order,alpha,converged,status,iterations,residual,digits,a2,a3,gamma_ratio,omega_ratio,temperature_ratio,tail_A"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 5);
@@ -150,7 +150,12 @@ fn methods_on_the_command_line() {
     assert!(mc.status.success());
     let text = String::from_utf8(mc.stdout).unwrap();
     let mut lines = text.lines();
-    assert!(lines.next().unwrap().ends_with("gamma_ratio,a2_err,a3_err"));
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .ends_with("gamma_ratio,omega_ratio,temperature_ratio,tail_A,a2_err,a3_err")
+    );
     let row: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(row[3..5], ["montecarlo", "samples=20000;seed=5"]);
     assert!(row[row.len() - 1].parse::<f64>().unwrap() > 0.0);

@@ -55,9 +55,12 @@ fn order_two_linear_is_the_paper_exactly() {
                     "d={dim} {state} alpha={}",
                     s.alpha
                 );
+                // omega_ratio = 1 - a_2 / 16 (eq:omega2), to the last bit.
+                let omega = RBig::ONE - &exact[0] / RBig::from(16);
+                assert_eq!(s.derived.as_ref().unwrap().omega_ratio, to_f64(&omega));
                 // gamma_ratio = 1 + 3 a_2 / 16 (eq:gamma2), to the last bit.
                 assert_eq!(
-                    s.gamma_ratio.unwrap(),
+                    s.gamma_ratio().unwrap(),
                     to_f64(&paper::gamma_ratio(&exact[0]))
                 );
             }
@@ -144,7 +147,7 @@ fn cooling_rate_to_first_order_in_eps() {
         .unwrap();
     let alpha = 0.999999f64;
     let eps = 1.0 - alpha * alpha;
-    let slope = (s[0].gamma_ratio.unwrap() - 1.0) / eps;
+    let slope = (s[0].gamma_ratio().unwrap() - 1.0) / eps;
     assert!((slope + 3.0 / 128.0).abs() < 1e-6, "slope {slope}");
     assert_eq!(format!("{:.4}", slope), "-0.0234");
 }
@@ -191,4 +194,38 @@ fn peng_ohta_numbers() {
         );
     }
     assert!(system.temperature(&Restitution::elastic(), 1.0).is_err());
+}
+
+/// The high-energy tail coefficients of MATH.md at the paper's order, and the heated
+/// temperature ratio `gamma_ratio^(-2/3)`.
+#[test]
+fn tail_coefficients_and_temperature_ratio() {
+    use sonine::derived::{beta_1, collision_prefactor};
+    let d3 = Dimension::integer(3).unwrap();
+    let half = Restitution::parse("0.5").unwrap();
+    for state in [State::Cooling, State::Heated] {
+        let s = linear2(&d3, state)
+            .solve(std::slice::from_ref(&half))
+            .unwrap()
+            .remove(0);
+        let derived = s.derived.unwrap();
+        let mu2 = collision_prefactor(&d3) * 0.5 * 0.75 * derived.gamma_ratio;
+        let expected = match state {
+            State::Cooling => beta_1(&d3) * 3.0 / mu2,
+            State::Heated => 2.0 / 3.0 * (6.0 * beta_1(&d3) / mu2).sqrt(),
+        };
+        assert!((derived.tail_coefficient.unwrap() - expected).abs() < 1e-14 * expected);
+        assert_eq!(derived.temperature_ratio.is_some(), state == State::Heated);
+    }
+    // beta_1 = pi in 3D, 2 in 2D
+    assert!((beta_1(&d3) - std::f64::consts::PI).abs() < 1e-15);
+    assert!((beta_1(&Dimension::integer(2).unwrap()) - 2.0).abs() < 1e-15);
+    let elastic = linear2(&d3, State::Cooling)
+        .solve(&[Restitution::elastic()])
+        .unwrap()
+        .remove(0);
+    assert!(
+        elastic.derived.unwrap().tail_coefficient.is_none(),
+        "no tail without dissipation"
+    );
 }

@@ -252,7 +252,7 @@ fn cooling_branch_loss_is_reported_and_is_a_fold() {
     let Status::BranchLost { at } = lost.status else {
         panic!("expected a lost branch, got {:?}", lost.status)
     };
-    assert!(lost.coefficients.is_none() && lost.gamma_ratio.is_none());
+    assert!(lost.coefficients.is_none() && lost.derived.is_none());
     assert!((0.12..0.14).contains(&at), "lost at {at}");
     let sigma_min = |alpha: f64| {
         let a = Restitution::from_f64(alpha).unwrap();
