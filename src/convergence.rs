@@ -456,27 +456,132 @@ impl MethodStudy {
     }
 }
 
-/// The change of the solution with truncation order at one alpha, both schemes (exact method).
+/// How a sequence of truncations behaves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VerdictKind {
+    /// Successive differences shrink to the last order.
+    Converged,
+    /// Differences shrink, then grow: the series is asymptotic; best at the smallest one.
+    Asymptotic,
+    /// No shrinking run: the first difference is the smallest.
+    Diverging,
+    /// Fewer than three orders have a solution.
+    Undetermined,
+}
+
+impl VerdictKind {
+    /// CSV label.
+    pub fn label(self) -> &'static str {
+        match self {
+            VerdictKind::Converged => "converged",
+            VerdictKind::Asymptotic => "asymptotic",
+            VerdictKind::Diverging => "diverging",
+            VerdictKind::Undetermined => "undetermined",
+        }
+    }
+}
+
+/// The verdict on one sequence, with the best estimate and its error bar.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verdict {
+    /// Which behaviour.
+    pub kind: VerdictKind,
+    /// The order of the estimate.
+    pub best_order: Option<usize>,
+    /// The estimate.
+    pub estimate: Option<f64>,
+    /// Its error bar.
+    pub error: Option<f64>,
+}
+
+/// The verdict rule, on the values `v_N` at the orders that have a solution:
+///
+/// 1. differences `d_i = |v_i - v_{i-1}|` between successive available orders, each at least
+///    the noise floor `1e-13 max |v|`;
+/// 2. **converged** if the smallest difference is the last one, smaller than the one before,
+///    and every difference in the second half of the sequence is below the first one (the
+///    series settles, rather than wandering off and back): estimate `v_last`, error the
+///    geometric tail `d_last r / (1 - r)` with `r` the largest of the last two ratios
+///    `d_i / d_{i-1}` (just `d_last` if `r >= 1`); also when the last difference is at the
+///    noise floor;
+/// 3. **asymptotic** if the smallest difference `d_m` is interior and smaller than the first:
+///    optimal truncation the order of `v_m`, estimate `v_m`, error `d_m`;
+/// 4. **diverging** if the first difference is the smallest (no shrinking run);
+/// 5. **undetermined** with fewer than three values.
+pub fn verdict(orders: &[usize], values: &[f64]) -> Verdict {
+    let undetermined = Verdict {
+        kind: VerdictKind::Undetermined,
+        best_order: None,
+        estimate: None,
+        error: None,
+    };
+    if values.len() < 3 {
+        return undetermined;
+    }
+    let floor = 1e-13 * values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let d: Vec<f64> = values
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs().max(floor))
+        .collect();
+    let m = (0..d.len()).fold(0, |best, i| if d[i] < d[best] { i } else { best });
+    let last = d.len() - 1;
+    let settles = d[d.len() / 2..].iter().all(|x| *x < d[0]);
+    if m == last && d[last] < d[last - 1] && settles || d[last] <= floor {
+        let ratios: Vec<f64> = d.windows(2).rev().take(2).map(|w| w[1] / w[0]).collect();
+        let r = ratios.iter().fold(0.0f64, |a, b| a.max(*b));
+        let tail = if r < 1.0 {
+            d[last] * r / (1.0 - r)
+        } else {
+            d[last]
+        };
+        return Verdict {
+            kind: VerdictKind::Converged,
+            best_order: orders.last().copied(),
+            estimate: values.last().copied(),
+            error: Some(tail.max(floor)),
+        };
+    }
+    if m > 0 && m < last && d[m] < d[0] {
+        return Verdict {
+            kind: VerdictKind::Asymptotic,
+            best_order: Some(orders[m + 1]),
+            estimate: Some(values[m + 1]),
+            error: Some(d[m]),
+        };
+    }
+    Verdict {
+        kind: VerdictKind::Diverging,
+        best_order: None,
+        estimate: None,
+        error: None,
+    }
+}
+
+/// The change of the solution with truncation order, per alpha, in both schemes (exact
+/// method), with a verdict per alpha and scheme on `a_2`.
 #[derive(Clone, Debug)]
 pub struct OrderStudy {
     /// Dimension.
     pub dim: Dimension,
     /// State.
     pub state: State,
-    /// Alpha.
-    pub alpha: Restitution,
+    /// Alphas.
+    pub alphas: Vec<Restitution>,
     /// Highest order.
     pub max_order: usize,
-    /// `(scheme, order, solution)`.
-    pub rows: Vec<(Scheme, usize, Solution)>,
+    /// `(scheme, order, one solution per alpha)`.
+    pub rows: Vec<(Scheme, usize, Vec<Solution>)>,
 }
 
+/// Coefficients shown by the order study: `a_2 .. a_6`.
+pub const STUDY_COEFFICIENTS: usize = 6;
+
 impl OrderStudy {
-    /// Solve at orders `2..=max_order` in both schemes.
+    /// Solve at orders `2..=max_order` in both schemes at every alpha.
     pub fn run(
         dim: &Dimension,
         state: State,
-        alpha: &Restitution,
+        alphas: &[Restitution],
         max_order: usize,
     ) -> Result<Self> {
         let mut rows = Vec::new();
@@ -490,29 +595,46 @@ impl OrderStudy {
                     method: Method::Exact,
                     precision: Precision::Double,
                 };
-                let s = expansion.solve(std::slice::from_ref(alpha))?.remove(0);
-                rows.push((scheme, order, s));
+                rows.push((scheme, order, expansion.solve(alphas)?));
             }
         }
         Ok(OrderStudy {
             dim: dim.clone(),
             state,
-            alpha: alpha.clone(),
+            alphas: alphas.to_vec(),
             max_order,
             rows,
         })
     }
 
-    /// CSV: per (scheme, order) the coefficients `a_2 .. a_Nmax` (empty above the order),
-    /// `gamma_ratio`, and the differences from the previous order of the same scheme.
+    /// `(order, a_2)` of the converged rows of `scheme` at alpha number `index`.
+    pub fn a2_sequence(&self, scheme: Scheme, index: usize) -> (Vec<usize>, Vec<f64>) {
+        self.rows
+            .iter()
+            .filter(|(s, _, _)| *s == scheme)
+            .filter_map(|(_, order, sols)| {
+                sols[index].coefficients.as_ref().map(|a| (*order, a[0]))
+            })
+            .unzip()
+    }
+
+    /// The verdict on `a_2` for `scheme` at alpha number `index`.
+    pub fn verdict(&self, scheme: Scheme, index: usize) -> Verdict {
+        let (orders, values) = self.a2_sequence(scheme, index);
+        verdict(&orders, &values)
+    }
+
+    /// CSV, one row per (scheme, alpha, order): `a_2 .. a_6` (empty above the order),
+    /// `gamma_ratio`, the differences from the previous order of the same scheme (a coefficient
+    /// absent there counts as 0), and the verdict on `a_2` for that (scheme, alpha).
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
-        let ps: Vec<usize> = (2..=self.max_order).collect();
+        let ps: Vec<usize> = (2..=STUDY_COEFFICIENTS.min(self.max_order)).collect();
         let mut header: Vec<String> = [
             "dim",
             "state",
-            "alpha",
             "scheme",
+            "alpha",
             "order",
             "converged",
             "status",
@@ -524,52 +646,178 @@ impl OrderStudy {
         header.push("gamma_ratio".into());
         header.extend(ps.iter().map(|p| format!("delta_a{p}")));
         header.push("delta_gamma_ratio".into());
+        header.extend(["verdict", "best_order", "a2_estimate", "a2_error"].map(String::from));
         w.write_record(&header)?;
         let value =
             |s: &Solution, p: usize| s.coefficients.as_ref().and_then(|a| a.get(p - 2).copied());
         let cell = |x: Option<f64>| x.map(format_float).unwrap_or_default();
-        for (index, (scheme, order, s)) in self.rows.iter().enumerate() {
-            let previous = index
-                .checked_sub(1)
-                .map(|i| &self.rows[i])
-                .filter(|(sc, o, _)| sc == scheme && o + 1 == *order)
-                .map(|(_, _, p)| p);
-            let mut record = vec![
-                self.dim.to_string(),
-                self.state.to_string(),
-                self.alpha.to_string(),
-                scheme.to_string(),
-                order.to_string(),
-                s.converged().to_string(),
-                s.status.label(),
-            ];
-            record.extend(ps.iter().map(|&p| cell(value(s, p))));
-            record.push(cell(s.gamma_ratio()));
-            // a coefficient absent at the previous order counts as zero there
-            let delta = |now: Option<f64>, before: Option<f64>, existed: bool| match (now, previous)
-            {
-                (Some(x), Some(prev)) if prev.converged() => {
-                    Some(x - if existed { before.unwrap_or(0.0) } else { 0.0 })
+        for scheme in [Scheme::Linear, Scheme::Nonlinear] {
+            for (index, alpha) in self.alphas.iter().enumerate() {
+                let v = self.verdict(scheme, index);
+                let mut previous: Option<&Solution> = None;
+                for (_, order, sols) in self.rows.iter().filter(|(s, _, _)| *s == scheme) {
+                    let s = &sols[index];
+                    let mut record = vec![
+                        self.dim.to_string(),
+                        self.state.to_string(),
+                        scheme.to_string(),
+                        alpha.to_string(),
+                        order.to_string(),
+                        s.converged().to_string(),
+                        s.status.label(),
+                    ];
+                    record.extend(ps.iter().map(|&p| cell(value(s, p))));
+                    record.push(cell(s.gamma_ratio()));
+                    let before = previous.filter(|p| p.converged());
+                    let delta = |now: Option<f64>, then: Option<f64>| match (now, before) {
+                        (Some(x), Some(_)) => Some(x - then.unwrap_or(0.0)),
+                        _ => None,
+                    };
+                    record.extend(
+                        ps.iter()
+                            .map(|&p| cell(delta(value(s, p), before.and_then(|b| value(b, p))))),
+                    );
+                    record.push(cell(delta(
+                        s.gamma_ratio(),
+                        before.and_then(|b| b.gamma_ratio()),
+                    )));
+                    record.extend([
+                        v.kind.label().to_string(),
+                        v.best_order.map(|o| o.to_string()).unwrap_or_default(),
+                        cell(v.estimate),
+                        cell(v.error),
+                    ]);
+                    w.write_record(record)?;
+                    previous = Some(s);
                 }
-                _ => None,
-            };
-            record.extend(ps.iter().map(|&p| {
-                cell(delta(
-                    value(s, p),
-                    previous.and_then(|prev| value(prev, p)),
-                    p < *order,
-                ))
-            }));
-            record.push(cell(delta(
-                s.gamma_ratio(),
-                previous.and_then(|prev| prev.gamma_ratio()),
-                true,
-            )));
-            w.write_record(record)?;
+            }
         }
         w.flush().map_err(|source| SonineError::Io {
             path: "<convergence>".into(),
             source,
         })
+    }
+
+    /// SVG: `a_2` against `N`, one curve per alpha, linear and nonlinear side by side (the
+    /// vertical range is that of the values with `|a_2| <= 1`; wilder ones run off the chart).
+    pub fn plot(&self, path: &std::path::Path) -> Result<()> {
+        use plotters::prelude::*;
+        let io = |e: String| SonineError::Io {
+            path: path.display().to_string(),
+            source: std::io::Error::other(e),
+        };
+        let root = SVGBackend::new(path, (1200, 560)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| io(e.to_string()))?;
+        let panels = root.split_evenly((1, 2));
+        let all: Vec<f64> = [Scheme::Linear, Scheme::Nonlinear]
+            .iter()
+            .flat_map(|s| (0..self.alphas.len()).flat_map(move |i| self.a2_sequence(*s, i).1))
+            .collect();
+        // values beyond |a_2| = 1 (wild high-order truncations) run off the chart
+        let (lo, hi) = all
+            .iter()
+            .filter(|v| v.abs() <= 1.0)
+            .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+        let pad = 0.05 * (hi - lo).max(1e-6);
+        for (panel, scheme) in panels.iter().zip([Scheme::Linear, Scheme::Nonlinear]) {
+            let mut chart = ChartBuilder::on(panel)
+                .caption(
+                    format!(
+                        "d = {}, {}, {} scheme: a_2 against N",
+                        self.dim, self.state, scheme
+                    ),
+                    ("sans-serif", 18),
+                )
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(60)
+                .build_cartesian_2d(1.5f64..self.max_order as f64 + 0.5, (lo - pad)..(hi + pad))
+                .map_err(|e| io(e.to_string()))?;
+            chart
+                .configure_mesh()
+                .x_desc("truncation order N")
+                .y_desc("a_2")
+                .x_label_formatter(&|x| format!("{x:.0}"))
+                .draw()
+                .map_err(|e| io(e.to_string()))?;
+            for (i, alpha) in self.alphas.iter().enumerate() {
+                let (orders, values) = self.a2_sequence(scheme, i);
+                let color = Palette99::pick(i).to_rgba();
+                let data: Vec<(f64, f64)> = orders.iter().map(|o| *o as f64).zip(values).collect();
+                chart
+                    .draw_series(LineSeries::new(data.clone(), color.stroke_width(2)))
+                    .map_err(|e| io(e.to_string()))?
+                    .label(format!("alpha = {alpha}"))
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                    });
+                chart
+                    .draw_series(data.into_iter().map(|p| Circle::new(p, 3, color.filled())))
+                    .map_err(|e| io(e.to_string()))?;
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(|e| io(e.to_string()))?;
+        }
+        root.present().map_err(|e| io(e.to_string()))?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn verdict_on_synthetic_sequences() {
+        let orders: Vec<usize> = (2..=12).collect();
+        // geometric convergence to 1 with ratio 0.4: the error bar covers the true limit
+        let geometric: Vec<f64> = orders
+            .iter()
+            .map(|n| 1.0 + 0.4f64.powi(*n as i32))
+            .collect();
+        let v = verdict(&orders, &geometric);
+        assert_eq!(v.kind, VerdictKind::Converged);
+        assert_eq!(v.best_order, Some(12));
+        assert!((v.estimate.unwrap() - 1.0).abs() <= v.error.unwrap() * 1.0001);
+        // alternating asymptotic series: differences shrink to N = 7 then grow
+        let asymptotic: Vec<f64> = orders
+            .iter()
+            .map(|&n| {
+                0.05 + (-1f64).powi(n as i32) * 0.01 * 2f64.powf(((n as f64) - 7.0).abs() * 0.5)
+                    / 2f64.powf(2.5)
+            })
+            .collect();
+        let v = verdict(&orders, &asymptotic);
+        assert_eq!(v.kind, VerdictKind::Asymptotic, "{asymptotic:?}");
+        assert!(
+            matches!(v.best_order, Some(7) | Some(8)),
+            "{:?}",
+            v.best_order
+        );
+        // growing differences from the start
+        let diverging: Vec<f64> = orders
+            .iter()
+            .map(|&n| (1.5f64).powi(n as i32) * (-1f64).powi(n as i32))
+            .collect();
+        assert_eq!(verdict(&orders, &diverging).kind, VerdictKind::Diverging);
+        // wandering off and back (the d = 3 cooling linear a_2 at alpha = 0): the last
+        // difference is the smallest, but the series has not settled
+        let wandering = [
+            0.198, 0.121, 0.200, 0.110, 0.260, 0.028, 1.026, -0.210, -0.681, -0.419, -0.484,
+        ];
+        assert_eq!(verdict(&orders, &wandering).kind, VerdictKind::Diverging);
+        // too few values
+        assert_eq!(
+            verdict(&[2, 3], &[0.1, 0.2]).kind,
+            VerdictKind::Undetermined
+        );
+        // converged to the noise floor
+        let flat = vec![0.25; 11];
+        assert_eq!(verdict(&orders, &flat).kind, VerdictKind::Converged);
     }
 }

@@ -61,8 +61,8 @@ enum Command {
         /// Truncation order N (--over order: the highest order).
         #[arg(long, value_name = "N")]
         order: String,
-        /// One coefficient of restitution in [0, 1].
-        #[arg(long, value_name = "A")]
+        /// Coefficient of restitution in [0, 1] (--over order: a list, 0,0.5 or 0:0.1:1).
+        #[arg(long, value_name = "A", allow_hyphen_values = true)]
         alpha: String,
         /// The scheme of the solved a_p in --over method (linear or nonlinear).
         #[arg(long, value_name = "SCHEME", default_value = "linear")]
@@ -83,7 +83,8 @@ enum Command {
         /// "_summary.csv"; without --out the summary goes to stderr).
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
-        /// --over method: also draw error against time as an SVG.
+        /// Also draw an SVG: error against time (--over method) or a_2 against N per alpha
+        /// (--over order).
         #[arg(long, value_name = "FILE.svg")]
         plot: Option<PathBuf>,
     },
@@ -256,10 +257,16 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             let dim = Dimension::parse(&dim)?;
             let state = state.parse::<State>()?;
             let truncation = parse_order(&order)?;
-            let alpha = Restitution::parse(&alpha)?;
+            let alphas = Restitution::parse_list(&alpha)?;
             let create = |path: &PathBuf| report::create_file(path);
             match over.as_str() {
                 "method" => {
+                    let [alpha] = alphas.as_slice() else {
+                        return Err(SonineError::invalid(
+                            "alpha",
+                            "--over method takes one alpha",
+                        ));
+                    };
                     let expansion = Expansion {
                         dim,
                         state,
@@ -270,7 +277,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                     };
                     let settings =
                         convergence::default_settings(truncation, parse_count("seed", &seed, 0)?);
-                    let study = convergence::MethodStudy::run(&expansion, &alpha, &settings)?;
+                    let study = convergence::MethodStudy::run(&expansion, alpha, &settings)?;
                     match &out {
                         Some(path) => {
                             study.write(create(path)?)?;
@@ -293,10 +300,13 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                 }
                 "order" => {
                     let study =
-                        convergence::OrderStudy::run(&dim, state, &alpha, truncation.order)?;
+                        convergence::OrderStudy::run(&dim, state, &alphas, truncation.order)?;
                     match &out {
                         Some(path) => study.write(create(path)?)?,
                         None => study.write(std::io::stdout().lock())?,
+                    }
+                    if let Some(svg) = &plot {
+                        study.plot(svg)?;
                     }
                 }
                 other => {

@@ -233,12 +233,20 @@ pub fn convergence_case() -> (Expansion, Restitution) {
 
 /// File stem of the error-against-time study in `tables/`.
 pub const CONVERGENCE_STEM: &str = "convergence_d3_hcs_N6_alpha0.5";
-/// File of the truncation-order study in `tables/` (d = 3, cooling, alpha = 0.5, N = 2..12).
-pub const ORDER_FILE: &str = "convergence_order_d3_hcs_alpha0.5.csv";
 /// The stability report in `tables/`.
 pub const STABILITY_FILE: &str = "stability.csv";
-/// Highest order of the truncation-order study in `tables/`.
+/// Highest order of the truncation-order studies in `tables/`.
 pub const ORDER_MAX: usize = 12;
+
+/// The alphas of the truncation-order studies in `tables/`: `0:0.1:1`.
+pub fn order_alphas() -> Vec<Restitution> {
+    Restitution::parse_list("0:0.1:1").expect("the grid is valid")
+}
+
+/// File stem of a truncation-order study in `tables/`: `convergence_d{d}_{state}`.
+pub fn order_stem(dim: &Dimension, state: State) -> String {
+    format!("convergence_d{dim}_{}", state.name())
+}
 
 /// Compute and write every table into `dir`; returns the paths written.
 pub fn write_tables(dir: &Path) -> Result<Vec<String>> {
@@ -264,10 +272,17 @@ pub fn write_tables(dir: &Path) -> Result<Vec<String>> {
     study.write_summary(create_file(&summary)?)?;
     study.plot(&svg)?;
     written.extend([csv, summary, svg]);
-    let order = convergence::OrderStudy::run(&expansion.dim, expansion.state, &alpha, ORDER_MAX)?;
-    let path = dir.join(ORDER_FILE);
-    order.write(create_file(&path)?)?;
-    written.push(path);
+    for (dim, state) in table_cases() {
+        let study = convergence::OrderStudy::run(&dim, state, &order_alphas(), ORDER_MAX)?;
+        let stem = order_stem(&dim, state);
+        let (csv, svg) = (
+            dir.join(format!("{stem}.csv")),
+            dir.join(format!("{stem}.svg")),
+        );
+        study.write(create_file(&csv)?)?;
+        study.plot(&svg)?;
+        written.extend([csv, svg]);
+    }
     let path = dir.join(STABILITY_FILE);
     crate::stability::write(
         &crate::stability::run(&crate::stability::default_cases())?,

@@ -8,8 +8,8 @@
 
 use sonine::convergence::{MethodStudy, OrderStudy, default_settings};
 use sonine::report::{
-    CONVERGENCE_STEM, CumulantTable, ORDER_FILE, ORDER_MAX, STABILITY_FILE, convergence_case,
-    table_alphas, table_cases,
+    CONVERGENCE_STEM, CumulantTable, ORDER_MAX, STABILITY_FILE, convergence_case, order_alphas,
+    order_stem, table_alphas, table_cases,
 };
 use std::path::Path;
 
@@ -108,10 +108,38 @@ fn convergence_tables_are_current() {
         Some("slope"),
     );
     assert!(checked_in(&format!("{CONVERGENCE_STEM}.svg")).contains("<svg"));
+}
 
-    let order = OrderStudy::run(&expansion.dim, expansion.state, &alpha, ORDER_MAX).unwrap();
-    let fresh = render(|out| order.write(out).unwrap());
-    assert_same_csv(ORDER_FILE, &checked_in(ORDER_FILE), &fresh, &[], None);
+#[test]
+fn truncation_order_tables_are_current() {
+    for (dim, state) in table_cases() {
+        let study = OrderStudy::run(&dim, state, &order_alphas(), ORDER_MAX).unwrap();
+        let name = format!("{}.csv", order_stem(&dim, state));
+        let fresh = render(|out| study.write(out).unwrap());
+        assert_same_csv(&name, &checked_in(&name), &fresh, &[], None);
+        assert!(checked_in(&format!("{}.svg", order_stem(&dim, state))).contains("<svg"));
+        // the heated Sonine series converges at every alpha, in both schemes (d = 2, 3)
+        if state == sonine::equations::State::Heated {
+            for scheme in [
+                sonine::equations::Scheme::Linear,
+                sonine::equations::Scheme::Nonlinear,
+            ] {
+                for (i, alpha) in study.alphas.iter().enumerate() {
+                    let v = study.verdict(scheme, i);
+                    assert_eq!(
+                        v.kind,
+                        sonine::convergence::VerdictKind::Converged,
+                        "d={dim} {scheme} alpha={alpha}"
+                    );
+                    assert!(
+                        v.error.unwrap() < 1e-5,
+                        "d={dim} {scheme} alpha={alpha}: error bar {:?}",
+                        v.error
+                    );
+                }
+            }
+        }
+    }
 }
 
 #[test]
