@@ -128,6 +128,14 @@ enum Command {
         #[arg(long, value_name = "FILE", default_value = "tables/stability.csv")]
         out: PathBuf,
     },
+    /// Every number the paper states: the paper's value, sonine's at the paper's order, and
+    /// with the best truncation; disagreements between the paper's text and its formulas are
+    /// flagged, never fudged.
+    Paper {
+        /// table (aligned text) or csv.
+        #[arg(long, value_name = "FORMAT", default_value = "table")]
+        format: String,
+    },
     /// Regenerate the CSV tables of tables/ (a_2, a_3 against alpha for d = 2, 3, both states,
     /// orders 2..8, linear and nonlinear, beside the paper's closed form).
     Table {
@@ -347,6 +355,24 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             let rows = sonine::stability::run(&sonine::stability::default_cases())?;
             sonine::stability::write(&rows, report::create_file(&out)?)?;
             eprintln!("wrote {}", out.display());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Paper { format } => {
+            let csv_format = match format.as_str() {
+                "table" => false,
+                "csv" => true,
+                other => {
+                    return Err(SonineError::invalid(
+                        "format",
+                        format!("unknown format '{other}' (expected table or csv)"),
+                    ));
+                }
+            };
+            sonine::paper::write_report(
+                &sonine::paper::report()?,
+                csv_format,
+                std::io::stdout().lock(),
+            )?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Table { out } => {

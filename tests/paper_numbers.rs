@@ -229,3 +229,45 @@ fn tail_coefficients_and_temperature_ratio() {
         "no tail without dissipation"
     );
 }
+
+/// `sonine paper`: every stated number is reproduced at the paper's order, except the one
+/// where the paper's text contradicts its own formula, which is flagged, not fudged.
+#[test]
+fn paper_report_reproduces_every_stated_number() {
+    let lines = paper::report().unwrap();
+    assert_eq!(lines.len(), 15);
+    for l in &lines {
+        let swapped = l.quantity.contains("0.6 <= alpha < 1");
+        if swapped {
+            assert!(l.note.contains("swapped"), "{l:?}");
+        }
+        if swapped && l.quantity.contains("d = 2") {
+            assert!(!l.matches, "the 2D bound of the text fails: {l:?}");
+        } else {
+            assert!(
+                l.matches,
+                "{}: paper {}, sonine {}",
+                l.quantity, l.paper, l.rounded
+            );
+        }
+    }
+    let find = |q: &str| lines.iter().find(|l| l.quantity.starts_with(q)).unwrap();
+    // the converged first-order cooling-rate coefficient, between the paper's and Sela-Goldhirsch's
+    let c = find("gamma/gamma_0").best.unwrap();
+    assert!((c + 0.025256).abs() < 1e-5, "{c}");
+    // the heated state's converged a_2 at alpha = 0, d = 3
+    assert!(
+        (find("heated max a_2 = a_2(alpha = 0) (d = 3)")
+            .best
+            .unwrap()
+            - 0.065373)
+            .abs()
+            < 1e-5
+    );
+    // the zero of a_2 moves slightly with the order
+    let zero = find("alpha where a_2 = 0").best.unwrap();
+    assert!(
+        (zero - 0.6967).abs() < 1e-3
+            && (find("alpha where a_2 = 0").at_paper_order - 0.5f64.sqrt()).abs() < 1e-9
+    );
+}
