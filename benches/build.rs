@@ -84,7 +84,7 @@ fn table(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(60));
     let dir = std::env::temp_dir().join("sonine-bench-tables");
     group.bench_function("sonine_table", |b| {
-        b.iter(|| sonine::report::write_tables(&dir).unwrap())
+        b.iter(|| sonine::report::write_tables(&dir, false).unwrap())
     });
     group.finish();
 }

@@ -142,6 +142,10 @@ enum Command {
         /// Directory to write into.
         #[arg(long, value_name = "DIR", default_value = "tables")]
         out: PathBuf,
+        /// Also draw the paper's Fig. 1 and Fig. 2 (a_2 against alpha, d = 2, 3, orders 2..8,
+        /// both schemes) into DIR/figures/.
+        #[arg(long)]
+        plots: bool,
     },
 }
 
@@ -375,8 +379,8 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             )?;
             Ok(ExitCode::SUCCESS)
         }
-        Command::Table { out } => {
-            for path in report::write_tables(&out)? {
+        Command::Table { out, plots } => {
+            for path in report::write_tables(&out, plots)? {
                 eprintln!("wrote {path}");
             }
             Ok(ExitCode::SUCCESS)

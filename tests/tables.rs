@@ -83,6 +83,18 @@ fn cumulant_tables_are_current() {
         let table = CumulantTable::compute(&dim, state, &alphas).unwrap();
         let fresh = render(|out| table.write(out).unwrap());
         assert_same_csv(&name, &checked_in(&name), &fresh, &[], None);
+        // the figure drawn from this table is the checked-in one (no stale figures)
+        let figure = CumulantTable::figure_name(&dim, state);
+        let path =
+            std::env::temp_dir().join(format!("sonine-test-{}-{figure}", std::process::id()));
+        table.plot(&dim, state, &path).unwrap();
+        let drawn = std::fs::read_to_string(&path).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        assert_eq!(
+            drawn,
+            checked_in(&format!("figures/{figure}")),
+            "{figure} is stale; regenerate with `sonine table --plots`"
+        );
     }
 }
 
