@@ -37,6 +37,7 @@ pub mod basis;
 pub mod collision;
 pub mod convergence;
 pub mod derived;
+pub mod distribution;
 pub mod equations;
 pub mod error;
 pub mod integrand;

@@ -120,6 +120,31 @@ enum Command {
         )]
         seed: String,
     },
+    /// The truncated distribution f(c)/phi(c) = 1 + sum a_p S_p(c^2) on a grid of speeds, with
+    /// phi, f, log f and the high-energy tail law; reports on stderr where f turns negative.
+    Distribution {
+        /// Spatial dimension d >= 1.
+        #[arg(long, value_name = "D")]
+        dim: String,
+        /// hcs or heated.
+        #[arg(long, value_name = "STATE")]
+        state: String,
+        /// linear or nonlinear.
+        #[arg(long, value_name = "SCHEME", default_value = "nonlinear")]
+        scheme: String,
+        /// Truncation order N >= 2.
+        #[arg(long, value_name = "N")]
+        order: String,
+        /// One coefficient of restitution in [0, 1].
+        #[arg(long, value_name = "A")]
+        alpha: String,
+        /// Largest speed c.
+        #[arg(long, value_name = "C", default_value = "6")]
+        cmax: String,
+        /// Grid step in c.
+        #[arg(long, value_name = "H", default_value = "0.05")]
+        step: String,
+    },
     /// The stability report: stiff and extreme cases (alpha = 0, alpha = 1 - 1e-12, d = 1,
     /// d = 20, high order, a lost branch) in f64 and double-double, with condition numbers,
     /// residuals, digits and the f64-versus-double-double difference.
@@ -352,6 +377,50 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                     "sonine: the physical branch was lost below alpha = {at}; every root listed is spurious"
                 );
                 return Ok(ExitCode::from(3));
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Distribution {
+            dim,
+            state,
+            scheme,
+            order,
+            alpha,
+            cmax,
+            step,
+        } => {
+            let number = |flag: &'static str, text: &str| -> sonine::Result<f64> {
+                text.trim()
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| SonineError::invalid(flag, format!("'{text}' is not a number")))
+            };
+            let truncation = parse_order(&order)?;
+            let expansion = Expansion {
+                dim: Dimension::parse(&dim)?,
+                state: state.parse::<State>()?,
+                scheme: scheme.parse::<Scheme>()?,
+                truncation,
+                method: Method::Exact,
+                precision: Precision::Double,
+            };
+            let alphas = Restitution::parse_list(&alpha)?;
+            let alpha = sonine::distribution::single_alpha(&alphas)?;
+            let solution = expansion.solve(std::slice::from_ref(alpha))?.remove(0);
+            let profile = sonine::distribution::Profile::new(
+                &solution,
+                &expansion.dim,
+                expansion.state,
+                truncation,
+                number("cmax", &cmax)?,
+                number("step", &step)?,
+            )?;
+            profile.write(std::io::stdout().lock())?;
+            if let Some(c) = profile.first_negative {
+                eprintln!(
+                    "sonine: the truncated f turns negative at c = {c:.6} (a truncated Sonine series is not a distribution there)"
+                );
             }
             Ok(ExitCode::SUCCESS)
         }

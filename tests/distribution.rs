@@ -1,0 +1,65 @@
+//! The truncated distribution: its values, where it turns negative, and its tail law.
+
+use sonine::distribution::Profile;
+use sonine::equations::{Scheme, State};
+use sonine::method::Method;
+use sonine::solve::{Expansion, Precision};
+use sonine::{Dimension, Restitution, Truncation};
+
+fn profile(state: State, scheme: Scheme, order: usize, alpha: &str) -> Profile {
+    let e = Expansion {
+        dim: Dimension::integer(3).unwrap(),
+        state,
+        scheme,
+        truncation: Truncation::new(order).unwrap(),
+        method: Method::Exact,
+        precision: Precision::Double,
+    };
+    let s = e
+        .solve(&[Restitution::parse(alpha).unwrap()])
+        .unwrap()
+        .remove(0);
+    Profile::new(&s, &e.dim, state, e.truncation, 5.0, 0.25).unwrap()
+}
+
+#[test]
+fn order_two_is_one_plus_a2_s2() {
+    let p = profile(State::Cooling, Scheme::Linear, 2, "0");
+    let a2 = 16.0 / 81.0;
+    for (c, r) in p.c.iter().zip(&p.ratio) {
+        let x = c * c;
+        let s2 = x * x / 2.0 - 2.5 * x + 15.0 / 8.0; // S_2 in d = 3
+        assert!((r - (1.0 + a2 * s2)).abs() < 1e-14, "c = {c}");
+    }
+    // 1 + a2 S_2 >= 1 - 1.25 a2 > 0: no negative region at N = 2
+    assert!(p.first_negative.is_none());
+    // HCS tail exp(-A c), A = beta_1 d / mu_2 = 3 pi / (K_3 * (1/2) * gamma_ratio)
+    let gamma = 1.0 + 3.0 * a2 / 16.0;
+    let k3 = 4.0 * std::f64::consts::PI / (2.0 * std::f64::consts::PI).sqrt();
+    let a = 3.0 * std::f64::consts::PI / (k3 * 0.5 * gamma);
+    assert!((p.tail_log(2.0).unwrap() + 2.0 * a).abs() < 1e-12);
+}
+
+#[test]
+fn wild_truncations_turn_negative_and_it_is_located() {
+    // the linear N = 8 cooling state at alpha = 0 (a_2 = 1.03): f < 0 near c = 0.6
+    let p = profile(State::Cooling, Scheme::Linear, 8, "0");
+    let c = p
+        .first_negative
+        .expect("this truncation is not a distribution");
+    assert!((0.5..0.75).contains(&c), "{c}");
+    // the heated state at the same order is positive on the grid
+    let h = profile(State::Heated, Scheme::Nonlinear, 8, "0");
+    assert!(h.first_negative.is_none());
+    assert!(h.ratio.iter().all(|r| *r > 0.0));
+}
+
+#[test]
+fn no_tail_at_alpha_one() {
+    let p = profile(State::Heated, Scheme::Nonlinear, 4, "1");
+    assert!(p.tail_log(1.0).is_none());
+    assert!(
+        p.ratio.iter().all(|r| (r - 1.0).abs() < 1e-15),
+        "a = 0 at alpha = 1"
+    );
+}
