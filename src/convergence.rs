@@ -624,8 +624,8 @@ impl OrderStudy {
         verdict(&orders, &values)
     }
 
-    /// CSV, one row per (scheme, alpha, order): `a_2 .. a_6` (empty above the order),
-    /// `gamma_ratio`, the differences from the previous order of the same scheme (a coefficient
+    /// CSV, one row per (scheme, alpha, order): `a_2 .. a_6` (empty above the order), the
+    /// derived `gamma_ratio`, `omega_ratio`, `temperature_ratio` (heated), `tail_A`, the differences from the previous order of the same scheme (a coefficient
     /// absent there counts as 0), and the verdict on `a_2` for that (scheme, alpha).
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
@@ -643,7 +643,9 @@ impl OrderStudy {
         .map(|s| s.to_string())
         .collect();
         header.extend(ps.iter().map(|p| format!("a{p}")));
-        header.push("gamma_ratio".into());
+        header.extend(
+            ["gamma_ratio", "omega_ratio", "temperature_ratio", "tail_A"].map(String::from),
+        );
         header.extend(ps.iter().map(|p| format!("delta_a{p}")));
         header.push("delta_gamma_ratio".into());
         header.extend(["verdict", "best_order", "a2_estimate", "a2_error"].map(String::from));
@@ -667,7 +669,11 @@ impl OrderStudy {
                         s.status.label(),
                     ];
                     record.extend(ps.iter().map(|&p| cell(value(s, p))));
-                    record.push(cell(s.gamma_ratio()));
+                    let d = s.derived.as_ref();
+                    record.push(cell(d.map(|d| d.gamma_ratio)));
+                    record.push(cell(d.map(|d| d.omega_ratio)));
+                    record.push(cell(d.and_then(|d| d.temperature_ratio)));
+                    record.push(cell(d.and_then(|d| d.tail_coefficient)));
                     let before = previous.filter(|p| p.converged());
                     let delta = |now: Option<f64>, then: Option<f64>| match (now, before) {
                         (Some(x), Some(_)) => Some(x - then.unwrap_or(0.0)),
