@@ -587,14 +587,7 @@ impl OrderStudy {
         let mut rows = Vec::new();
         for scheme in [Scheme::Linear, Scheme::Nonlinear] {
             for order in 2..=max_order {
-                let expansion = Expansion {
-                    dim: dim.clone(),
-                    state,
-                    scheme,
-                    truncation: Truncation::new(order)?,
-                    method: Method::Exact,
-                    precision: Precision::Double,
-                };
+                let expansion = Expansion::exact(dim, state, scheme, order)?;
                 rows.push((scheme, order, expansion.solve(alphas)?));
             }
         }

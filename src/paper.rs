@@ -77,9 +77,8 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
     use crate::convergence::{OrderStudy, VerdictKind};
     use crate::derived::HeatedSystem;
     use crate::equations::Scheme;
-    use crate::method::Method;
-    use crate::params::{Truncation, to_f64};
-    use crate::solve::{Expansion, Precision};
+    use crate::params::to_f64;
+    use crate::solve::Expansion;
 
     let d2 = Dimension::integer(2)?;
     let d3 = Dimension::integer(3)?;
@@ -117,16 +116,7 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
         };
         Ok((v.estimate, how))
     };
-    let expansion = |dim: &Dimension, state, scheme, order| -> crate::error::Result<Expansion> {
-        Ok(Expansion {
-            dim: dim.clone(),
-            state,
-            scheme,
-            truncation: Truncation::new(order)?,
-            method: Method::Exact,
-            precision: Precision::Double,
-        })
-    };
+    let expansion = Expansion::exact;
     let fixed = |n: usize| move |x: f64| format!("{x:.n$}");
     let mut lines = Vec::new();
 

@@ -9,8 +9,8 @@ use crate::equations::{Scheme, State};
 use crate::error::{Result, SonineError};
 use crate::method::Method;
 use crate::paper;
-use crate::params::{Dimension, Restitution, Truncation, to_f64};
-use crate::solve::{Expansion, Precision, Solution};
+use crate::params::{Dimension, Restitution, to_f64};
+use crate::solve::{Expansion, Solution};
 use std::io::Write;
 use std::path::Path;
 
@@ -138,14 +138,7 @@ impl CumulantTable {
         let mut a3_columns = Vec::new();
         for scheme in [Scheme::Linear, Scheme::Nonlinear] {
             for order in TABLE_ORDERS {
-                let expansion = Expansion {
-                    dim: dim.clone(),
-                    state,
-                    scheme,
-                    truncation: Truncation::new(order)?,
-                    method: Method::Exact,
-                    precision: Precision::Double,
-                };
+                let expansion = Expansion::exact(dim, state, scheme, order)?;
                 let solutions = expansion.solve(alphas)?;
                 let coefficient =
                     |s: &Solution, p: usize| s.coefficients.as_ref().map(|a| a[p - 2]);
@@ -323,14 +316,13 @@ pub fn create_file(path: &Path) -> Result<std::fs::File> {
 /// alpha = 0.5, Monte Carlo seed 1.
 pub fn convergence_case() -> (Expansion, Restitution) {
     (
-        Expansion {
-            dim: Dimension::integer(3).expect("3 is a valid dimension"),
-            state: State::Cooling,
-            scheme: Scheme::Linear,
-            truncation: Truncation::new(6).expect("6 is a valid order"),
-            method: Method::Exact,
-            precision: Precision::Double,
-        },
+        Expansion::exact(
+            &Dimension::integer(3).expect("3 is a valid dimension"),
+            State::Cooling,
+            Scheme::Linear,
+            6,
+        )
+        .expect("6 is a valid order"),
         Restitution::parse("0.5").expect("0.5 is a valid alpha"),
     )
 }

@@ -12,10 +12,9 @@
 use crate::collision::{CollisionTensor, Scope};
 use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::Result;
-use crate::method::Method;
 use crate::params::{Dimension, Restitution, Truncation};
 use crate::report::format_float;
-use crate::solve::{Continuation, Expansion, Precision, Solution, newton};
+use crate::solve::{Continuation, Expansion, Solution, newton};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::io::Write;
@@ -90,14 +89,7 @@ impl RootSearch {
         seed: u64,
     ) -> Result<Self> {
         let tensor = CollisionTensor::build(dim, truncation, Scope::Quadratic);
-        let expansion = Expansion {
-            dim: dim.clone(),
-            state,
-            scheme: Scheme::Nonlinear,
-            truncation,
-            method: Method::Exact,
-            precision: Precision::Double,
-        };
+        let expansion = Expansion::exact(dim, state, Scheme::Nonlinear, truncation.order)?;
         let branch = expansion
             .solve_with(&tensor, std::slice::from_ref(alpha))?
             .remove(0);

@@ -176,6 +176,18 @@ impl std::str::FromStr for Precision {
 }
 
 impl Expansion {
+    /// The expansion of order `order` with the exact method in `f64` (the default setting).
+    pub fn exact(dim: &Dimension, state: State, scheme: Scheme, order: usize) -> Result<Self> {
+        Ok(Expansion {
+            dim: dim.clone(),
+            state,
+            scheme,
+            truncation: Truncation::new(order)?,
+            method: Method::Exact,
+            precision: Precision::Double,
+        })
+    }
+
     /// Build the collision moments this expansion needs (only the linear entries for the
     /// linear scheme) by its method, and solve at every alpha, in the order given.
     pub fn solve(&self, alphas: &[Restitution]) -> Result<Vec<Solution>> {
@@ -791,6 +803,17 @@ struct Assessed {
 
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// Norm-wise relative difference `|x - y| / |y|` (`|x - y|` if `y = 0`).
+pub fn relative_difference(x: &[f64], y: &[f64]) -> f64 {
+    let diff: Vec<f64> = x.iter().zip(y).map(|(a, b)| a - b).collect();
+    let scale = norm(y);
+    if scale == 0.0 {
+        norm(&diff)
+    } else {
+        norm(&diff) / scale
+    }
 }
 
 /// Correct significant digits of a vector of norm `size` with error of norm `error`, including

@@ -5,10 +5,9 @@
 use crate::collision::CollisionTensor;
 use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::{Result, SonineError};
-use crate::method::Method;
-use crate::params::{Dimension, Restitution, Truncation};
+use crate::params::{Dimension, Restitution};
 use crate::report::format_float;
-use crate::solve::{Expansion, Precision, Solution};
+use crate::solve::{Expansion, Precision, Solution, relative_difference};
 use faer::Mat;
 use std::io::Write;
 use std::time::Instant;
@@ -51,14 +50,13 @@ fn case(
 ) -> StabilityCase {
     StabilityCase {
         name,
-        expansion: Expansion {
-            dim: Dimension::parse(d).expect("case dimension"),
+        expansion: Expansion::exact(
+            &Dimension::parse(d).expect("case dimension"),
             state,
             scheme,
-            truncation: Truncation::new(order).expect("case order"),
-            method: Method::Exact,
-            precision: Precision::Double,
-        },
+            order,
+        )
+        .expect("case order"),
         alpha: Restitution::parse(alpha).expect("case alpha"),
     }
 }
@@ -138,16 +136,7 @@ impl StabilityRow {
         };
         let double_double = refined.solve_with(&tensor, alphas)?.remove(0);
         let difference = match (&double.coefficients, &double_double.coefficients) {
-            (Some(x), Some(y)) => {
-                let norm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
-                let diff = x
-                    .iter()
-                    .zip(y)
-                    .map(|(a, b)| (a - b).powi(2))
-                    .sum::<f64>()
-                    .sqrt();
-                Some(if norm == 0.0 { diff } else { diff / norm })
-            }
+            (Some(x), Some(y)) => Some(relative_difference(x, y)),
             _ => None,
         };
         Ok(StabilityRow {
