@@ -77,6 +77,29 @@ fn numerical_builds(c: &mut Criterion) {
     group.finish();
 }
 
+fn dsmc(c: &mut Criterion) {
+    let mut group = c.benchmark_group("dsmc");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(10));
+    // 10^4 particles x 20 collisions per particle (plus 1 of relaxation) = 105 000 collisions
+    let setup = sonine::dsmc::DsmcSetup {
+        dim: Dimension::integer(3).unwrap(),
+        state: State::Cooling,
+        alpha: Restitution::parse("0.8").unwrap(),
+        particles: 10_000,
+        collisions_per_particle: 20,
+        relaxation: 1,
+        replicas: 1,
+        seed: 1,
+    };
+    group.throughput(criterion::Throughput::Elements(105_000));
+    group.bench_function("d3_one_core_105k_collisions", |b| {
+        b.iter(|| setup.run(None).unwrap())
+    });
+    group.finish();
+}
+
 fn table(c: &mut Criterion) {
     let mut group = c.benchmark_group("table");
     group
@@ -121,6 +144,7 @@ criterion_group!(
     high_order_build,
     numerical_builds,
     solves,
+    dsmc,
     table
 );
 criterion_main!(benches);

@@ -38,6 +38,7 @@ pub mod collision;
 pub mod convergence;
 pub mod derived;
 pub mod distribution;
+pub mod dsmc;
 pub mod equations;
 pub mod error;
 pub mod integrand;

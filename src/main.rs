@@ -145,6 +145,40 @@ enum Command {
         #[arg(long, value_name = "H", default_value = "0.05")]
         step: String,
     },
+    /// Direct Simulation Monte Carlo of the homogeneous Enskog-Boltzmann equation (ground
+    /// truth): a_2, a_3, a_4 with block-average errors, gamma_ratio, and for the heated state
+    /// <v^2> at xi_0^2 = 1. One CSV row on stdout; progress on stderr.
+    Dsmc {
+        /// Spatial dimension, a whole number 1..16.
+        #[arg(long, value_name = "D")]
+        dim: String,
+        /// hcs or heated.
+        #[arg(long, value_name = "STATE")]
+        state: String,
+        /// One coefficient of restitution in [0, 1].
+        #[arg(long, value_name = "A")]
+        alpha: String,
+        /// Particles per replica.
+        #[arg(long, value_name = "N", default_value = "10000")]
+        particles: String,
+        /// Measured collisions per particle (after relaxation), per replica.
+        #[arg(long, value_name = "C", default_value = "200")]
+        collisions_per_particle: String,
+        /// Relaxation, collisions per particle, before measuring.
+        #[arg(long, value_name = "C", default_value = "50")]
+        relaxation: String,
+        /// Independent replicas, run in parallel.
+        #[arg(long, value_name = "R", default_value = "2")]
+        replicas: String,
+        /// Seed (same seed, same output, on any number of threads).
+        #[arg(
+            long,
+            value_name = "S",
+            default_value = "1",
+            allow_hyphen_values = true
+        )]
+        seed: String,
+    },
     /// The stability report: stiff and extreme cases (alpha = 0, alpha = 1 - 1e-12, d = 1,
     /// d = 20, high order, a lost branch) in f64 and double-double, with condition numbers,
     /// residuals, digits and the f64-versus-double-double difference.
@@ -422,6 +456,42 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                     "sonine: the truncated f turns negative at c = {c:.6} (a truncated Sonine series is not a distribution there)"
                 );
             }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Dsmc {
+            dim,
+            state,
+            alpha,
+            particles,
+            collisions_per_particle,
+            relaxation,
+            replicas,
+            seed,
+        } => {
+            let setup = sonine::dsmc::DsmcSetup {
+                dim: Dimension::parse(&dim)?,
+                state: state.parse::<State>()?,
+                alpha: Restitution::parse(&alpha)?,
+                particles: parse_count("particles", &particles, 16)? as usize,
+                collisions_per_particle: parse_count(
+                    "collisions-per-particle",
+                    &collisions_per_particle,
+                    1,
+                )? as usize,
+                relaxation: parse_count("relaxation", &relaxation, 0)? as usize,
+                replicas: parse_count("replicas", &replicas, 1)? as usize,
+                seed: parse_count("seed", &seed, 0)?,
+            };
+            let bar = indicatif::ProgressBar::new(setup.replicas as u64);
+            let result = setup.run(Some(&bar))?;
+            bar.finish_and_clear();
+            result.write(std::io::stdout().lock())?;
+            eprintln!(
+                "sonine: {} collisions in {:.2} s ({:.2e} per second)",
+                result.collisions,
+                result.seconds,
+                result.collisions as f64 / result.seconds
+            );
             Ok(ExitCode::SUCCESS)
         }
         Command::Stability { out } => {

@@ -235,3 +235,55 @@ fn convergence_over_order_and_method() {
     assert_eq!(bad.status.code(), Some(2));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn dsmc_on_the_command_line() {
+    let args = [
+        "dsmc",
+        "--dim",
+        "3",
+        "--state",
+        "hcs",
+        "--alpha",
+        "0.9",
+        "--particles",
+        "1000",
+        "--collisions-per-particle",
+        "20",
+        "--relaxation",
+        "5",
+        "--seed",
+        "4",
+    ];
+    let out = sonine(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.starts_with(
+            "dim,state,alpha,particles,replicas,collisions_per_particle,seed,a2,a2_err"
+        )
+    );
+    assert_eq!(text.lines().count(), 2);
+    let again = sonine(&args);
+    let strip = |t: &str| {
+        t.lines()
+            .nth(1)
+            .unwrap()
+            .rsplit_once(',')
+            .unwrap()
+            .0
+            .to_string()
+    };
+    assert_eq!(
+        strip(&text),
+        strip(&String::from_utf8(again.stdout).unwrap()),
+        "same seed, same numbers"
+    );
+    let bad = sonine(&["dsmc", "--dim", "2.5", "--state", "hcs", "--alpha", "0.5"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8(bad.stderr).unwrap().contains("--dim"));
+}

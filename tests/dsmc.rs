@@ -1,0 +1,145 @@
+//! DSMC against the Sonine solution and against itself: the elastic Maxwellian, agreement at
+//! alpha = 0.9, the heated stationary temperature, reproducibility, and honest error bars.
+
+use sonine::derived::collision_prefactor;
+use sonine::dsmc::{DsmcResult, DsmcSetup};
+use sonine::equations::{Scheme, State};
+use sonine::solve::Expansion;
+use sonine::{Dimension, Restitution};
+
+fn run(d: u32, state: State, alpha: &str, seed: u64) -> DsmcResult {
+    DsmcSetup {
+        dim: Dimension::integer(d).unwrap(),
+        state,
+        alpha: Restitution::parse(alpha).unwrap(),
+        particles: 10_000,
+        collisions_per_particle: 200,
+        relaxation: 20,
+        replicas: 2,
+        seed,
+    }
+    .run(None)
+    .unwrap()
+}
+
+fn sonine(d: u32, state: State, alpha: &str) -> Vec<f64> {
+    Expansion::exact(&Dimension::integer(d).unwrap(), state, Scheme::Nonlinear, 8)
+        .unwrap()
+        .solve(&[Restitution::parse(alpha).unwrap()])
+        .unwrap()
+        .remove(0)
+        .coefficients
+        .unwrap()
+}
+
+#[test]
+fn elastic_gas_is_maxwellian() {
+    let r = run(3, State::Cooling, "1", 3);
+    for e in &r.a[..2] {
+        assert!(e.value.abs() < 4.0 * e.error, "{e:?}");
+        assert!(e.error < 2e-3);
+    }
+    assert!(r.gamma_ratio.is_none());
+}
+
+#[test]
+fn agrees_with_the_converged_sonine_solution_at_alpha_0_9() {
+    for d in [2, 3] {
+        for state in [State::Cooling, State::Heated] {
+            let r = run(d, state, "0.9", 5);
+            let a = sonine(d, state, "0.9");
+            for (k, e) in r.a[..2].iter().enumerate() {
+                assert!(
+                    (e.value - a[k]).abs() < 4.0 * e.error,
+                    "d={d} {state} a_{}: DSMC {e:?}, Sonine {}",
+                    k + 2,
+                    a[k]
+                );
+            }
+            // the cooling rate of the truncated distribution
+            let g = r.gamma_ratio.unwrap();
+            let tensor_gamma =
+                Expansion::exact(&Dimension::integer(d).unwrap(), state, Scheme::Nonlinear, 8)
+                    .unwrap()
+                    .solve(&[Restitution::parse("0.9").unwrap()])
+                    .unwrap()[0]
+                    .gamma_ratio()
+                    .unwrap();
+            assert!(
+                (g.value - tensor_gamma).abs() < 4.0 * g.error + 1e-3,
+                "d={d} {state}: {g:?} vs {tensor_gamma}"
+            );
+        }
+    }
+}
+
+/// Heated: `<v^2> = (d/2) v_0^2` with `v_0^3 = d xi_0^2 / mu_2` (`eq:stat`, `xi_0^2 = 1`) and
+/// `mu_2 = K_d (eps/2) gamma_ratio` of the converged Sonine solution.
+#[test]
+fn heated_temperature_reaches_the_stationary_value() {
+    let dim = Dimension::integer(3).unwrap();
+    let r = run(3, State::Heated, "0.8", 7);
+    let gamma = Expansion::exact(&dim, State::Heated, Scheme::Nonlinear, 8)
+        .unwrap()
+        .solve(&[Restitution::parse("0.8").unwrap()])
+        .unwrap()[0]
+        .gamma_ratio()
+        .unwrap();
+    let mu2 = collision_prefactor(&dim) * 0.5 * (1.0 - 0.64) * gamma;
+    let v0 = (3.0 / mu2).powf(1.0 / 3.0);
+    let predicted = 1.5 * v0 * v0;
+    let m = r.mean_square_speed.unwrap();
+    assert!(
+        (m.value - predicted).abs() < 4.0 * m.error + 2e-3 * predicted,
+        "{m:?} vs {predicted}"
+    );
+}
+
+#[test]
+fn same_seed_same_numbers_on_any_thread_count() {
+    let setup = DsmcSetup {
+        dim: Dimension::integer(2).unwrap(),
+        state: State::Heated,
+        alpha: Restitution::parse("0.7").unwrap(),
+        particles: 2000,
+        collisions_per_particle: 40,
+        relaxation: 5,
+        replicas: 3,
+        seed: 11,
+    };
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| setup.run(None).unwrap())
+    };
+    let (one, two) = (on(1), on(2));
+    assert_eq!(format!("{:?}", one.a), format!("{:?}", two.a));
+    assert_eq!(one.histogram, two.histogram);
+    let other = DsmcSetup {
+        seed: 12,
+        ..setup.clone()
+    }
+    .run(None)
+    .unwrap();
+    assert_ne!(format!("{:?}", one.a), format!("{:?}", other.a));
+}
+
+/// Across 20 seeds the spread of `a_2` matches the reported error within a factor 1.5.
+/// Slow (about a minute): `cargo test --release -- --ignored`.
+#[test]
+#[ignore]
+fn error_bars_are_honest() {
+    let runs: Vec<DsmcResult> = (100..120)
+        .map(|s| run(3, State::Cooling, "0.8", s))
+        .collect();
+    let values: Vec<f64> = runs.iter().map(|r| r.a[0].value).collect();
+    let mean = values.iter().sum::<f64>() / 20.0;
+    let spread = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 19.0).sqrt();
+    let reported = runs.iter().map(|r| r.a[0].error).sum::<f64>() / 20.0;
+    assert!(
+        spread / reported < 1.5 && reported / spread < 1.5,
+        "spread {spread:e}, reported {reported:e}"
+    );
+}
