@@ -415,6 +415,37 @@ impl DsmcSetup {
 }
 
 impl DsmcResult {
+    /// The histogram of the scaled speed as CSV: bin centre `c`, the measured density of `|c|`,
+    /// the Maxwellian's `Omega_d c^(d-1) pi^(-d/2) exp(-c^2)`, and their ratio (the tail's
+    /// departure from the Maxwellian).
+    pub fn write_histogram<W: Write>(&self, out: W) -> Result<()> {
+        let mut w = csv::Writer::from_writer(out);
+        w.write_record(["c", "density", "maxwell", "ratio"])?;
+        let d = self.setup.dim.to_f64();
+        let width = HISTOGRAM_MAX / HISTOGRAM_BINS as f64;
+        for (k, h) in self.histogram.iter().enumerate() {
+            let c = (k as f64 + 0.5) * width;
+            let maxwell = sphere_area(&self.setup.dim)
+                * c.powf(d - 1.0)
+                * std::f64::consts::PI.powf(-d / 2.0)
+                * (-c * c).exp();
+            w.write_record([
+                format!("{c}"),
+                format_float(*h),
+                format_float(maxwell),
+                if *h > 0.0 {
+                    format_float(h / maxwell)
+                } else {
+                    String::new()
+                },
+            ])?;
+        }
+        w.flush().map_err(|source| SonineError::Io {
+            path: "<histogram>".into(),
+            source,
+        })
+    }
+
     /// CSV like `sonine solve`: one row with `a2, a2_err, a3, a3_err, a4, a4_err`,
     /// `gamma_ratio, gamma_ratio_err`, the heated `<v^2>`, collisions and time.
     pub fn write<W: Write>(&self, out: W) -> Result<()> {

@@ -35,6 +35,7 @@
 
 pub mod basis;
 pub mod collision;
+pub mod compare;
 pub mod convergence;
 pub mod derived;
 pub mod distribution;

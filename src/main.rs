@@ -179,6 +179,36 @@ enum Command {
         )]
         seed: String,
     },
+    /// DSMC beside the paper's formula, the linear and nonlinear Sonine a_2, a_3 at orders
+    /// 2..8, and the convergence verdict with its best estimate, per alpha (CSV on stdout).
+    Compare {
+        /// Spatial dimension, a whole number.
+        #[arg(long, value_name = "D")]
+        dim: String,
+        /// hcs or heated.
+        #[arg(long, value_name = "STATE")]
+        state: String,
+        /// Coefficients of restitution: a comma list or start:step:stop.
+        #[arg(long, value_name = "LIST", default_value = "0.1,0.3,0.5,0.7,0.9")]
+        alpha: String,
+        /// DSMC particles per replica.
+        #[arg(long, value_name = "N", default_value = "20000")]
+        particles: String,
+        /// DSMC measured collisions per particle.
+        #[arg(long, value_name = "C", default_value = "1000")]
+        collisions_per_particle: String,
+        /// DSMC replicas.
+        #[arg(long, value_name = "R", default_value = "2")]
+        replicas: String,
+        /// DSMC seed.
+        #[arg(
+            long,
+            value_name = "S",
+            default_value = "1",
+            allow_hyphen_values = true
+        )]
+        seed: String,
+    },
     /// The stability report: stiff and extreme cases (alpha = 0, alpha = 1 - 1e-12, d = 1,
     /// d = 20, high order, a lost branch) in f64 and double-double, with condition numbers,
     /// residuals, digits and the f64-versus-double-double difference.
@@ -467,6 +497,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             relaxation,
             replicas,
             seed,
+            histogram,
         } => {
             let setup = sonine::dsmc::DsmcSetup {
                 dim: Dimension::parse(&dim)?,
@@ -486,12 +517,44 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             let result = setup.run(Some(&bar))?;
             bar.finish_and_clear();
             result.write(std::io::stdout().lock())?;
+            if let Some(path) = &histogram {
+                result.write_histogram(report::create_file(path)?)?;
+            }
             eprintln!(
                 "sonine: {} collisions in {:.2} s ({:.2e} per second)",
                 result.collisions,
                 result.seconds,
                 result.collisions as f64 / result.seconds
             );
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Compare {
+            dim,
+            state,
+            alpha,
+            particles,
+            collisions_per_particle,
+            replicas,
+            seed,
+        } => {
+            let size = sonine::compare::DsmcSize {
+                particles: parse_count("particles", &particles, 16)? as usize,
+                collisions_per_particle: parse_count(
+                    "collisions-per-particle",
+                    &collisions_per_particle,
+                    1,
+                )? as usize,
+                relaxation: 50,
+                replicas: parse_count("replicas", &replicas, 1)? as usize,
+                seed: parse_count("seed", &seed, 0)?,
+            };
+            let comparison = sonine::compare::Comparison::run(
+                &Dimension::parse(&dim)?,
+                state.parse::<State>()?,
+                &Restitution::parse_list(&alpha)?,
+                &size,
+            )?;
+            comparison.write(std::io::stdout().lock())?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Stability { out } => {

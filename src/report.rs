@@ -390,6 +390,17 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
         study.plot(&svg)?;
         written.extend([csv, svg]);
     }
+    for (dim, state) in table_cases() {
+        let comparison = crate::compare::Comparison::run(
+            &dim,
+            state,
+            &crate::compare::table_alphas(),
+            &crate::compare::table_size(),
+        )?;
+        let path = dir.join(format!("compare_d{dim}_{}.csv", state.name()));
+        comparison.write(create_file(&path)?)?;
+        written.push(path);
+    }
     let path = dir.join(STABILITY_FILE);
     crate::stability::write(
         &crate::stability::run(&crate::stability::default_cases())?,

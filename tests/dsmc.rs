@@ -143,3 +143,44 @@ fn error_bars_are_honest() {
         "spread {spread:e}, reported {reported:e}"
     );
 }
+
+/// A small `sonine compare`: one row per alpha, DSMC within 4 errors of the converged Sonine
+/// value where the heated series converges.
+#[test]
+fn small_comparison() {
+    use sonine::compare::{Comparison, DsmcSize};
+    let size = DsmcSize {
+        particles: 4000,
+        collisions_per_particle: 100,
+        relaxation: 10,
+        replicas: 2,
+        seed: 2,
+    };
+    let alphas = Restitution::parse_list("0.5,0.9").unwrap();
+    let c = Comparison::run(
+        &Dimension::integer(2).unwrap(),
+        State::Heated,
+        &alphas,
+        &size,
+    )
+    .unwrap();
+    let mut out = Vec::new();
+    c.write(&mut out).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    assert_eq!(text.lines().count(), 3);
+    assert!(
+        text.lines()
+            .next()
+            .unwrap()
+            .starts_with("alpha,dsmc_a2,dsmc_a2_err,dsmc_a3,dsmc_a3_err,a2_paper")
+    );
+    for (i, d) in c.dsmc.iter().enumerate() {
+        let best = c.study.verdict(Scheme::Nonlinear, i).estimate.unwrap();
+        assert!(
+            (d.a[0].value - best).abs() < 4.0 * d.a[0].error,
+            "alpha {}: {:?} vs {best}",
+            alphas[i],
+            d.a[0]
+        );
+    }
+}

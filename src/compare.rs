@@ -1,0 +1,122 @@
+//! The comparison report: DSMC ground truth beside the paper's formula, the linear and
+//! nonlinear Sonine values at every order, and the convergence verdict with its best estimate.
+
+use crate::convergence::OrderStudy;
+use crate::dsmc::{DsmcResult, DsmcSetup};
+use crate::equations::{Scheme, State};
+use crate::error::{Result, SonineError};
+use crate::params::{Dimension, Restitution};
+use crate::report::{CumulantTable, format_float};
+use std::io::Write;
+
+/// Highest order of the verdict in the comparison.
+pub const VERDICT_ORDER: usize = 12;
+
+/// DSMC run sizes of a comparison.
+#[derive(Clone, Debug)]
+pub struct DsmcSize {
+    /// Particles per replica.
+    pub particles: usize,
+    /// Measured collisions per particle.
+    pub collisions_per_particle: usize,
+    /// Relaxation, collisions per particle.
+    pub relaxation: usize,
+    /// Replicas.
+    pub replicas: usize,
+    /// Seed.
+    pub seed: u64,
+}
+
+/// One comparison at a list of alphas.
+#[derive(Clone, Debug)]
+pub struct Comparison {
+    /// The Sonine values (paper, linear and nonlinear at orders 2..8).
+    pub table: CumulantTable,
+    /// The verdicts (nonlinear, orders 2..12).
+    pub study: OrderStudy,
+    /// DSMC per alpha.
+    pub dsmc: Vec<DsmcResult>,
+}
+
+impl Comparison {
+    /// Compute everything for `d`, `state` at `alphas`.
+    pub fn run(
+        dim: &Dimension,
+        state: State,
+        alphas: &[Restitution],
+        size: &DsmcSize,
+    ) -> Result<Self> {
+        let table = CumulantTable::compute(dim, state, alphas)?;
+        let study = OrderStudy::run(dim, state, alphas, VERDICT_ORDER)?;
+        let dsmc = alphas
+            .iter()
+            .map(|alpha| {
+                DsmcSetup {
+                    dim: dim.clone(),
+                    state,
+                    alpha: alpha.clone(),
+                    particles: size.particles,
+                    collisions_per_particle: size.collisions_per_particle,
+                    relaxation: size.relaxation,
+                    replicas: size.replicas,
+                    seed: size.seed,
+                }
+                .run(None)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Comparison { table, study, dsmc })
+    }
+
+    /// CSV: per alpha the DSMC `a_2, a_3` with errors, every column of the cumulant table, and
+    /// the nonlinear verdict with its best estimate of `a_2`.
+    pub fn write<W: Write>(&self, out: W) -> Result<()> {
+        let mut w = csv::Writer::from_writer(out);
+        let mut header: Vec<String> = ["alpha", "dsmc_a2", "dsmc_a2_err", "dsmc_a3", "dsmc_a3_err"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        header.extend(self.table.header.iter().skip(1).cloned());
+        header.extend(["verdict", "best_order", "a2_best", "a2_best_err"].map(String::from));
+        w.write_record(&header)?;
+        let cell = |x: Option<f64>| x.map(format_float).unwrap_or_default();
+        for (i, ((alpha, cells), d)) in self.table.rows.iter().zip(&self.dsmc).enumerate() {
+            let v = self.study.verdict(Scheme::Nonlinear, i);
+            let mut record = vec![
+                alpha.to_string(),
+                format_float(d.a[0].value),
+                format_float(d.a[0].error),
+                format_float(d.a[1].value),
+                format_float(d.a[1].error),
+            ];
+            record.extend(cells.iter().map(|c| cell(*c)));
+            record.extend([
+                v.kind.label().to_string(),
+                v.best_order.map(|o| o.to_string()).unwrap_or_default(),
+                cell(v.estimate),
+                cell(v.error),
+            ]);
+            w.write_record(record)?;
+        }
+        w.flush().map_err(|source| SonineError::Io {
+            path: "<compare>".into(),
+            source,
+        })
+    }
+}
+
+/// The alphas of `tables/compare_*.csv`.
+pub fn table_alphas() -> Vec<Restitution> {
+    Restitution::parse_list("0.1,0.3,0.5,0.7,0.9").expect("the list is valid")
+}
+
+/// The DSMC size of `tables/compare_*.csv`: 2 replicas × 20 000 particles × 1000 collisions
+/// per particle (4e7 collisions per alpha).
+pub fn table_size() -> DsmcSize {
+    DsmcSize {
+        particles: 20_000,
+        collisions_per_particle: 1000,
+        relaxation: 50,
+        replicas: 2,
+        seed: 1,
+    }
+}
