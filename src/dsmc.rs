@@ -430,7 +430,7 @@ impl DsmcResult {
                 * std::f64::consts::PI.powf(-d / 2.0)
                 * (-c * c).exp();
             w.write_record([
-                format!("{c}"),
+                format!("{c:.3}"),
                 format_float(*h),
                 format_float(maxwell),
                 if *h > 0.0 {

@@ -178,6 +178,9 @@ enum Command {
             allow_hyphen_values = true
         )]
         seed: String,
+        /// Also write the histogram of the scaled speed c (and the Maxwellian's) to FILE.
+        #[arg(long, value_name = "FILE")]
+        histogram: Option<PathBuf>,
     },
     /// DSMC beside the paper's formula, the linear and nonlinear Sonine a_2, a_3 at orders
     /// 2..8, and the convergence verdict with its best estimate, per alpha (CSV on stdout).
