@@ -10,8 +10,10 @@
 //!
 //! - cooling state: velocities are rescaled to `<v^2> = d/2` (and the mean removed) every
 //!   `N/2` collisions — the scaled distribution is what is measured;
-//! - heated state: every `N/2` trials each velocity gets a Gaussian kick of variance
-//!   `xi_0^2 Δt` per component (`eq:fp`), then the total momentum is removed.
+//! - heated state: [`kicks_per_sweep`] times per `N/2` collisions each velocity gets a Gaussian
+//!   kick of variance `xi_0^2 Δt` per component (`eq:fp`), then the total momentum is removed;
+//!   measurements average the values just before and just after the last kick of a sweep
+//!   (the time average of the sawtooth).
 //!
 //! Measured after a relaxation stretch, on snapshots every `N/2` collisions (one collision per
 //! particle): `a_k = <S_k(c^2)> / N_k` for `k = 2, 3, 4` with `c` scaled to `<c^2> = d/2` (the
@@ -42,6 +44,14 @@ pub const BLOCK: usize = 20;
 pub const HISTOGRAM_BINS: usize = 60;
 /// Upper end of the histogram of `c`.
 pub const HISTOGRAM_MAX: f64 = 6.0;
+
+/// White-noise kicks per sweep of `N/2` collisions in the heated state: `1 + 15 eps`, rounded
+/// (16 at alpha = 0, 1 at alpha = 1), so that the temperature changes by a few percent at most
+/// between kicks.
+pub fn kicks_per_sweep(alpha: &Restitution) -> usize {
+    let eps = 1.0 - alpha.to_f64().powi(2);
+    (1.0 + 15.0 * eps).round() as usize
+}
 
 /// What to simulate.
 #[derive(Clone, Debug)]
@@ -325,16 +335,6 @@ impl DsmcSetup {
         let mut collisions = 0u64;
         // N/2 collisions (one per particle); returns mu_2 = -(d<v^2>/dt)_coll / v_0^3 (each
         // collision's loss in units of its v_0^3) and the time elapsed
-        let mut collide_sweep = |gas: &mut Gas, rng: &mut Xoshiro256PlusPlus| {
-            let t0 = gas.time;
-            let mut scaled_loss = 0.0;
-            for _ in 0..sweep {
-                scaled_loss += gas.collide(rng, omega);
-            }
-            collisions += sweep as u64;
-            let dt = gas.time - t0;
-            (scaled_loss / n as f64 / dt, dt)
-        };
         // heated: white-noise kicks for the elapsed time; cooling: back to <v^2> = d/2
         let thermostat = |gas: &mut Gas, rng: &mut Xoshiro256PlusPlus, dt: f64| {
             if heated {
@@ -348,6 +348,32 @@ impl DsmcSetup {
                 gas.rescale(half_d);
             }
             gas.refresh();
+        };
+        // heated: the kicks are applied `kicks` times per sweep (the last by the caller), so
+        // that the energy sawtooth between kicks stays small even at strong dissipation
+        let kicks = if heated {
+            kicks_per_sweep(&self.alpha)
+        } else {
+            1
+        };
+        let mut collide_sweep = |gas: &mut Gas, rng: &mut Xoshiro256PlusPlus| {
+            let mut scaled_loss = 0.0;
+            let mut total = 0.0;
+            let mut since_kick = 0.0;
+            for step in 0..kicks {
+                let t0 = gas.time;
+                let count = sweep * (step + 1) / kicks - sweep * step / kicks;
+                for _ in 0..count {
+                    scaled_loss += gas.collide(rng, omega);
+                }
+                collisions += count as u64;
+                since_kick = gas.time - t0;
+                total += since_kick;
+                if step + 1 < kicks {
+                    thermostat(gas, rng, since_kick);
+                }
+            }
+            (scaled_loss / n as f64 / total, since_kick)
         };
         // a_k = <S_k(c^2)> / N_k with c scaled to <c^2> = d/2, <v^2>, and the histogram
         let measure = |gas: &Gas, histogram: &mut [f64]| -> ([f64; 3], f64) {
