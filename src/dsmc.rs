@@ -131,29 +131,37 @@ impl Gas {
     }
 
     fn mean_square(&self) -> f64 {
-        (0..self.n).map(|i| self.speed2(i)).sum::<f64>() / self.n as f64
+        self.energy / self.n as f64
     }
 
-    fn remove_mean(&mut self) {
-        for k in 0..self.d {
-            let mean = (0..self.n).map(|i| self.v[i * self.d + k]).sum::<f64>() / self.n as f64;
-            (0..self.n).for_each(|i| self.v[i * self.d + k] -= mean);
+    /// Remove the mean velocity and, with `target`, rescale to `<v^2> = target`; recompute the
+    /// energy and the speed bound exactly. Two passes over the velocities.
+    fn recenter(&mut self, target: Option<f64>) {
+        let d = self.d;
+        let mut mean = [0.0f64; 16];
+        let mut sum2 = 0.0;
+        for chunk in self.v.chunks_exact(d) {
+            for (m, x) in mean.iter_mut().zip(chunk) {
+                *m += x;
+                sum2 += x * x;
+            }
         }
-    }
-
-    /// Recompute the speed bound and the energy exactly.
-    fn refresh(&mut self) {
-        self.max_speed = (0..self.n)
-            .map(|i| self.speed2(i))
-            .fold(0.0, f64::max)
-            .sqrt();
-        self.energy = self.mean_square() * self.n as f64;
-    }
-
-    fn rescale(&mut self, target: f64) {
-        let factor = (target / self.mean_square()).sqrt();
-        self.v.iter_mut().for_each(|x| *x *= factor);
-        self.max_speed *= factor;
+        let nf = self.n as f64;
+        mean.iter_mut().for_each(|m| *m /= nf);
+        let centred = sum2 - nf * mean.iter().map(|m| m * m).sum::<f64>();
+        let factor = target.map_or(1.0, |t| (t * nf / centred).sqrt());
+        let (mut energy, mut max2) = (0.0f64, 0.0f64);
+        for chunk in self.v.chunks_exact_mut(d) {
+            let mut s2 = 0.0;
+            for (x, m) in chunk.iter_mut().zip(&mean) {
+                *x = (*x - m) * factor;
+                s2 += *x * *x;
+            }
+            energy += s2;
+            max2 = max2.max(s2);
+        }
+        self.energy = energy;
+        self.max_speed = max2.sqrt();
     }
 
     /// One accepted collision. Trials pick a pair, accepted first with probability
@@ -168,8 +176,10 @@ impl Gas {
         let mut trials = 0u64;
         loop {
             trials += 1;
-            let i = rng.random_range(0..self.n);
-            let mut j = rng.random_range(0..self.n - 1);
+            // both indices from one 64-bit draw (multiply-shift; non-uniformity below n / 2^32)
+            let r: u64 = rng.random();
+            let i = (((r & 0xffff_ffff) * self.n as u64) >> 32) as usize;
+            let mut j = (((r >> 32) * (self.n as u64 - 1)) >> 32) as usize;
             if j >= i {
                 j += 1;
             }
@@ -204,10 +214,10 @@ impl Gas {
             }
             let removed = 0.5 * (1.0 - self.alpha * self.alpha) * gs * gs / s2;
             self.energy -= removed;
-            self.max_speed = self
-                .max_speed
-                .max(self.speed2(i).sqrt())
-                .max(self.speed2(j).sqrt());
+            let fastest = self.speed2(i).max(self.speed2(j));
+            if fastest > self.max_speed * self.max_speed {
+                self.max_speed = fastest.sqrt();
+            }
             let v0 = (2.0 * self.energy / (self.n * d) as f64).sqrt();
             return removed / (v0 * v0 * v0);
         }
@@ -327,9 +337,7 @@ impl DsmcSetup {
             time: 0.0,
             energy: 0.0,
         };
-        gas.remove_mean();
-        gas.rescale(half_d);
-        gas.refresh();
+        gas.recenter(Some(half_d));
         let heated = self.state == State::Heated;
         let sweep = (n / 2).max(1);
         let mut collisions = 0u64;
@@ -342,12 +350,10 @@ impl DsmcSetup {
                 for x in gas.v.iter_mut() {
                     *x += sd * rng.sample::<f64, _>(StandardNormal);
                 }
-                gas.remove_mean();
+                gas.recenter(None);
             } else {
-                gas.remove_mean();
-                gas.rescale(half_d);
+                gas.recenter(Some(half_d));
             }
-            gas.refresh();
         };
         // heated: the kicks are applied `kicks` times per sweep (the last by the caller), so
         // that the energy sawtooth between kicks stays small even at strong dissipation
