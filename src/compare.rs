@@ -89,12 +89,7 @@ impl Comparison {
                 format_float(d.a[1].error),
             ];
             record.extend(cells.iter().map(|c| cell(*c)));
-            record.extend([
-                v.kind.label().to_string(),
-                v.best_order.map(|o| o.to_string()).unwrap_or_default(),
-                cell(v.estimate),
-                cell(v.error),
-            ]);
+            record.extend(v.cells());
             w.write_record(record)?;
         }
         w.flush().map_err(|source| SonineError::Io {

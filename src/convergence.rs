@@ -494,6 +494,18 @@ pub struct Verdict {
     pub error: Option<f64>,
 }
 
+impl Verdict {
+    /// CSV cells `verdict, best_order, a2_estimate, a2_error`.
+    pub fn cells(&self) -> [String; 4] {
+        [
+            self.kind.label().to_string(),
+            self.best_order.map(|o| o.to_string()).unwrap_or_default(),
+            self.estimate.map(format_float).unwrap_or_default(),
+            self.error.map(format_float).unwrap_or_default(),
+        ]
+    }
+}
+
 /// The verdict rule, on the values `v_N` at the orders that have a solution:
 ///
 /// 1. differences `d_i = |v_i - v_{i-1}|` between successive available orders, each at least
@@ -680,12 +692,7 @@ impl OrderStudy {
                         s.gamma_ratio(),
                         before.and_then(|b| b.gamma_ratio()),
                     )));
-                    record.extend([
-                        v.kind.label().to_string(),
-                        v.best_order.map(|o| o.to_string()).unwrap_or_default(),
-                        cell(v.estimate),
-                        cell(v.error),
-                    ]);
+                    record.extend(v.cells());
                     w.write_record(record)?;
                     previous = Some(s);
                 }
