@@ -5,11 +5,15 @@
 //! The pieces, in the order of the paper:
 //! - [`basis`]: Sonine polynomials `S_p`, norms, Gaussian moments (`eq:expansion`, `eq:mom`);
 //! - [`collision`]: the exact collision-moment tensor `M_p[k][l]` (`eq:mu`, `eq:muapp`);
+//!   [`method`], [`quadrature`], [`montecarlo`]: the other two builders of it;
 //! - [`equations`]: the moment equations of the cooling (`eq:mu2`) and heated (`eq:rec1`) states;
-//! - [`solve`]: the linear scheme (exact) and the nonlinear scheme (Newton + continuation);
-//! - [`paper`]: the paper's closed forms (`eq:a2`, `eq:a2h`, Goldshtein–Shapiro);
-//! - [`derived`]: physical quantities (Enskog frequency, stationary temperature);
-//! - [`report`]: CSV rows and the tables of `tables/`.
+//! - [`solve`]: the linear scheme (exact) and the nonlinear scheme (Newton + continuation, `f64`
+//!   or double-double), with the digits each result carries; [`roots`]: all real roots;
+//! - [`paper`]: the paper's closed forms and stated numbers (`eq:a2`, `eq:a2h`, Goldshtein–Shapiro);
+//! - [`derived`], [`distribution`]: physical quantities, the truncated `f` and its tail;
+//! - [`convergence`], [`stability`]: error against run time, truncation order, stiff cases;
+//! - [`dsmc`], [`compare`]: Direct Simulation Monte Carlo, and the comparison with it;
+//! - [`report`]: CSV rows, tables and figures of `tables/`.
 //!
 //! ```
 //! use sonine::equations::{Scheme, State};
