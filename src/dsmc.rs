@@ -45,12 +45,14 @@ pub const HISTOGRAM_BINS: usize = 60;
 /// Upper end of the histogram of `c`.
 pub const HISTOGRAM_MAX: f64 = 6.0;
 
-/// White-noise kicks per sweep of `N/2` collisions in the heated state: `1 + 15 eps`, rounded
-/// (16 at alpha = 0, 1 at alpha = 1), so that the temperature changes by a few percent at most
-/// between kicks.
+/// White-noise kicks per sweep of `N/2` collisions in the heated state: `1 + 60 eps`, rounded
+/// (61 at alpha = 0, 1 at alpha = 1), so that the temperature changes by well under a percent
+/// between kicks. Measured at alpha = 0.1, d = 3 (20 000 particles × 1000 collisions per particle):
+/// `a_2 = 0.06322` with 1 kick per sweep, `0.06154` with 16, `0.06209 ± 0.0002` with 60 — the
+/// converged Sonine value is 0.062113.
 pub fn kicks_per_sweep(alpha: &Restitution) -> usize {
     let eps = 1.0 - alpha.to_f64().powi(2);
-    (1.0 + 15.0 * eps).round() as usize
+    (1.0 + 60.0 * eps).round() as usize
 }
 
 /// What to simulate.
