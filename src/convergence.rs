@@ -13,7 +13,7 @@ use crate::equations::{Scheme, State};
 use crate::error::{Result, SonineError};
 use crate::method::Method;
 use crate::params::{Dimension, Restitution, Truncation};
-use crate::report::format_float;
+use crate::report::{format_float, plot_error};
 use crate::solve::{Expansion, Precision, Solution, solve_moments};
 use crate::{montecarlo, quadrature};
 use std::io::Write;
@@ -344,10 +344,7 @@ impl MethodStudy {
     /// are exactly zero are drawn at `1e-17`).
     pub fn plot(&self, path: &std::path::Path) -> Result<()> {
         use plotters::prelude::*;
-        let io = |e: String| SonineError::Io {
-            path: path.display().to_string(),
-            source: std::io::Error::other(e),
-        };
+        let io = plot_error(path);
         let floor = 1e-17;
         let series = |name: &str, y: Metric| -> Vec<(f64, f64)> {
             self.points
@@ -708,10 +705,7 @@ impl OrderStudy {
     /// vertical range is that of the values with `|a_2| <= 1`; wilder ones run off the chart).
     pub fn plot(&self, path: &std::path::Path) -> Result<()> {
         use plotters::prelude::*;
-        let io = |e: String| SonineError::Io {
-            path: path.display().to_string(),
-            source: std::io::Error::other(e),
-        };
+        let io = plot_error(path);
         let root = SVGBackend::new(path, (1200, 560)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| io(e.to_string()))?;
         let panels = root.split_evenly((1, 2));

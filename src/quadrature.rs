@@ -255,17 +255,7 @@ pub fn moments(
     alpha: &Restitution,
     nodes: usize,
 ) -> CollisionMoments<f64> {
-    moments_in::<faer::fx128>(dim, truncation, scope, alpha, nodes)
-}
-
-/// [`moments`] in the arithmetic `R`.
-pub fn moments_in<R: Real>(
-    dim: &Dimension,
-    truncation: Truncation,
-    scope: Scope,
-    alpha: &Restitution,
-    nodes: usize,
-) -> CollisionMoments<f64> {
+    type R = faer::fx128;
     let basis = SonineBasis::new(dim, truncation);
     let integrand = CollisionIntegrand::<R>::new(&basis, alpha.value());
     let rules = FrameRules::<R>::new(dim, nodes);

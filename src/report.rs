@@ -14,6 +14,14 @@ use crate::solve::{Expansion, Solution};
 use std::io::Write;
 use std::path::Path;
 
+/// The error for a failed plot into `path` (plotters reports its errors as text).
+pub(crate) fn plot_error(path: &Path) -> impl Fn(String) -> SonineError + '_ {
+    move |e| SonineError::Io {
+        path: path.display().to_string(),
+        source: std::io::Error::other(e),
+    }
+}
+
 /// A computed number, 17 significant digits.
 pub fn format_float(x: f64) -> String {
     format!("{x:.16e}")
@@ -180,10 +188,7 @@ impl CumulantTable {
     /// empty cells (lost branches) are gaps. SVG at `path`.
     pub fn plot(&self, dim: &Dimension, state: State, path: &Path) -> Result<()> {
         use plotters::prelude::*;
-        let io = |e: String| SonineError::Io {
-            path: path.display().to_string(),
-            source: std::io::Error::other(e),
-        };
+        let io = plot_error(path);
         let column = |name: &str| self.header.iter().position(|h| h == name).map(|i| i - 1);
         let series = |c: usize| -> Vec<Vec<(f64, f64)>> {
             // contiguous runs of present values
