@@ -97,6 +97,15 @@ fn dsmc(c: &mut Criterion) {
     group.bench_function("d3_one_core_105k_collisions", |b| {
         b.iter(|| setup.run(None).unwrap())
     });
+    // the heated state pays for 1 + 16 eps white-noise kicks (N d normals each) per sweep
+    let heated = sonine::dsmc::DsmcSetup {
+        state: State::Heated,
+        alpha: Restitution::parse("0.5").unwrap(),
+        ..setup
+    };
+    group.bench_function("d3_heated_alpha_0.5_one_core_105k_collisions", |b| {
+        b.iter(|| heated.run(None).unwrap())
+    });
     group.finish();
 }
 

@@ -3,13 +3,17 @@
 //!
 //! Units: `chi n sigma^(d-1) = 1`. Pair `(i, j)` collides with direction `s` (in `ds` on the
 //! unit sphere) at rate `(1/N) (g.s)_+`, so a particle collides at rate
-//! `E_{v2} ∫' (g.s) ds` as in `eq:boltz`. Majorant acceptance–rejection: trials pick a random
-//! pair and `s` uniform on the sphere and are accepted with probability `|g.s| / w`,
-//! `w = 2 max_i |v_i| >= |g|` (an exact bound: no bias); each trial advances time by
-//! `4 / ((N - 1) Omega_d w)`. An accepted collision is `eq:collr` with `s` oriented so `g.s > 0`.
+//! `E_{v2} ∫' (g.s) ds` as in `eq:boltz`. Majorant thinning with the exact bound
+//! `|g_ab| <= |v_a| + |v_b|` (no bias): trial pairs are drawn with probability
+//! `∝ |v_a| + |v_b|`, collide with probability `|g| / (|v_a| + |v_b|)`, and the direction is then
+//! drawn from its law `∝ (ĝ.s)_+` directly; each trial advances the time by
+//! `N / (beta_1 (N - 1) sum_i |v_i|)`, `beta_1 = ∫ (ĝ.s)_+ ds`. An accepted collision is
+//! `eq:collr`. The gas is generic over the dimension (a const parameter, 1 to 16),
+//! so every loop over components is unrolled.
 //!
-//! - cooling state: velocities are rescaled to `<v^2> = d/2` (and the mean removed) every
-//!   `N/2` collisions — the scaled distribution is what is measured;
+//! - cooling state: velocities are rescaled to `<v^2> = d/2` every `N/2` collisions (and the
+//!   mean removed every [`RECENTER_EVERY`] of them) — the scaled distribution is what is
+//!   measured;
 //! - heated state: [`kicks_per_sweep`] times per `N/2` collisions each velocity gets a Gaussian
 //!   kick of variance `xi_0^2 Δt` per component (`eq:fp`), then the total momentum is removed;
 //!   measurements average the values just before and just after the last kick of a sweep
@@ -17,7 +21,8 @@
 //!
 //! Measured after a relaxation stretch, on snapshots every `N/2` collisions (one collision per
 //! particle): `a_k = <S_k(c^2)> / N_k` for `k = 2, 3, 4` with `c` scaled to `<c^2> = d/2` (the
-//! definition of the Sonine coefficients; it uses the moments `<c^{2k}>` and below); the cooling
+//! definition of the Sonine coefficients: `S_k` expanded in powers, it is a sum of the moments
+//! `<c^{2j}>`, `j <= k`, i.e. of the 4th, 6th and 8th moments and below); the cooling
 //! rate `mu_2 = -(d<v^2>/dt)_coll / v_0^3` from the energy each collision removes, as
 //! `gamma_ratio = mu_2 / (K_d eps / 2)`; the histogram of `c`. Error bars: snapshots are averaged
 //! in blocks of [`BLOCK`] snapshots (long against the correlation time, about one collision per
@@ -27,7 +32,7 @@
 //! threads.
 
 use crate::basis::SonineBasis;
-use crate::derived::{collision_prefactor, sphere_area};
+use crate::derived::{beta_1, collision_prefactor, sphere_area};
 use crate::equations::State;
 use crate::error::{Result, SonineError};
 use crate::params::{Dimension, Restitution, Truncation};
@@ -40,19 +45,33 @@ use std::io::Write;
 
 /// Snapshots per block of the block average.
 pub const BLOCK: usize = 20;
+/// The cooling state's rescalings between two full recentrings (mean velocity removed): the
+/// rescalings amplify the rounding-level mean velocity, by at most about `1.2` per sweep
+/// (alpha = 0), so it stays negligible over this many.
+pub const RECENTER_EVERY: usize = 8;
 /// Histogram bins of `c` on `[0, HISTOGRAM_MAX)`.
 pub const HISTOGRAM_BINS: usize = 60;
 /// Upper end of the histogram of `c`.
 pub const HISTOGRAM_MAX: f64 = 6.0;
 
-/// White-noise kicks per sweep of `N/2` collisions in the heated state: `1 + 60 eps`, rounded
-/// (61 at alpha = 0, 1 at alpha = 1), so that the temperature changes by well under a percent
-/// between kicks. Measured at alpha = 0.1, d = 3 (20 000 particles × 1000 collisions per particle):
-/// `a_2 = 0.06322` with 1 kick per sweep, `0.06154` with 16, `0.06209 ± 0.0002` with 60 — the
-/// converged Sonine value is 0.062113.
+/// White-noise kicks per sweep of `N/2` collisions in the heated state: `1 + 16 eps`, rounded
+/// (17 at alpha = 0, 1 at alpha = 1), so that the temperature changes by about 2% at most
+/// between kicks. Measured at alpha = 0.1, d = 3 (2 replicas × 20 000 particles × 1000
+/// collisions per particle, seed 1 unless stated; the converged Sonine value is 0.062113):
+///
+/// | kicks per sweep | `a_2`                                   | `<v^2>` |
+/// |-----------------|-----------------------------------------|---------|
+/// | 1               | 0.06360 ± 0.00019                       | 1.7085  |
+/// | 4               | 0.06220 ± 0.00020                       | 1.6905  |
+/// | 8               | 0.06209 ± 0.00020, 0.06191 (seeds 2, 3) | 1.6892  |
+/// | 16              | 0.06222, 0.06208, 0.06223 (seeds 1–3)   | 1.6883  |
+/// | 60              | 0.06175 ± 0.00021                       | 1.6889  |
+///
+/// One kick per sweep is biased by 8σ (the temperature sawtooth); from 4 kicks on the
+/// results agree with each other and with the Sonine value within their errors.
 pub fn kicks_per_sweep(alpha: &Restitution) -> usize {
     let eps = 1.0 - alpha.to_f64().powi(2);
-    (1.0 + 60.0 * eps).round() as usize
+    (1.0 + 16.0 * eps).round() as usize
 }
 
 /// What to simulate.
@@ -113,116 +132,227 @@ struct ReplicaBlocks {
     collisions: u64,
 }
 
-struct Gas {
-    d: usize,
-    v: Vec<f64>,
-    n: usize,
+/// The particles of one replica in `D` dimensions (a const parameter: every loop over the
+/// components is unrolled).
+struct Gas<const D: usize> {
+    v: Vec<[f64; D]>,
+    /// `|v_i|`, the pair majorant's weights.
+    speed: Vec<f64>,
     alpha: f64,
+    /// `>= max_i |v_i|`: the bound of the speed-proportional draw.
     max_speed: f64,
+    /// `sum_i |v_i|`, kept up to date by the collisions (it sets the trial rate).
+    speed_sum: f64,
+    /// `beta_1 = ∫ (ĝ.s)_+ ds` (`eq:beta`).
+    beta_1: f64,
     time: f64,
     /// `sum_i v_i^2`, kept up to date by the collisions.
     energy: f64,
+    /// Calls of [`Gas::rescale`] so far.
+    rescales: usize,
 }
 
-impl Gas {
-    fn speed2(&self, i: usize) -> f64 {
-        self.v[i * self.d..(i + 1) * self.d]
-            .iter()
-            .map(|x| x * x)
-            .sum()
+/// `2^-32`: a 32-bit word as a uniform number in `[0, 1)`.
+const UNIT_32: f64 = 1.0 / 4_294_967_296.0;
+
+fn dot<const D: usize>(x: &[f64; D], y: &[f64; D]) -> f64 {
+    x.iter().zip(y).map(|(a, b)| a * b).sum()
+}
+
+impl<const D: usize> Gas<D> {
+    /// `N` particles from a Maxwellian, centred, at `<v^2> = d/2`.
+    fn maxwellian<R: Rng>(n: usize, alpha: f64, beta_1: f64, rng: &mut R) -> Self {
+        let mut gas = Gas {
+            v: (0..n)
+                .map(|_| {
+                    std::array::from_fn(|_| {
+                        rng.sample::<f64, _>(StandardNormal) * std::f64::consts::FRAC_1_SQRT_2
+                    })
+                })
+                .collect(),
+            speed: vec![0.0; n],
+            alpha,
+            max_speed: 0.0,
+            speed_sum: 0.0,
+            beta_1,
+            time: 0.0,
+            energy: 0.0,
+            rescales: 0,
+        };
+        gas.recenter(Some(D as f64 / 2.0));
+        gas
+    }
+
+    fn n(&self) -> usize {
+        self.v.len()
     }
 
     fn mean_square(&self) -> f64 {
-        self.energy / self.n as f64
+        self.energy / self.n() as f64
     }
 
     /// Remove the mean velocity and, with `target`, rescale to `<v^2> = target`; recompute the
-    /// energy and the speed bound exactly. Two passes over the velocities.
+    /// energy, the speeds, their bound and their sum exactly. Two passes over the velocities.
     fn recenter(&mut self, target: Option<f64>) {
-        let d = self.d;
-        let mut mean = [0.0f64; 16];
+        let mut mean = [0.0f64; D];
         let mut sum2 = 0.0;
-        for chunk in self.v.chunks_exact(d) {
-            for (m, x) in mean.iter_mut().zip(chunk) {
+        for v in &self.v {
+            for (m, x) in mean.iter_mut().zip(v) {
                 *m += x;
-                sum2 += x * x;
             }
+            sum2 += dot(v, v);
         }
-        let nf = self.n as f64;
+        let nf = self.n() as f64;
         mean.iter_mut().for_each(|m| *m /= nf);
-        let centred = sum2 - nf * mean.iter().map(|m| m * m).sum::<f64>();
+        let centred = sum2 - nf * dot(&mean, &mean);
         let factor = target.map_or(1.0, |t| (t * nf / centred).sqrt());
-        let (mut energy, mut max2) = (0.0f64, 0.0f64);
-        for chunk in self.v.chunks_exact_mut(d) {
-            let mut s2 = 0.0;
-            for (x, m) in chunk.iter_mut().zip(&mean) {
+        let (mut energy, mut max, mut sum) = (0.0f64, 0.0f64, 0.0f64);
+        for (v, speed) in self.v.iter_mut().zip(self.speed.iter_mut()) {
+            for (x, m) in v.iter_mut().zip(&mean) {
                 *x = (*x - m) * factor;
-                s2 += *x * *x;
             }
+            let s2 = dot(v, v);
             energy += s2;
-            max2 = max2.max(s2);
+            *speed = s2.sqrt();
+            max = max.max(*speed);
+            sum += *speed;
         }
         self.energy = energy;
-        self.max_speed = max2.sqrt();
+        self.max_speed = max;
+        self.speed_sum = sum;
     }
 
-    /// One accepted collision. Trials pick a pair, accepted first with probability
-    /// `|g| / w` (cheap: no direction drawn), then a direction `s` uniform on the sphere,
-    /// accepted with probability `|ĝ.s|`; together `|g.s| / w` per trial, each trial
-    /// advancing the time by `dt_trial`. Returns the energy removed, in units of `v_0^3`.
-    fn collide<R: Rng>(&mut self, rng: &mut R, omega: f64) -> f64 {
-        let d = self.d;
-        let mut s = [0.0f64; 16];
-        let w = 2.0 * self.max_speed;
-        let dt_trial = 4.0 / ((self.n as f64 - 1.0) * omega * w);
-        let mut trials = 0u64;
-        loop {
-            trials += 1;
-            // both indices from one 64-bit draw (multiply-shift; non-uniformity below n / 2^32)
-            let r: u64 = rng.random();
-            let i = (((r & 0xffff_ffff) * self.n as u64) >> 32) as usize;
-            let mut j = (((r >> 32) * (self.n as u64 - 1)) >> 32) as usize;
-            if j >= i {
-                j += 1;
-            }
-            let (vi, vj) = (i * d, j * d);
-            let mut g2 = 0.0;
-            for k in 0..d {
-                let g = self.v[vi + k] - self.v[vj + k];
-                g2 += g * g;
-            }
-            let u: f64 = rng.random::<f64>() * w;
-            if u * u >= g2 {
-                continue;
-            }
-            let mut s2 = 0.0;
-            let mut gs = 0.0;
-            for (k, x) in s.iter_mut().enumerate().take(d) {
-                *x = rng.sample(StandardNormal);
-                s2 += *x * *x;
-                gs += (self.v[vi + k] - self.v[vj + k]) * *x;
-            }
-            // accept with |ĝ.ŝ| = |g.s| / (|g| |s|)
-            let r: f64 = rng.random();
-            if r * r * g2 * s2 >= gs * gs {
-                continue;
-            }
-            self.time += trials as f64 * dt_trial;
-            // with s unnormalized: (g.ŝ) ŝ = (g.s) s / |s|^2, oriented so that g.s > 0 either way
-            let kick = 0.5 * (1.0 + self.alpha) * gs / s2;
-            for (k, sk) in s.iter().enumerate().take(d) {
-                self.v[vi + k] -= kick * sk;
-                self.v[vj + k] += kick * sk;
-            }
-            let removed = 0.5 * (1.0 - self.alpha * self.alpha) * gs * gs / s2;
-            self.energy -= removed;
-            let fastest = self.speed2(i).max(self.speed2(j));
-            if fastest > self.max_speed * self.max_speed {
-                self.max_speed = fastest.sqrt();
-            }
-            let v0 = (2.0 * self.energy / (self.n * d) as f64).sqrt();
-            return removed / (v0 * v0 * v0);
+    /// Rescale to `<v^2> = target`. The velocities, speeds and their bound and sum scale by
+    /// one factor (one vectorizable pass, no square roots); every [`RECENTER_EVERY`]-th call
+    /// is a full [`Gas::recenter`] instead, which keeps the mean velocity — left by rounding,
+    /// and amplified by each rescaling — at rounding level, and the running sums exact.
+    fn rescale(&mut self, target: f64) {
+        self.rescales += 1;
+        if self.rescales.is_multiple_of(RECENTER_EVERY) {
+            return self.recenter(Some(target));
         }
+        let factor = (target * self.n() as f64 / self.energy).sqrt();
+        let mut energy = 0.0;
+        for x in self.v.as_flattened_mut() {
+            *x *= factor;
+            energy += *x * *x;
+        }
+        let (mut max, mut sum) = (0.0f64, 0.0f64);
+        for s in self.speed.iter_mut() {
+            *s *= factor;
+            max = max.max(*s);
+            sum += *s;
+        }
+        self.energy = energy;
+        self.max_speed = max;
+        self.speed_sum = sum;
+    }
+
+    /// Heated state: a white-noise kick of variance `xi_0^2 dt = dt` per component to every
+    /// velocity (`eq:fp`), then the total momentum removed.
+    fn kick<R: Rng>(&mut self, rng: &mut R, dt: f64) {
+        let sd = dt.sqrt();
+        for x in self.v.as_flattened_mut() {
+            *x += sd * rng.sample::<f64, _>(StandardNormal);
+        }
+        self.recenter(None);
+    }
+
+    /// One accepted collision, by majorant thinning with the exact bound
+    /// `|g_ab| <= |v_a| + |v_b|`:
+    ///
+    /// 1. a trial pair `{a, b}` is drawn with probability `(|v_a| + |v_b|) / ((N - 1) sum_i |v_i|)`
+    ///    — `a` with probability `|v_a| / sum_i |v_i|` (uniform `a`, kept with probability
+    ///    `|v_a| / max|v|`), `b` uniform among the others;
+    /// 2. it collides with probability `|g| / (|v_a| + |v_b|)`; every trial advances the time by
+    ///    `N / (beta_1 (N - 1) sum_i |v_i|)`, so that pair `{a, b}` collides at rate
+    ///    `beta_1 |g| / N = (1/N) ∫ (g.s)_+ ds` (`eq:boltz`);
+    /// 3. the direction is drawn from its law given the collision, density `∝ (ĝ.s)_+`:
+    ///    `x = ĝ.s` has `x^2 ~ Beta(1, (d-1)/2)`, i.e. `x^2 = 1 - U^(2/(d-1))` (`U` in 3D), and
+    ///    the part of `s` normal to `ĝ` is uniform on that sphere (a Gaussian vector with `ĝ`
+    ///    projected out; in 2D one of the two normals at random).
+    ///
+    /// Against the single bound `2 max|v|` with `s` drawn uniformly and kept with
+    /// probability `|ĝ.s|` this needs 1.4 pair trials per collision instead of 9 (d = 3), and
+    /// 3 speed-proportional candidates per trial.
+    ///
+    /// The velocities change by `eq:collr`. Returns the energy removed, in units of `v_0^3`.
+    fn collide<R: Rng>(&mut self, rng: &mut R) -> f64 {
+        let nf = self.n() as f64;
+        let n = self.n() as u64;
+        let dt_trial = nf / (self.beta_1 * (nf - 1.0) * self.speed_sum);
+        let bound = self.max_speed * UNIT_32;
+        let mut trials = 0u64;
+        let (a, b, g, g2) = loop {
+            // a with probability |v_a| / sum |v|: index and acceptance from one 64-bit draw
+            let a = loop {
+                let r: u64 = rng.random();
+                let a = (((r >> 32) * n) >> 32) as usize;
+                if (r & 0xffff_ffff) as f64 * bound < self.speed[a] {
+                    break a;
+                }
+            };
+            trials += 1;
+            let r: u64 = rng.random();
+            let mut b = (((r >> 32) * (n - 1)) >> 32) as usize;
+            if b >= a {
+                b += 1;
+            }
+            let (va, vb) = (&self.v[a], &self.v[b]);
+            let g: [f64; D] = std::array::from_fn(|k| va[k] - vb[k]);
+            let g2 = dot(&g, &g);
+            let u = (r & 0xffff_ffff) as f64 * UNIT_32 * (self.speed[a] + self.speed[b]);
+            if u * u < g2 {
+                break (a, b, g, g2);
+            }
+        };
+        self.time += trials as f64 * dt_trial;
+        // s = x ĝ + sqrt(1 - x^2) t⊥/|t⊥|, t a Gaussian vector (in 2D: g turned by ±90°) and
+        // t⊥ = t - (t.ĝ) ĝ its part normal to ĝ; then
+        // (g.s) s = x^2 g + sqrt(x^2 (1 - x^2) / n) (g^2 t - (t.g) g), n = g^2 t^2 - (t.g)^2:
+        // one square root and one division, no normalization of g
+        let u: f64 = rng.random();
+        let x2 = match D {
+            1 => 1.0,
+            2 => 1.0 - u * u,
+            3 => u,
+            _ => 1.0 - u.powf(2.0 / (D as f64 - 1.0)),
+        };
+        let t: [f64; D] = match D {
+            1 => [0.0; D],
+            // in 2D the normal part is ±g rotated by 90 degrees (t.g = 0, no cancellation)
+            2 => {
+                let sign = if rng.random::<bool>() { 1.0 } else { -1.0 };
+                std::array::from_fn(|k| if k == 0 { -sign * g[1] } else { sign * g[0] })
+            }
+            _ => std::array::from_fn(|_| rng.sample(StandardNormal)),
+        };
+        let tg = dot(&t, &g);
+        let normal = g2 * dot(&t, &t) - tg * tg;
+        let c = if normal > 0.0 {
+            (x2 * (1.0 - x2) / normal).sqrt()
+        } else {
+            0.0
+        };
+        // v_a -= (1 + alpha)/2 (g.s) s, v_b += the same (eq:collr)
+        let half = 0.5 * (1.0 + self.alpha);
+        let delta: [f64; D] =
+            std::array::from_fn(|k| half * (x2 * g[k] + c * (g2 * t[k] - tg * g[k])));
+        let va = &mut self.v[a];
+        va.iter_mut().zip(&delta).for_each(|(x, dx)| *x -= dx);
+        let sa = dot(va, va).sqrt();
+        let vb = &mut self.v[b];
+        vb.iter_mut().zip(&delta).for_each(|(x, dx)| *x += dx);
+        let sb = dot(vb, vb).sqrt();
+        // (g.s)^2 = g^2 x^2
+        let removed = 0.5 * (1.0 - self.alpha * self.alpha) * g2 * x2;
+        self.energy -= removed;
+        self.speed_sum += sa + sb - self.speed[a] - self.speed[b];
+        self.speed[a] = sa;
+        self.speed[b] = sb;
+        self.max_speed = self.max_speed.max(sa).max(sb);
+        let v0_2 = 2.0 * self.energy / (self.n() * D) as f64;
+        removed / (v0_2 * v0_2.sqrt())
     }
 }
 
@@ -264,11 +394,11 @@ impl DsmcSetup {
                 )
             })
             .collect();
-        let omega = sphere_area(&self.dim);
+        let beta_1 = beta_1(&self.dim);
         let blocks: Vec<ReplicaBlocks> = (0..self.replicas)
             .into_par_iter()
             .map(|r| {
-                let out = self.replica(r as u64, d, omega, &sonine);
+                let out = self.replica_in(d, r as u64, beta_1, &sonine);
                 if let Some(p) = progress {
                     p.inc(1);
                 }
@@ -320,41 +450,50 @@ impl DsmcSetup {
         })
     }
 
-    fn replica(&self, r: u64, d: usize, omega: f64, sonine: &[(Vec<f64>, f64)]) -> ReplicaBlocks {
+    /// [`DsmcSetup::replica`] in the (checked) dimension `d`.
+    fn replica_in(
+        &self,
+        d: usize,
+        r: u64,
+        beta_1: f64,
+        sonine: &[(Vec<f64>, f64)],
+    ) -> ReplicaBlocks {
+        macro_rules! in_dimension {
+            ($($d:literal)*) => {
+                match d {
+                    $($d => self.replica::<$d>(r, beta_1, sonine),)*
+                    _ => unreachable!("DsmcSetup::check admits d = 1..=16"),
+                }
+            };
+        }
+        in_dimension!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
+    }
+
+    fn replica<const D: usize>(
+        &self,
+        r: u64,
+        beta_1: f64,
+        sonine: &[(Vec<f64>, f64)],
+    ) -> ReplicaBlocks {
         // replica r: the seed's stream advanced by r jumps of 2^128 draws
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.seed);
         for _ in 0..r {
             rng.jump();
         }
         let n = self.particles;
-        let half_d = d as f64 / 2.0;
-        let mut gas = Gas {
-            d,
-            v: (0..n * d)
-                .map(|_| rng.sample::<f64, _>(StandardNormal) * std::f64::consts::FRAC_1_SQRT_2)
-                .collect(),
-            n,
-            alpha: self.alpha.to_f64(),
-            max_speed: 0.0,
-            time: 0.0,
-            energy: 0.0,
-        };
-        gas.recenter(Some(half_d));
+        let half_d = D as f64 / 2.0;
+        let mut gas = Gas::<D>::maxwellian(n, self.alpha.to_f64(), beta_1, &mut rng);
         let heated = self.state == State::Heated;
         let sweep = (n / 2).max(1);
         let mut collisions = 0u64;
         // N/2 collisions (one per particle); returns mu_2 = -(d<v^2>/dt)_coll / v_0^3 (each
         // collision's loss in units of its v_0^3) and the time elapsed
         // heated: white-noise kicks for the elapsed time; cooling: back to <v^2> = d/2
-        let thermostat = |gas: &mut Gas, rng: &mut Xoshiro256PlusPlus, dt: f64| {
+        let thermostat = |gas: &mut Gas<D>, rng: &mut Xoshiro256PlusPlus, dt: f64| {
             if heated {
-                let sd = dt.sqrt();
-                for x in gas.v.iter_mut() {
-                    *x += sd * rng.sample::<f64, _>(StandardNormal);
-                }
-                gas.recenter(None);
+                gas.kick(rng, dt);
             } else {
-                gas.recenter(Some(half_d));
+                gas.rescale(half_d);
             }
         };
         // heated: the kicks are applied `kicks` times per sweep (the last by the caller), so
@@ -364,7 +503,7 @@ impl DsmcSetup {
         } else {
             1
         };
-        let mut collide_sweep = |gas: &mut Gas, rng: &mut Xoshiro256PlusPlus| {
+        let mut collide_sweep = |gas: &mut Gas<D>, rng: &mut Xoshiro256PlusPlus| {
             let mut scaled_loss = 0.0;
             let mut total = 0.0;
             let mut since_kick = 0.0;
@@ -372,7 +511,7 @@ impl DsmcSetup {
                 let t0 = gas.time;
                 let count = sweep * (step + 1) / kicks - sweep * step / kicks;
                 for _ in 0..count {
-                    scaled_loss += gas.collide(rng, omega);
+                    scaled_loss += gas.collide(rng);
                 }
                 collisions += count as u64;
                 since_kick = gas.time - t0;
@@ -384,21 +523,34 @@ impl DsmcSetup {
             (scaled_loss / n as f64 / total, since_kick)
         };
         // a_k = <S_k(c^2)> / N_k with c scaled to <c^2> = d/2, <v^2>, and the histogram
-        let measure = |gas: &Gas, histogram: &mut [f64]| -> ([f64; 3], f64) {
+        // a_k = <S_k(c^2)> / N_k with c scaled to <c^2> = d/2, from the moments <c^2j>,
+        // j <= 4, of the speeds; <v^2>; and the histogram of c
+        let measure = |gas: &Gas<D>, histogram: &mut [f64]| -> ([f64; 3], f64) {
             let v2 = gas.mean_square();
             let scale = half_d / v2;
-            let mut sums = [0.0; 3];
-            for i in 0..n {
-                let x = gas.speed2(i) * scale;
-                for (k, (c, _)) in sonine.iter().enumerate() {
-                    sums[k] += c.iter().rev().fold(0.0, |acc, ci| acc * x + ci);
-                }
-                let bin = (x.sqrt() / HISTOGRAM_MAX * HISTOGRAM_BINS as f64) as usize;
+            let to_bin = scale.sqrt() / HISTOGRAM_MAX * HISTOGRAM_BINS as f64;
+            let mut sums = [0.0; 4];
+            for &s in &gas.speed {
+                let y = s * s;
+                let (y2, y3) = (y * y, y * y * y);
+                sums[0] += y;
+                sums[1] += y2;
+                sums[2] += y3;
+                sums[3] += y2 * y2;
+                let bin = (s * to_bin) as usize;
                 if bin < HISTOGRAM_BINS {
                     histogram[bin] += 1.0;
                 }
             }
-            ([0, 1, 2].map(|k| sums[k] / n as f64 / sonine[k].1), v2)
+            let mut moments = [1.0; 5];
+            for j in 1..5 {
+                moments[j] = sums[j - 1] / n as f64 * scale.powi(j as i32);
+            }
+            let a = [0, 1, 2].map(|k| {
+                let (c, norm) = &sonine[k];
+                c.iter().zip(&moments).map(|(c, m)| c * m).sum::<f64>() / norm
+            });
+            (a, v2)
         };
         for _ in 0..self.relaxation.max(1) {
             let (_, dt) = collide_sweep(&mut gas, &mut rng);
@@ -531,5 +683,119 @@ impl DsmcResult {
             path: "<stdout>".into(),
             source,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Collide one pair from the same velocities many times; returns the collision directions
+    /// `s` (from `Δv_a = -(1 + alpha)/2 (g.s) s`, `g.s > 0`) and checks momentum and energy on
+    /// every collision.
+    fn directions<const D: usize>(va: [f64; D], vb: [f64; D], alpha: f64) -> Vec<[f64; D]> {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+        let mut gas = Gas::<D>::maxwellian(2, alpha, 1.0, &mut rng);
+        (0..200_000)
+            .map(|_| {
+                gas.v = vec![va, vb];
+                gas.recenter(None);
+                let before = gas.energy;
+                let v_before = gas.v.clone();
+                let removed = gas.collide(&mut rng);
+                let after: f64 = gas.v.iter().map(|v| dot(v, v)).sum();
+                let v0_2 = 2.0 * gas.energy / (2 * D) as f64;
+                // the loss it reports, in units of v_0^3, is the energy the velocities lost
+                approx::assert_relative_eq!(
+                    removed * v0_2 * v0_2.sqrt(),
+                    before - after,
+                    max_relative = 1e-9
+                );
+                approx::assert_relative_eq!(gas.energy, after, max_relative = 1e-9);
+                let momentum =
+                    |v: &[[f64; D]]| -> [f64; D] { std::array::from_fn(|k| v[0][k] + v[1][k]) };
+                for (p, p_before) in momentum(&gas.v).iter().zip(momentum(&v_before)) {
+                    approx::assert_abs_diff_eq!(*p, p_before, epsilon = 1e-12);
+                }
+                let dv: [f64; D] = std::array::from_fn(|k| v_before[0][k] - gas.v[0][k]);
+                let norm = dot(&dv, &dv).sqrt();
+                let s: [f64; D] = dv.map(|x| x / norm);
+                // restitution: the normal relative velocity is reversed and scaled by alpha
+                let g: [f64; D] = std::array::from_fn(|k| v_before[0][k] - v_before[1][k]);
+                let g_after: [f64; D] = std::array::from_fn(|k| gas.v[0][k] - gas.v[1][k]);
+                approx::assert_relative_eq!(
+                    dot(&g_after, &s),
+                    -alpha * dot(&g, &s),
+                    max_relative = 1e-9
+                );
+                s
+            })
+            .collect()
+    }
+
+    /// The law of `s` given a collision: density `∝ (ĝ.s)_+`, so `E[ĝ.s] = E[sqrt(Y)]` with
+    /// `Y ~ Beta(1, (d-1)/2)` (`π/4` in 2D, `2/3` in 3D, `8/15` in 5D) and
+    /// `E[s s^T] = (I + ĝ ĝ^T) / (d + 1)`.
+    fn check_direction_law<const D: usize>(va: [f64; D], vb: [f64; D], mean_x: f64) {
+        let s = directions(va, vb, 0.7);
+        let g: [f64; D] = std::array::from_fn(|k| va[k] - vb[k]);
+        let ghat = g.map(|x| x / dot(&g, &g).sqrt());
+        let m = s.len() as f64;
+        let x: Vec<f64> = s.iter().map(|s| dot(s, &ghat)).collect();
+        assert!(x.iter().all(|&x| x >= 0.0));
+        approx::assert_abs_diff_eq!(x.iter().sum::<f64>() / m, mean_x, epsilon = 3e-3);
+        for i in 0..D {
+            for j in 0..D {
+                let second = s.iter().map(|s| s[i] * s[j]).sum::<f64>() / m;
+                let expected = (f64::from(u8::from(i == j)) + ghat[i] * ghat[j]) / (D as f64 + 1.0);
+                approx::assert_abs_diff_eq!(second, expected, epsilon = 4e-3);
+            }
+        }
+    }
+
+    #[test]
+    fn collision_direction_law_2d() {
+        check_direction_law([0.3, -1.1], [-0.4, 0.2], std::f64::consts::FRAC_PI_4);
+    }
+
+    #[test]
+    fn collision_direction_law_3d() {
+        check_direction_law([0.3, -1.1, 0.5], [-0.4, 0.2, 0.1], 2.0 / 3.0);
+    }
+
+    #[test]
+    fn collision_direction_law_5d() {
+        check_direction_law(
+            [0.3, -1.1, 0.5, 0.0, 0.9],
+            [-0.4, 0.2, 0.1, 0.3, -0.2],
+            8.0 / 15.0,
+        );
+    }
+
+    #[test]
+    fn one_dimensional_direction_is_along_g() {
+        // in 1D s = ĝ: v_a' = v_a - (1 + alpha)/2 g
+        let s = directions([1.0], [-0.5], 0.5);
+        assert!(s.iter().all(|s| s[0] == 1.0));
+    }
+
+    /// Rescaling amplifies the rounding-level mean velocity geometrically (by about 1.22 per
+    /// sweep at alpha = 0): without the periodic recentring the rounding-level mean is 1e-5
+    /// after 150 sweeps, and within about 200 the cooling gas moves as one block (all relative
+    /// velocities ~0, so that almost every trial is rejected).
+    #[test]
+    fn cooling_gas_keeps_zero_mean_velocity() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+        let mut gas = Gas::<3>::maxwellian(200, 0.0, std::f64::consts::PI, &mut rng);
+        for _ in 0..150 {
+            for _ in 0..100 {
+                gas.collide(&mut rng);
+            }
+            gas.rescale(1.5);
+        }
+        let mean: [f64; 3] =
+            std::array::from_fn(|k| gas.v.iter().map(|v| v[k]).sum::<f64>() / 200.0);
+        assert!(dot(&mean, &mean).sqrt() < 1e-9, "mean velocity {mean:?}");
+        approx::assert_relative_eq!(gas.mean_square(), 1.5, max_relative = 1e-12);
     }
 }

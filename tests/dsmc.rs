@@ -126,10 +126,9 @@ fn same_seed_same_numbers_on_any_thread_count() {
     assert_ne!(format!("{:?}", one.a), format!("{:?}", other.a));
 }
 
-/// Across 20 seeds the spread of `a_2` matches the reported error within a factor 1.5.
-/// Slow (about a minute): `cargo test --release -- --ignored`.
+/// Across 20 seeds the spread of `a_2` matches the reported error within a factor 1.5
+/// (20 × 2.2e6 collisions, a few seconds on two cores).
 #[test]
-#[ignore]
 fn error_bars_are_honest() {
     let runs: Vec<DsmcResult> = (100..120)
         .map(|s| run(3, State::Cooling, "0.8", s))
