@@ -36,6 +36,7 @@ use crate::derived::{beta_1, collision_prefactor, sphere_area};
 use crate::equations::State;
 use crate::error::{Result, SonineError};
 use crate::params::{Dimension, Restitution, Truncation};
+use crate::quadrature::GaussRule;
 use crate::report::format_float;
 use rand::{Rng, SeedableRng};
 use rand_distr::StandardNormal;
@@ -601,20 +602,25 @@ impl DsmcSetup {
 }
 
 impl DsmcResult {
-    /// The histogram of the scaled speed as CSV: bin centre `c`, the measured density of `|c|`,
-    /// the Maxwellian's `Omega_d c^(d-1) pi^(-d/2) exp(-c^2)`, and their ratio (the tail's
-    /// departure from the Maxwellian).
+    /// The histogram of the scaled speed as CSV: bin centre `c`, the measured density of `|c|`
+    /// (averaged over the bin), the Maxwellian's `Omega_d c^(d-1) pi^(-d/2) exp(-c^2)` averaged
+    /// over the same bin (8-point Gauss–Legendre: at small `c` the density `∝ c^(d-1)` is far
+    /// from its value at the centre), and their ratio (the departure from the Maxwellian).
     pub fn write_histogram<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         w.write_record(["c", "density", "maxwell", "ratio"])?;
         let d = self.setup.dim.to_f64();
         let width = HISTOGRAM_MAX / HISTOGRAM_BINS as f64;
-        for (k, h) in self.histogram.iter().enumerate() {
-            let c = (k as f64 + 0.5) * width;
-            let maxwell = sphere_area(&self.setup.dim)
+        let density = |c: f64| {
+            sphere_area(&self.setup.dim)
                 * c.powf(d - 1.0)
                 * std::f64::consts::PI.powf(-d / 2.0)
-                * (-c * c).exp();
+                * (-c * c).exp()
+        };
+        let rule = GaussRule::<f64>::legendre(8);
+        for (k, h) in self.histogram.iter().enumerate() {
+            let c = (k as f64 + 0.5) * width;
+            let maxwell = rule.integrate(|x| density(c + 0.5 * width * x));
             w.write_record([
                 format!("{c:.3}"),
                 format_float(*h),

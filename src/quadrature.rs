@@ -124,6 +124,18 @@ impl<R: Real> GaussRule<R> {
         )
     }
 
+    /// Gauss–Legendre for the uniform density `1/2` on `[-1, 1]`.
+    pub fn legendre(n: usize) -> Self {
+        Self::from_recurrence(
+            n,
+            |_| R::from_f64(0.0),
+            |j| {
+                let j = j as f64;
+                R::from_f64(j * j / (4.0 * j * j - 1.0))
+            },
+        )
+    }
+
     /// `sum_i w_i g(x_i)`.
     pub fn integrate(&self, g: impl Fn(R) -> R) -> R {
         self.nodes
@@ -353,6 +365,18 @@ mod tests {
                     "Laguerre({a}) x^{k}: {got} vs {exact}"
                 );
             }
+        }
+        // Legendre: E[x^k] = 1/(k+1) for even k, 0 for odd
+        let l = GaussRule::<f64>::legendre(8);
+        approx::assert_relative_eq!(l.weights.iter().sum::<f64>(), 1.0, max_relative = 1e-14);
+        for k in 0..16 {
+            let got = l.integrate(|x| x.powi(k));
+            let exact = if k % 2 == 0 {
+                1.0 / (k + 1) as f64
+            } else {
+                0.0
+            };
+            approx::assert_abs_diff_eq!(got, exact, epsilon = 1e-14);
         }
     }
 }

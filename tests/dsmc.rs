@@ -40,6 +40,28 @@ fn elastic_gas_is_maxwellian() {
         assert!(e.error < 2e-3);
     }
     assert!(r.gamma_ratio.is_none());
+    // the histogram of c is the Maxwellian's, bin by bin (bin averages on both sides: at
+    // c = 0.05 the Maxwellian at the bin centre would be 25% low)
+    let mut out = Vec::new();
+    r.write_histogram(&mut out).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    let mut checked = 0;
+    for line in text.lines().skip(1) {
+        let cells: Vec<f64> = line
+            .split(',')
+            .map(|x| x.parse().unwrap_or(f64::NAN))
+            .collect();
+        if cells[0] < 2.5 {
+            assert!(
+                (cells[3] - 1.0).abs() < 0.05,
+                "c = {}: ratio {}",
+                cells[0],
+                cells[3]
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 25);
 }
 
 #[test]
