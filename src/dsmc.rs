@@ -523,7 +523,6 @@ impl DsmcSetup {
             }
             (scaled_loss / n as f64 / total, since_kick)
         };
-        // a_k = <S_k(c^2)> / N_k with c scaled to <c^2> = d/2, <v^2>, and the histogram
         // a_k = <S_k(c^2)> / N_k with c scaled to <c^2> = d/2, from the moments <c^2j>,
         // j <= 4, of the speeds; <v^2>; and the histogram of c
         let measure = |gas: &Gas<D>, histogram: &mut [f64]| -> ([f64; 3], f64) {
