@@ -114,7 +114,8 @@ pub struct DsmcResult {
     pub a: [Estimate; 3],
     /// `gamma_ratio = mu_2 / mu_2(Maxwellian)` (`None` at alpha = 1).
     pub gamma_ratio: Option<Estimate>,
-    /// Heated: `<v^2>` against the white-noise strength `xi_0^2 = 1` (`None` for HCS).
+    /// Heated: the stationary `<v^2>` at white-noise strength `xi_0^2 = 1` (`None` for HCS and
+    /// at alpha = 1, where the heated gas has no stationary temperature).
     pub mean_square_speed: Option<Estimate>,
     /// Histogram of the scaled speed `c` (normalized counts per bin).
     pub histogram: Vec<f64>,
@@ -131,6 +132,43 @@ struct ReplicaBlocks {
     v2: Vec<f64>,
     histogram: Vec<f64>,
     collisions: u64,
+}
+
+/// `S_2, S_3, S_4` in powers of `x = c^2`, with their norms `N_k`: from the moments
+/// `m_j = <c^2j>` (`m_0 = 1`, `m_1 = d/2`), `a_k = sum_j [x^j] S_k m_j / N_k`. Written out
+/// with `(d/2)_k` the Maxwellian's `<c^2k>`, this is
+/// `a_2 = m_2/(d/2)_2 - 1`, `a_3 = 1 + 3 a_2 - m_3/(d/2)_3`,
+/// `a_4 = m_4/(d/2)_4 - 1 - 6 a_2 + 4 a_3` (`m_k/(d/2)_k = sum_j C(k,j) (-1)^j a_j`).
+struct SonineMoments {
+    polynomials: Vec<(Vec<f64>, f64)>,
+}
+
+impl SonineMoments {
+    /// For dimension `dim`.
+    fn new(dim: &Dimension) -> Result<Self> {
+        let basis = SonineBasis::new(dim, Truncation::new(4)?);
+        let polynomials = (2..=4)
+            .map(|k| {
+                (
+                    basis
+                        .coefficients(k)
+                        .iter()
+                        .map(|c| c.to_f64().value())
+                        .collect(),
+                    basis.norm(k).to_f64().value(),
+                )
+            })
+            .collect();
+        Ok(SonineMoments { polynomials })
+    }
+
+    /// `a_2, a_3, a_4` from the moments `<c^0>, <c^2>, .., <c^8>`.
+    fn coefficients(&self, moments: &[f64; 5]) -> [f64; 3] {
+        [0, 1, 2].map(|k| {
+            let (c, norm) = &self.polynomials[k];
+            c.iter().zip(moments).map(|(c, m)| c * m).sum::<f64>() / norm
+        })
+    }
 }
 
 /// The particles of one replica in `D` dimensions (a const parameter: every loop over the
@@ -259,6 +297,33 @@ impl<const D: usize> Gas<D> {
         self.recenter(None);
     }
 
+    /// One snapshot: the Sonine coefficients `a_2, a_3, a_4` of the velocities scaled to
+    /// `<c^2> = d/2` (from the moments `<c^2j>`, `j <= 4`), `<v^2>`, and the speeds `c` added
+    /// to `histogram`.
+    fn snapshot(&self, sonine: &SonineMoments, histogram: &mut [f64]) -> ([f64; 3], f64) {
+        let v2 = self.mean_square();
+        let scale = D as f64 / 2.0 / v2;
+        let to_bin = scale.sqrt() / HISTOGRAM_MAX * HISTOGRAM_BINS as f64;
+        let mut sums = [0.0; 4];
+        for &s in &self.speed {
+            let y = s * s;
+            let (y2, y3) = (y * y, y * y * y);
+            sums[0] += y;
+            sums[1] += y2;
+            sums[2] += y3;
+            sums[3] += y2 * y2;
+            let bin = (s * to_bin) as usize;
+            if bin < HISTOGRAM_BINS {
+                histogram[bin] += 1.0;
+            }
+        }
+        let mut moments = [1.0; 5];
+        for j in 1..5 {
+            moments[j] = sums[j - 1] / self.n() as f64 * scale.powi(j as i32);
+        }
+        (sonine.coefficients(&moments), v2)
+    }
+
     /// One accepted collision, by majorant thinning with the exact bound
     /// `|g_ab| <= |v_a| + |v_b|`:
     ///
@@ -382,19 +447,7 @@ impl DsmcSetup {
     pub fn run(&self, progress: Option<&indicatif::ProgressBar>) -> Result<DsmcResult> {
         let d = self.check()?;
         let start = std::time::Instant::now();
-        let basis = SonineBasis::new(&self.dim, Truncation::new(4)?);
-        let sonine: Vec<(Vec<f64>, f64)> = (2..=4)
-            .map(|k| {
-                (
-                    basis
-                        .coefficients(k)
-                        .iter()
-                        .map(|c| c.to_f64().value())
-                        .collect(),
-                    basis.norm(k).to_f64().value(),
-                )
-            })
-            .collect();
+        let sonine = SonineMoments::new(&self.dim)?;
         let beta_1 = beta_1(&self.dim);
         let blocks: Vec<ReplicaBlocks> = (0..self.replicas)
             .into_par_iter()
@@ -432,7 +485,8 @@ impl DsmcSetup {
                 error: e.error / maxwell,
             }
         });
-        let mean_square_speed = (self.state == State::Heated)
+        // at alpha = 1 the heated gas has no stationary temperature: <v^2> grows without bound
+        let mean_square_speed = (self.state == State::Heated && eps > 0.0)
             .then(|| combine(blocks.iter().flat_map(|b| b.v2.iter().copied()).collect()));
         let mut histogram = vec![0.0; HISTOGRAM_BINS];
         for b in &blocks {
@@ -452,13 +506,7 @@ impl DsmcSetup {
     }
 
     /// [`DsmcSetup::replica`] in the (checked) dimension `d`.
-    fn replica_in(
-        &self,
-        d: usize,
-        r: u64,
-        beta_1: f64,
-        sonine: &[(Vec<f64>, f64)],
-    ) -> ReplicaBlocks {
+    fn replica_in(&self, d: usize, r: u64, beta_1: f64, sonine: &SonineMoments) -> ReplicaBlocks {
         macro_rules! in_dimension {
             ($($d:literal)*) => {
                 match d {
@@ -474,7 +522,7 @@ impl DsmcSetup {
         &self,
         r: u64,
         beta_1: f64,
-        sonine: &[(Vec<f64>, f64)],
+        sonine: &SonineMoments,
     ) -> ReplicaBlocks {
         // replica r: the seed's stream advanced by r jumps of 2^128 draws
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.seed);
@@ -523,35 +571,6 @@ impl DsmcSetup {
             }
             (scaled_loss / n as f64 / total, since_kick)
         };
-        // a_k = <S_k(c^2)> / N_k with c scaled to <c^2> = d/2, from the moments <c^2j>,
-        // j <= 4, of the speeds; <v^2>; and the histogram of c
-        let measure = |gas: &Gas<D>, histogram: &mut [f64]| -> ([f64; 3], f64) {
-            let v2 = gas.mean_square();
-            let scale = half_d / v2;
-            let to_bin = scale.sqrt() / HISTOGRAM_MAX * HISTOGRAM_BINS as f64;
-            let mut sums = [0.0; 4];
-            for &s in &gas.speed {
-                let y = s * s;
-                let (y2, y3) = (y * y, y * y * y);
-                sums[0] += y;
-                sums[1] += y2;
-                sums[2] += y3;
-                sums[3] += y2 * y2;
-                let bin = (s * to_bin) as usize;
-                if bin < HISTOGRAM_BINS {
-                    histogram[bin] += 1.0;
-                }
-            }
-            let mut moments = [1.0; 5];
-            for j in 1..5 {
-                moments[j] = sums[j - 1] / n as f64 * scale.powi(j as i32);
-            }
-            let a = [0, 1, 2].map(|k| {
-                let (c, norm) = &sonine[k];
-                c.iter().zip(&moments).map(|(c, m)| c * m).sum::<f64>() / norm
-            });
-            (a, v2)
-        };
         for _ in 0..self.relaxation.max(1) {
             let (_, dt) = collide_sweep(&mut gas, &mut rng);
             thermostat(&mut gas, &mut rng, dt);
@@ -564,16 +583,16 @@ impl DsmcSetup {
             // heated: the kicks make a sawtooth in time; its time average is the mean of the
             // values just before and just after them
             let (a, v2) = if heated {
-                let (a_before, v2_before) = measure(&gas, &mut histogram);
+                let (a_before, v2_before) = gas.snapshot(sonine, &mut histogram);
                 thermostat(&mut gas, &mut rng, dt);
-                let (a_after, v2_after) = measure(&gas, &mut histogram);
+                let (a_after, v2_after) = gas.snapshot(sonine, &mut histogram);
                 (
                     [0, 1, 2].map(|k| 0.5 * (a_before[k] + a_after[k])),
                     0.5 * (v2_before + v2_after),
                 )
             } else {
                 thermostat(&mut gas, &mut rng, dt);
-                measure(&gas, &mut histogram)
+                gas.snapshot(sonine, &mut histogram)
             };
             for k in 0..3 {
                 acc_a[k] += a[k];
@@ -802,5 +821,43 @@ mod tests {
             std::array::from_fn(|k| gas.v.iter().map(|v| v[k]).sum::<f64>() / 200.0);
         assert!(dot(&mean, &mean).sqrt() < 1e-9, "mean velocity {mean:?}");
         approx::assert_relative_eq!(gas.mean_square(), 1.5, max_relative = 1e-12);
+    }
+
+    /// A snapshot's `a_2, a_3, a_4` are the documented closed forms in the moments, for a
+    /// far-from-Maxwellian gas (uniform velocity components), in 2D and 3D.
+    fn check_snapshot<const D: usize>() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
+        let mut gas = Gas::<D>::maxwellian(5000, 0.5, 1.0, &mut rng);
+        gas.v = (0..5000)
+            .map(|_| std::array::from_fn(|_| rng.random::<f64>() - 0.5))
+            .collect();
+        gas.recenter(Some(0.8));
+        let mut histogram = vec![0.0; HISTOGRAM_BINS];
+        let sonine = SonineMoments::new(&Dimension::integer(D as u32).unwrap()).unwrap();
+        let (a, v2) = gas.snapshot(&sonine, &mut histogram);
+        approx::assert_relative_eq!(v2, 0.8, max_relative = 1e-12);
+        assert_eq!(histogram.iter().sum::<f64>(), 5000.0);
+        let half_d = D as f64 / 2.0;
+        let moment = |k: i32| {
+            gas.v
+                .iter()
+                .map(|v| (dot(v, v) * half_d / v2).powi(k))
+                .sum::<f64>()
+                / 5000.0
+        };
+        let maxwell = |k: i32| (0..k).map(|j| half_d + j as f64).product::<f64>();
+        let a2 = moment(2) / maxwell(2) - 1.0;
+        let a3 = 1.0 + 3.0 * a2 - moment(3) / maxwell(3);
+        let a4 = moment(4) / maxwell(4) - 1.0 - 6.0 * a2 + 4.0 * a3;
+        assert!(a2.abs() > 0.05, "far from Maxwellian: a_2 = {a2}");
+        for (got, want) in a.iter().zip([a2, a3, a4]) {
+            approx::assert_abs_diff_eq!(*got, want, epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn snapshot_coefficients_are_the_moment_formulas() {
+        check_snapshot::<2>();
+        check_snapshot::<3>();
     }
 }

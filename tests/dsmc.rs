@@ -115,6 +115,10 @@ fn heated_temperature_reaches_the_stationary_value() {
         (m.value - predicted).abs() < 4.0 * m.error + 2e-3 * predicted,
         "{m:?} vs {predicted}"
     );
+    // elastic: no stationary temperature to report, but the scaled distribution is Maxwellian
+    let elastic = run(3, State::Heated, "1", 7);
+    assert!(elastic.mean_square_speed.is_none() && elastic.gamma_ratio.is_none());
+    assert!(elastic.a[0].value.abs() < 4.0 * elastic.a[0].error);
 }
 
 #[test]
