@@ -535,8 +535,6 @@ impl DsmcSetup {
         let heated = self.state == State::Heated;
         let sweep = (n / 2).max(1);
         let mut collisions = 0u64;
-        // N/2 collisions (one per particle); returns mu_2 = -(d<v^2>/dt)_coll / v_0^3 (each
-        // collision's loss in units of its v_0^3) and the time elapsed
         // heated: white-noise kicks for the elapsed time; cooling: back to <v^2> = d/2
         let thermostat = |gas: &mut Gas<D>, rng: &mut Xoshiro256PlusPlus, dt: f64| {
             if heated {
@@ -552,6 +550,8 @@ impl DsmcSetup {
         } else {
             1
         };
+        // N/2 collisions (one per particle); returns mu_2 = -(d<v^2>/dt)_coll / v_0^3 (each
+        // collision's loss in units of its v_0^3) and the time since the last kick
         let mut collide_sweep = |gas: &mut Gas<D>, rng: &mut Xoshiro256PlusPlus| {
             let mut scaled_loss = 0.0;
             let mut total = 0.0;
