@@ -719,6 +719,10 @@ impl OrderStudy {
             .filter(|v| v.abs() <= 1.0)
             .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
         let pad = 0.05 * (hi - lo).max(1e-6);
+        // the orders take the left 3/4 of the axis; the legend sits in the empty right quarter,
+        // clear of the high orders where the sequences part
+        let last = self.max_order as f64 + 0.5;
+        let room = (last - 1.5) / 3.0;
         for (panel, scheme) in panels.iter().zip([Scheme::Linear, Scheme::Nonlinear]) {
             let mut chart = ChartBuilder::on(panel)
                 .caption(
@@ -731,13 +735,19 @@ impl OrderStudy {
                 .margin(12)
                 .x_label_area_size(40)
                 .y_label_area_size(60)
-                .build_cartesian_2d(1.5f64..self.max_order as f64 + 0.5, (lo - pad)..(hi + pad))
+                .build_cartesian_2d(1.5f64..last + room, (lo - pad)..(hi + pad))
                 .map_err(|e| io(e.to_string()))?;
             chart
                 .configure_mesh()
                 .x_desc("truncation order N")
                 .y_desc("a_2")
-                .x_label_formatter(&|x| format!("{x:.0}"))
+                .x_label_formatter(&|x| {
+                    if *x < last {
+                        format!("{x:.0}")
+                    } else {
+                        String::new()
+                    }
+                })
                 .draw()
                 .map_err(|e| io(e.to_string()))?;
             for (i, alpha) in self.alphas.iter().enumerate() {
