@@ -69,6 +69,20 @@ fn assert_same_csv(
     }
 }
 
+/// The SVG that `draw` writes is the checked-in `tables/{name}`.
+fn assert_figure_current(name: &str, draw: impl FnOnce(&std::path::Path)) {
+    let file = name.replace('/', "-");
+    let path = std::env::temp_dir().join(format!("sonine-test-{}-{file}", std::process::id()));
+    draw(&path);
+    let drawn = std::fs::read_to_string(&path).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    assert_eq!(
+        drawn,
+        checked_in(name),
+        "{name} is stale; regenerate with `sonine table --plots`"
+    );
+}
+
 fn render(write: impl FnOnce(&mut Vec<u8>)) -> String {
     let mut out = Vec::new();
     write(&mut out);
@@ -84,17 +98,8 @@ fn cumulant_tables_are_current() {
         let fresh = render(|out| table.write(out).unwrap());
         assert_same_csv(&name, &checked_in(&name), &fresh, &[], None);
         // the figure drawn from this table is the checked-in one (no stale figures)
-        let figure = CumulantTable::figure_name(&dim, state);
-        let path =
-            std::env::temp_dir().join(format!("sonine-test-{}-{figure}", std::process::id()));
-        table.plot(&dim, state, &path).unwrap();
-        let drawn = std::fs::read_to_string(&path).unwrap();
-        std::fs::remove_file(&path).unwrap();
-        assert_eq!(
-            drawn,
-            checked_in(&format!("figures/{figure}")),
-            "{figure} is stale; regenerate with `sonine table --plots`"
-        );
+        let figure = format!("figures/{}", CumulantTable::figure_name(&dim, state));
+        assert_figure_current(&figure, |path| table.plot(&dim, state, path).unwrap());
     }
 }
 
@@ -129,7 +134,8 @@ fn truncation_order_tables_are_current() {
         let name = format!("{}.csv", order_stem(&dim, state));
         let fresh = render(|out| study.write(out).unwrap());
         assert_same_csv(&name, &checked_in(&name), &fresh, &[], None);
-        assert!(checked_in(&format!("{}.svg", order_stem(&dim, state))).contains("<svg"));
+        let figure = format!("{}.svg", order_stem(&dim, state));
+        assert_figure_current(&figure, |path| study.plot(path).unwrap());
         // the heated Sonine series converges at every alpha, in both schemes (d = 2, 3)
         if state == sonine::equations::State::Heated {
             for scheme in [
