@@ -76,6 +76,14 @@ impl SonineBasis {
         &self.coefficients[p]
     }
 
+    /// Coefficients of `S_p(x)` in powers of `x`, rounded to `f64`.
+    pub fn coefficients_f64(&self, p: usize) -> Vec<f64> {
+        self.coefficients[p]
+            .iter()
+            .map(|c| c.to_f64().value())
+            .collect()
+    }
+
     /// `S_p(x)`, exactly.
     pub fn eval(&self, p: usize, x: &RBig) -> RBig {
         self.coefficients[p]

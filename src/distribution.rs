@@ -56,13 +56,7 @@ impl Profile {
         }
         let basis = SonineBasis::new(dim, truncation);
         let coefficients: Vec<Vec<f64>> = (0..=truncation.order)
-            .map(|p| {
-                basis
-                    .coefficients(p)
-                    .iter()
-                    .map(|c| c.to_f64().value())
-                    .collect()
-            })
+            .map(|p| basis.coefficients_f64(p))
             .collect();
         let ratio_at = |c: f64| -> f64 {
             let x = c * c;

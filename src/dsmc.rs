@@ -148,16 +148,7 @@ impl SonineMoments {
     fn new(dim: &Dimension) -> Result<Self> {
         let basis = SonineBasis::new(dim, Truncation::new(4)?);
         let polynomials = (2..=4)
-            .map(|k| {
-                (
-                    basis
-                        .coefficients(k)
-                        .iter()
-                        .map(|c| c.to_f64().value())
-                        .collect(),
-                    basis.norm(k).to_f64().value(),
-                )
-            })
+            .map(|k| (basis.coefficients_f64(k), basis.norm(k).to_f64().value()))
             .collect();
         Ok(SonineMoments { polynomials })
     }
