@@ -518,6 +518,12 @@ impl Verdict {
 /// 4. **diverging** if the first difference is the smallest (no shrinking run);
 /// 5. **undetermined** with fewer than three values.
 pub fn verdict(orders: &[usize], values: &[f64]) -> Verdict {
+    verdict_with_floor(orders, values, 1e-13)
+}
+
+/// [`verdict`] with the noise floor `floor max |v|` (instead of `1e-13 max |v|`): for
+/// sequences whose members carry more than rounding noise.
+pub fn verdict_with_floor(orders: &[usize], values: &[f64], floor: f64) -> Verdict {
     let undetermined = Verdict {
         kind: VerdictKind::Undetermined,
         best_order: None,
@@ -527,7 +533,7 @@ pub fn verdict(orders: &[usize], values: &[f64]) -> Verdict {
     if values.len() < 3 {
         return undetermined;
     }
-    let floor = 1e-13 * values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let floor = floor * values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let d: Vec<f64> = values
         .windows(2)
         .map(|w| (w[1] - w[0]).abs().max(floor))

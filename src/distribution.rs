@@ -1,35 +1,51 @@
-//! The truncated scaled distribution `f(c) = phi(c) [1 + sum_p a_p S_p(c^2)]` on a grid of
-//! speeds, where it turns negative (a truncated Sonine series can), and the high-energy tail
-//! law beside it.
+//! The scaled distribution on a grid of speeds: the truncated Sonine series
+//! `f(c) = phi(c) [1 + sum_p a_p S_p(c^2)]` (which can turn negative) or the tail-adapted
+//! `f = w sum_j b_j P_j(c^2)` ([`crate::tail`]), with where it turns negative and the
+//! high-energy tail law beside it; and its log-scale figure with a DSMC histogram.
 
 use crate::basis::SonineBasis;
 use crate::derived::tail_coefficient;
+use crate::dsmc::DsmcResult;
 use crate::equations::State;
 use crate::error::{Result, SonineError};
 use crate::params::{Dimension, Restitution, Truncation};
-use crate::report::format_float;
+use crate::report::{format_float, plot_error};
 use crate::solve::Solution;
+use crate::tail::{TailExpansion, TailSolution};
 use std::io::Write;
 
-/// `f / phi` and `phi` on a grid of `c`.
+/// Largest speed of a profile.
+pub const C_MAX: f64 = 100.0;
+
+/// `f / phi`, `f` and `phi` on a grid of `c`.
 #[derive(Clone, Debug)]
 pub struct Profile {
     /// State (for the tail law).
     pub state: State,
     /// Speeds.
     pub c: Vec<f64>,
-    /// `f(c) / phi(c) = 1 + sum_p a_p S_p(c^2)`.
+    /// `f(c) / phi(c)` (may overflow to infinity far out for the tail basis; printed empty).
     pub ratio: Vec<f64>,
     /// `phi(c) = pi^(-d/2) exp(-c^2)`.
     pub phi: Vec<f64>,
+    /// `f(c)`.
+    pub f: Vec<f64>,
     /// Tail coefficient `A` (MATH.md), if there is a tail (alpha < 1).
     pub tail_coefficient: Option<f64>,
-    /// The smallest `c` at which `f / phi` crosses zero, located by bisection.
+    /// The smallest `c` at which `f` is not positive (0 if it is not positive at `c = 0`),
+    /// located by bisection.
     pub first_negative: Option<f64>,
 }
 
+fn no_solution(alpha: &Restitution, status: String) -> SonineError {
+    SonineError::invalid(
+        "alpha",
+        format!("no solution at alpha = {alpha} ({status})"),
+    )
+}
+
 impl Profile {
-    /// The profile of a solved row on `c = 0, step, .., c_max`.
+    /// The profile of a solved Sonine row on `c = 0, step, .., c_max`.
     pub fn new(
         solution: &Solution,
         dim: &Dimension,
@@ -38,71 +54,113 @@ impl Profile {
         c_max: f64,
         step: f64,
     ) -> Result<Self> {
-        let a = solution.coefficients.as_ref().ok_or_else(|| {
-            SonineError::invalid(
-                "alpha",
-                format!(
-                    "no solution at alpha = {} ({})",
-                    solution.alpha,
-                    solution.status.label()
-                ),
-            )
-        })?;
-        if !(c_max > 0.0 && step > 0.0 && c_max / step <= 1e6) {
-            return Err(SonineError::invalid(
-                "cmax",
-                "need cmax > 0, step > 0, at most 1e6 points",
-            ));
-        }
+        let a = solution
+            .coefficients
+            .as_ref()
+            .ok_or_else(|| no_solution(&solution.alpha, solution.status.label()))?;
         let basis = SonineBasis::new(dim, truncation);
         let coefficients: Vec<Vec<f64>> = (0..=truncation.order)
             .map(|p| basis.coefficients_f64(p))
             .collect();
-        let ratio_at = |c: f64| -> f64 {
+        let norm = std::f64::consts::PI.powf(-dim.to_f64() / 2.0);
+        let at = |c: f64| -> (f64, f64) {
             let x = c * c;
-            1.0 + a
-                .iter()
-                .enumerate()
-                .map(|(i, ap)| {
-                    ap * coefficients[i + 2]
-                        .iter()
-                        .rev()
-                        .fold(0.0, |acc, s| acc * x + s)
-                })
-                .sum::<f64>()
+            let ratio = 1.0
+                + a.iter()
+                    .enumerate()
+                    .map(|(i, ap)| {
+                        ap * coefficients[i + 2]
+                            .iter()
+                            .rev()
+                            .fold(0.0, |acc, s| acc * x + s)
+                    })
+                    .sum::<f64>();
+            (ratio, ratio * norm * (-x).exp())
         };
+        let tail = solution
+            .gamma_ratio()
+            .and_then(|g| tail_coefficient(state, dim, &solution.alpha, g));
+        Self::sample(state, dim, tail, at, c_max, step)
+    }
+
+    /// The profile of a tail-basis row at its degree on `c = 0, step, .., c_max`.
+    pub fn tail(
+        expansion: &TailExpansion,
+        solution: &TailSolution,
+        c_max: f64,
+        step: f64,
+    ) -> Result<Self> {
+        let last = solution
+            .last()
+            .ok_or_else(|| no_solution(&solution.alpha, solution.status.label()))?;
+        let basis = expansion.basis_at(&solution.alpha);
+        let d = expansion.dim().to_f64();
+        let at = |c: f64| -> (f64, f64) {
+            let (sum, ln_w) = basis.expansion_parts(&last.b, c);
+            let ratio = sum * (ln_w + c * c + d / 2.0 * std::f64::consts::PI.ln()).exp();
+            (ratio, sum * ln_w.exp())
+        };
+        Self::sample(
+            expansion.state(),
+            expansion.dim(),
+            expansion.tail_coefficient(solution),
+            at,
+            c_max,
+            step,
+        )
+    }
+
+    /// Sample `at(c) = (f / phi, f)` on the grid.
+    fn sample(
+        state: State,
+        dim: &Dimension,
+        tail_coefficient: Option<f64>,
+        at: impl Fn(f64) -> (f64, f64),
+        c_max: f64,
+        step: f64,
+    ) -> Result<Self> {
+        if !(c_max > 0.0 && c_max <= C_MAX) {
+            return Err(SonineError::invalid(
+                "cmax",
+                format!("the largest speed must lie in (0, {C_MAX}], got {c_max}"),
+            ));
+        }
+        if !(step > 0.0 && c_max / step <= 1e6) {
+            return Err(SonineError::invalid(
+                "step",
+                "need step > 0 and at most 1e6 points (cmax / step)",
+            ));
+        }
         let d = dim.to_f64();
         let count = (c_max / step).round() as usize;
         let c: Vec<f64> = (0..=count).map(|i| i as f64 * step).collect();
-        let ratio: Vec<f64> = c.iter().map(|&v| ratio_at(v)).collect();
+        let (ratio, f): (Vec<f64>, Vec<f64>) = c.iter().map(|&v| at(v)).unzip();
         let phi = c
             .iter()
             .map(|&v| std::f64::consts::PI.powf(-d / 2.0) * (-v * v).exp())
             .collect();
-        let first_negative = ratio
-            .windows(2)
-            .zip(c.windows(2))
-            .find(|(r, _)| r[0] > 0.0 && r[1] <= 0.0)
-            .map(|(_, cw)| {
-                let (mut lo, mut hi) = (cw[0], cw[1]);
-                for _ in 0..60 {
-                    let mid = 0.5 * (lo + hi);
-                    if ratio_at(mid) > 0.0 {
-                        lo = mid
-                    } else {
-                        hi = mid
+        let first_negative = if f[0] <= 0.0 {
+            Some(0.0)
+        } else {
+            f.windows(2)
+                .zip(c.windows(2))
+                .find(|(r, _)| r[0] > 0.0 && r[1] <= 0.0)
+                .map(|(_, cw)| {
+                    let (mut lo, mut hi) = (cw[0], cw[1]);
+                    for _ in 0..60 {
+                        let mid = 0.5 * (lo + hi);
+                        if at(mid).1 > 0.0 { lo = mid } else { hi = mid }
                     }
-                }
-                0.5 * (lo + hi)
-            });
+                    0.5 * (lo + hi)
+                })
+        };
         Ok(Profile {
             state,
-            tail_coefficient: solution
-                .gamma_ratio()
-                .and_then(|g| tail_coefficient(state, dim, &solution.alpha, g)),
+            tail_coefficient,
             c,
             ratio,
             phi,
+            f,
             first_negative,
         })
     }
@@ -116,18 +174,25 @@ impl Profile {
         })
     }
 
-    /// CSV: `c, f_over_phi, phi, f, log_f, tail_log` (`log_f` empty where `f <= 0`).
+    /// CSV: `c, f_over_phi, phi, f, log_f, tail_log` (`log_f` empty where `f <= 0`, any cell
+    /// empty where its value is not a finite number).
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         w.write_record(["c", "f_over_phi", "phi", "f", "log_f", "tail_log"])?;
-        for ((c, r), p) in self.c.iter().zip(&self.ratio).zip(&self.phi) {
-            let f = r * p;
+        let finite = |x: f64| {
+            if x.is_finite() {
+                format_float(x)
+            } else {
+                String::new()
+            }
+        };
+        for (((c, r), p), f) in self.c.iter().zip(&self.ratio).zip(&self.phi).zip(&self.f) {
             w.write_record([
                 format!("{c}"),
-                format_float(*r),
+                finite(*r),
                 format_float(*p),
-                format_float(f),
-                if f > 0.0 {
+                format_float(*f),
+                if *f > 0.0 {
                     format_float(f.ln())
                 } else {
                     String::new()
@@ -139,6 +204,81 @@ impl Profile {
             path: "<stdout>".into(),
             source,
         })
+    }
+
+    /// SVG: `f / phi` on a log scale against `c`, with the DSMC histogram's ratio to the
+    /// Maxwellian (bins with at least 50 expected counts) as points.
+    pub fn plot(
+        &self,
+        title: &str,
+        path: &std::path::Path,
+        dsmc: Option<&DsmcResult>,
+    ) -> Result<()> {
+        use plotters::prelude::*;
+        let io = plot_error(path);
+        let curve: Vec<(f64, f64)> = self
+            .c
+            .iter()
+            .zip(&self.ratio)
+            .filter(|(_, r)| r.is_finite() && **r > 0.0)
+            .map(|(c, r)| (*c, *r))
+            .collect();
+        let points: Vec<(f64, f64)> = dsmc
+            .map(|d| {
+                let per_bin = (d.setup.particles * d.setup.replicas) as f64;
+                let width = crate::dsmc::HISTOGRAM_MAX / crate::dsmc::HISTOGRAM_BINS as f64;
+                d.histogram_bins()
+                    .into_iter()
+                    .filter(|(_, h, _)| *h * width * per_bin >= 50.0)
+                    .map(|(c, h, m)| (c, h / m))
+                    .collect()
+            })
+            .unwrap_or_default();
+        let (lo, hi) = curve
+            .iter()
+            .chain(&points)
+            .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+        let (lo, hi) = (lo.max(1e-30) / 2.0, hi.min(1e300) * 2.0);
+        let c_max = self.c.last().copied().unwrap_or(1.0);
+        let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| io(e.to_string()))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(80)
+            .build_cartesian_2d(0.0f64..c_max, (lo..hi).log_scale())
+            .map_err(|e| io(e.to_string()))?;
+        chart
+            .configure_mesh()
+            .x_desc("scaled speed c")
+            .y_desc("f / phi")
+            .y_label_formatter(&|y| format!("{y:.0e}"))
+            .draw()
+            .map_err(|e| io(e.to_string()))?;
+        let red = RGBColor(200, 30, 30);
+        chart
+            .draw_series(LineSeries::new(curve, red.stroke_width(2)))
+            .map_err(|e| io(e.to_string()))?
+            .label("theory")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(2)));
+        if !points.is_empty() {
+            let green = RGBColor(20, 140, 60);
+            chart
+                .draw_series(points.iter().map(|p| Circle::new(*p, 3, green.filled())))
+                .map_err(|e| io(e.to_string()))?
+                .label("DSMC histogram / Maxwellian")
+                .legend(move |(x, y)| Circle::new((x + 10, y), 3, green.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()
+            .map_err(|e| io(e.to_string()))?;
+        root.present().map_err(|e| io(e.to_string()))?;
+        Ok(())
     }
 }
 

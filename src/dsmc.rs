@@ -618,23 +618,12 @@ impl DsmcResult {
     pub fn write_histogram<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         w.write_record(["c", "density", "maxwell", "ratio"])?;
-        let d = self.setup.dim.to_f64();
-        let width = HISTOGRAM_MAX / HISTOGRAM_BINS as f64;
-        let density = |c: f64| {
-            sphere_area(&self.setup.dim)
-                * c.powf(d - 1.0)
-                * std::f64::consts::PI.powf(-d / 2.0)
-                * (-c * c).exp()
-        };
-        let rule = GaussRule::<f64>::legendre(8);
-        for (k, h) in self.histogram.iter().enumerate() {
-            let c = (k as f64 + 0.5) * width;
-            let maxwell = rule.integrate(|x| density(c + 0.5 * width * x));
+        for (c, h, maxwell) in self.histogram_bins() {
             w.write_record([
                 format!("{c:.3}"),
-                format_float(*h),
+                format_float(h),
                 format_float(maxwell),
-                if *h > 0.0 {
+                if h > 0.0 {
                     format_float(h / maxwell)
                 } else {
                     String::new()
@@ -645,6 +634,28 @@ impl DsmcResult {
             path: "<histogram>".into(),
             source,
         })
+    }
+
+    /// Per bin of the speed histogram: its centre `c`, the measured density of `|c|`, and the
+    /// Maxwellian's averaged over the bin (see [`DsmcResult::write_histogram`]).
+    pub fn histogram_bins(&self) -> Vec<(f64, f64, f64)> {
+        let d = self.setup.dim.to_f64();
+        let width = HISTOGRAM_MAX / HISTOGRAM_BINS as f64;
+        let density = |c: f64| {
+            sphere_area(&self.setup.dim)
+                * c.powf(d - 1.0)
+                * std::f64::consts::PI.powf(-d / 2.0)
+                * (-c * c).exp()
+        };
+        let rule = GaussRule::<f64>::legendre(8);
+        self.histogram
+            .iter()
+            .enumerate()
+            .map(|(k, h)| {
+                let c = (k as f64 + 0.5) * width;
+                (c, *h, rule.integrate(|x| density(c + 0.5 * width * x)))
+            })
+            .collect()
     }
 
     /// CSV like `sonine solve`: one row with `a2, a2_err, a3, a3_err, a4, a4_err`,

@@ -38,6 +38,7 @@
 //! ```
 
 pub mod basis;
+pub mod beyond;
 pub mod collision;
 pub mod compare;
 pub mod convergence;
@@ -59,6 +60,7 @@ pub mod roots;
 mod scaled;
 pub mod solve;
 pub mod stability;
+pub mod tail;
 
 pub use error::{Result, SonineError};
 pub use params::{Dimension, Restitution, Truncation};

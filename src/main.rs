@@ -6,6 +6,7 @@ use clap::{Parser, Subcommand};
 use sonine::equations::{Scheme, State};
 use sonine::method::Method;
 use sonine::solve::{Expansion, Precision};
+use sonine::tail::TailExpansion;
 use sonine::{Dimension, Restitution, SonineError, Truncation};
 use sonine::{convergence, report};
 use std::path::PathBuf;
@@ -43,6 +44,8 @@ enum Command {
         alpha: String,
         #[command(flatten)]
         method: MethodArgs,
+        #[command(flatten)]
+        basis: BasisArgs,
         /// Bits of the nonlinear solve: 53 (f64 Newton with continuation) or 106 (then Newton
         /// in double-double at each alpha). Every row's `digits` estimates its correct digits.
         #[arg(long, value_name = "BITS", default_value = "53")]
@@ -87,6 +90,8 @@ enum Command {
         /// (--over order).
         #[arg(long, value_name = "FILE.svg")]
         plot: Option<PathBuf>,
+        #[command(flatten)]
+        basis: BasisArgs,
     },
     /// All the real roots the search finds of the nonlinear equations at one alpha, each
     /// marked physical (the branch continued from alpha = 1) or spurious, with residuals.
@@ -144,6 +149,12 @@ enum Command {
         /// Grid step in c.
         #[arg(long, value_name = "H", default_value = "0.05")]
         step: String,
+        #[command(flatten)]
+        basis: BasisArgs,
+        /// Also draw f/phi on a log scale into FILE.svg, with the speed histogram of a DSMC run
+        /// (2 replicas x 20 000 particles x 200 collisions per particle) on it.
+        #[arg(long, value_name = "FILE.svg")]
+        plot: Option<PathBuf>,
     },
     /// Direct Simulation Monte Carlo of the homogeneous Enskog-Boltzmann equation (ground
     /// truth): a_2, a_3, a_4 with block-average errors, gamma_ratio, and for the heated state
@@ -211,6 +222,11 @@ enum Command {
             allow_hyphen_values = true
         )]
         seed: String,
+        #[command(flatten)]
+        basis: BasisArgs,
+        /// Tail basis: the degree K (the verdict runs over the degrees of its parity).
+        #[arg(long, value_name = "K", default_value = "20")]
+        order: String,
     },
     /// The stability report: stiff and extreme cases (alpha = 0, alpha = 1 - 1e-12, d = 1,
     /// d = 20, high order, a lost branch) in f64 and double-double, with condition numbers,
@@ -269,6 +285,82 @@ struct MethodArgs {
     seed: String,
 }
 
+/// Which trial space.
+#[derive(clap::Args)]
+struct BasisArgs {
+    /// sonine (phi times Sonine polynomials, the paper's expansion) or tail (a weight that
+    /// carries the high-energy tail, exp(-k c) cooling, exp(-k c^(3/2)) heated: converges at
+    /// every alpha; --order is then the polynomial degree K in c^2, 2..40, and the scheme
+    /// nonlinear).
+    #[arg(long, value_name = "BASIS", default_value = "sonine")]
+    basis: String,
+    /// Tail basis: the scale k of the weight's tail, in (0, 1000] [default: 1.5 A at each
+    /// alpha, A the tail coefficient of the paper's N = 2 solution].
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
+    tail_scale: Option<String>,
+}
+
+impl BasisArgs {
+    /// `Some(expansion)` for `--basis tail`, `None` for `sonine`.
+    fn tail(
+        &self,
+        dim: &Dimension,
+        state: State,
+        order: &str,
+    ) -> sonine::Result<Option<TailExpansion>> {
+        match self.basis.as_str() {
+            "sonine" => {
+                if self.tail_scale.is_some() {
+                    return Err(SonineError::invalid(
+                        "tail-scale",
+                        "applies to --basis tail only",
+                    ));
+                }
+                Ok(None)
+            }
+            "tail" => {
+                let k = parse_count("order", order, 2)? as usize;
+                let expansion = TailExpansion::new(dim, state, k)?;
+                Ok(Some(match &self.tail_scale {
+                    None => expansion,
+                    Some(text) => {
+                        let scale = text.trim().parse::<f64>().map_err(|_| {
+                            SonineError::invalid(
+                                "tail-scale",
+                                format!("'{text}' is not a number in (0, 1000]"),
+                            )
+                        })?;
+                        expansion.with_tail_scale(scale)?
+                    }
+                }))
+            }
+            other => Err(SonineError::invalid(
+                "basis",
+                format!("unknown basis '{other}' (expected sonine or tail)"),
+            )),
+        }
+    }
+}
+
+/// `sonine: k of n rows ...` on stderr and exit code 3 if any tail row did not converge.
+fn tail_exit(solutions: &[sonine::tail::TailSolution]) -> ExitCode {
+    let failed: Vec<String> = solutions
+        .iter()
+        .filter(|s| !s.converged())
+        .map(|s| format!("alpha={} ({})", s.alpha, s.status.label()))
+        .collect();
+    if failed.is_empty() {
+        return ExitCode::SUCCESS;
+    }
+    eprintln!(
+        "sonine: {} of {} rows did not converge in the degree K: {}. Raise --order, or set --tail-scale below 2A (README, \"Beyond the Sonine series\").",
+        failed.len(),
+        solutions.len(),
+        failed.join(", ")
+    );
+    ExitCode::from(3)
+}
+
 fn parse_count(flag: &'static str, text: &str, min: u64) -> sonine::Result<u64> {
     match text.trim().parse::<u64>() {
         Ok(n) if n >= min => Ok(n),
@@ -317,12 +409,37 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             order,
             alpha,
             method,
+            basis,
             precision,
         } => {
+            let (dim, state) = (Dimension::parse(&dim)?, state.parse::<State>()?);
+            if let Some(tail) = basis.tail(&dim, state, &order)? {
+                if scheme.parse::<Scheme>()? != Scheme::Nonlinear {
+                    return Err(SonineError::invalid(
+                        "scheme",
+                        "the tail basis solves the full moment equations: use --scheme nonlinear",
+                    ));
+                }
+                if method.method != "exact" || method.nodes.is_some() {
+                    return Err(SonineError::invalid(
+                        "method",
+                        "the tail basis builds its own collision moments (quadrature in the collision frame): leave --method and --nodes out",
+                    ));
+                }
+                if precision.trim() != "53" {
+                    return Err(SonineError::invalid(
+                        "precision",
+                        "the tail basis is solved in f64 only (its error bars come from the convergence in K)",
+                    ));
+                }
+                let solutions = tail.solve(&Restitution::parse_list(&alpha)?)?;
+                sonine::tail::table::write_solutions(std::io::stdout().lock(), &tail, &solutions)?;
+                return Ok(tail_exit(&solutions));
+            }
             let truncation = parse_order(&order)?;
             let expansion = Expansion {
-                dim: Dimension::parse(&dim)?,
-                state: state.parse::<State>()?,
+                dim,
+                state,
                 scheme: scheme.parse::<Scheme>()?,
                 truncation,
                 method: method.method(truncation)?,
@@ -357,12 +474,36 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             seed,
             out,
             plot,
+            basis,
         } => {
             let dim = Dimension::parse(&dim)?;
             let state = state.parse::<State>()?;
-            let truncation = parse_order(&order)?;
             let alphas = Restitution::parse_list(&alpha)?;
             let create = |path: &PathBuf| report::create_file(path);
+            if let Some(tail) = basis.tail(&dim, state, &order)? {
+                if over != "order" {
+                    return Err(SonineError::invalid(
+                        "over",
+                        "the tail basis has one method of its own: use --over order",
+                    ));
+                }
+                let solutions = tail.solve(&alphas)?;
+                match &out {
+                    Some(path) => {
+                        sonine::tail::table::write_orders(create(path)?, &tail, &solutions)?
+                    }
+                    None => sonine::tail::table::write_orders(
+                        std::io::stdout().lock(),
+                        &tail,
+                        &solutions,
+                    )?,
+                }
+                if let Some(svg) = &plot {
+                    sonine::tail::table::plot_orders(svg, &solutions)?;
+                }
+                return Ok(ExitCode::SUCCESS);
+            }
+            let truncation = parse_order(&order)?;
             match over.as_str() {
                 "method" => {
                     let [alpha] = alphas.as_slice() else {
@@ -455,6 +596,8 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             alpha,
             cmax,
             step,
+            basis,
+            plot,
         } => {
             let number = |flag: &'static str, text: &str| -> sonine::Result<f64> {
                 text.trim()
@@ -463,30 +606,65 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                     .filter(|v| v.is_finite())
                     .ok_or_else(|| SonineError::invalid(flag, format!("'{text}' is not a number")))
             };
-            let truncation = parse_order(&order)?;
-            let expansion = Expansion {
-                dim: Dimension::parse(&dim)?,
-                state: state.parse::<State>()?,
-                scheme: scheme.parse::<Scheme>()?,
-                truncation,
-                method: Method::Exact,
-                precision: Precision::Double,
-            };
+            let (dim, state) = (Dimension::parse(&dim)?, state.parse::<State>()?);
             let alphas = Restitution::parse_list(&alpha)?;
             let alpha = sonine::distribution::single_alpha(&alphas)?;
-            let solution = expansion.solve(std::slice::from_ref(alpha))?.remove(0);
-            let profile = sonine::distribution::Profile::new(
-                &solution,
-                &expansion.dim,
-                expansion.state,
-                truncation,
-                number("cmax", &cmax)?,
-                number("step", &step)?,
-            )?;
+            let (cmax, step) = (number("cmax", &cmax)?, number("step", &step)?);
+            let (profile, title) = match basis.tail(&dim, state, &order)? {
+                Some(tail) => {
+                    let solution = tail.solve_at(alpha)?;
+                    (
+                        sonine::distribution::Profile::tail(&tail, &solution, cmax, step)?,
+                        format!(
+                            "d = {dim}, {state}, alpha = {alpha}: tail basis K = {}, k = {}",
+                            tail.order(),
+                            solution
+                                .tail_scale
+                                .map(|k| format!("{k:.4}"))
+                                .unwrap_or_else(|| "none (Gaussian)".into())
+                        ),
+                    )
+                }
+                None => {
+                    let truncation = parse_order(&order)?;
+                    let expansion = Expansion {
+                        dim: dim.clone(),
+                        state,
+                        scheme: scheme.parse::<Scheme>()?,
+                        truncation,
+                        method: Method::Exact,
+                        precision: Precision::Double,
+                    };
+                    let solution = expansion.solve(std::slice::from_ref(alpha))?.remove(0);
+                    (
+                        sonine::distribution::Profile::new(
+                            &solution, &dim, state, truncation, cmax, step,
+                        )?,
+                        format!(
+                            "d = {dim}, {state}, alpha = {alpha}: Sonine {} N = {}",
+                            expansion.scheme, truncation.order
+                        ),
+                    )
+                }
+            };
             profile.write(std::io::stdout().lock())?;
+            if let Some(svg) = &plot {
+                let dsmc = sonine::dsmc::DsmcSetup {
+                    dim: dim.clone(),
+                    state,
+                    alpha: alpha.clone(),
+                    particles: 20_000,
+                    collisions_per_particle: 200,
+                    relaxation: 50,
+                    replicas: 2,
+                    seed: 1,
+                }
+                .run(None)?;
+                profile.plot(&title, svg, Some(&dsmc))?;
+            }
             if let Some(c) = profile.first_negative {
                 eprintln!(
-                    "sonine: the truncated f turns negative at c = {c:.6} (a truncated Sonine series is not a distribution there)"
+                    "sonine: f turns negative at c = {c:.6} (a truncated series is not a distribution there)"
                 );
             }
             Ok(ExitCode::SUCCESS)
@@ -539,6 +717,8 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             collisions_per_particle,
             replicas,
             seed,
+            basis,
+            order,
         } => {
             let size = sonine::compare::DsmcSize {
                 particles: parse_count("particles", &particles, 16)? as usize,
@@ -551,12 +731,21 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                 replicas: parse_count("replicas", &replicas, 1)? as usize,
                 seed: parse_count("seed", &seed, 0)?,
             };
-            let comparison = sonine::compare::Comparison::run(
-                &Dimension::parse(&dim)?,
-                state.parse::<State>()?,
-                &Restitution::parse_list(&alpha)?,
-                &size,
-            )?;
+            let (dim, state) = (Dimension::parse(&dim)?, state.parse::<State>()?);
+            let alphas = Restitution::parse_list(&alpha)?;
+            if let Some(tail) = basis.tail(&dim, state, &order)? {
+                let study = sonine::convergence::OrderStudy::run(
+                    &dim,
+                    state,
+                    &alphas,
+                    sonine::beyond::SONINE_ORDER,
+                )?;
+                sonine::beyond::Beyond::theory(&study, tail)?
+                    .with_dsmc(&size)?
+                    .write(std::io::stdout().lock())?;
+                return Ok(ExitCode::SUCCESS);
+            }
+            let comparison = sonine::compare::Comparison::run(&dim, state, &alphas, &size)?;
             comparison.write(std::io::stdout().lock())?;
             Ok(ExitCode::SUCCESS)
         }

@@ -136,6 +136,32 @@ impl<R: Real> GaussRule<R> {
         )
     }
 
+    /// Gauss–Jacobi for the density `∝ (1-x)^a (1+x)^b` on `[-1, 1]`, `a, b > -1`
+    /// (normalized to one). Recurrence of the monic Jacobi polynomials.
+    pub fn jacobi(n: usize, a: f64, b: f64) -> Self {
+        let s = a + b;
+        let diagonal = move |j: usize| {
+            let j = j as f64;
+            if j == 0.0 {
+                (b - a) / (s + 2.0)
+            } else {
+                (b * b - a * a) / ((2.0 * j + s) * (2.0 * j + s + 2.0))
+            }
+        };
+        let off = move |j: usize| {
+            let j = j as f64;
+            if j == 0.0 {
+                0.0
+            } else if j == 1.0 {
+                4.0 * (1.0 + a) * (1.0 + b) / ((2.0 + s).powi(2) * (3.0 + s))
+            } else {
+                4.0 * j * (j + a) * (j + b) * (j + s)
+                    / ((2.0 * j + s).powi(2) * (2.0 * j + s + 1.0) * (2.0 * j + s - 1.0))
+            }
+        };
+        Self::from_recurrence(n, |j| R::from_f64(diagonal(j)), |j| R::from_f64(off(j)))
+    }
+
     /// `sum_i w_i g(x_i)`.
     pub fn integrate(&self, g: impl Fn(R) -> R) -> R {
         self.nodes

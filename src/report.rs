@@ -4,6 +4,7 @@
 //! the inputs `dim` and `alpha` are echoed in their shortest round-trip form. A cell with no
 //! value (a row that did not converge) is empty, never `NaN`.
 
+use crate::beyond::Beyond;
 use crate::convergence;
 use crate::equations::{Scheme, State};
 use crate::error::{Result, SonineError};
@@ -11,6 +12,7 @@ use crate::method::Method;
 use crate::paper;
 use crate::params::{Dimension, Restitution, to_f64};
 use crate::solve::{Expansion, Solution};
+use crate::tail::TailExpansion;
 use std::io::Write;
 use std::path::Path;
 
@@ -344,6 +346,12 @@ pub fn order_alphas() -> Vec<Restitution> {
     Restitution::parse_list("0:0.1:1").expect("the grid is valid")
 }
 
+/// The tail basis of `tables/beyond_*.csv`: degree [`crate::beyond::TAIL_ORDER`], default
+/// tail scale.
+pub fn beyond_tail(dim: &Dimension, state: State) -> Result<TailExpansion> {
+    TailExpansion::new(dim, state, crate::beyond::TAIL_ORDER)
+}
+
 /// File stem of a truncation-order study in `tables/`: `convergence_d{d}_{state}`.
 pub fn order_stem(dim: &Dimension, state: State) -> String {
     format!("convergence_d{dim}_{}", state.name())
@@ -384,6 +392,11 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
     study.write_summary(create_file(&summary)?)?;
     study.plot(&svg)?;
     written.extend([csv, summary, svg]);
+    let figures = dir.join("figures");
+    std::fs::create_dir_all(&figures).map_err(|source| SonineError::Io {
+        path: figures.display().to_string(),
+        source,
+    })?;
     for (dim, state) in table_cases() {
         let study = convergence::OrderStudy::run(&dim, state, &order_alphas(), ORDER_MAX)?;
         let stem = order_stem(&dim, state);
@@ -393,6 +406,16 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
         );
         study.write(create_file(&csv)?)?;
         study.plot(&svg)?;
+        written.extend([csv, svg]);
+        let beyond = Beyond::theory(&study, beyond_tail(&dim, state)?)?
+            .with_dsmc(&crate::beyond::table_size())?;
+        let stem = Beyond::stem(&dim, state);
+        let (csv, svg) = (
+            dir.join(format!("{stem}.csv")),
+            figures.join(format!("{stem}.svg")),
+        );
+        beyond.write(create_file(&csv)?)?;
+        beyond.plot(&svg)?;
         written.extend([csv, svg]);
     }
     for (dim, state) in table_cases() {

@@ -420,21 +420,46 @@ fn to_mat(rows: &[Vec<f64>]) -> Mat<f64> {
     })
 }
 
-/// The moment equations as an argmin problem: residual and Jacobian for Newton, merit
-/// `|R|^2 / 2` and its gradient `J^T R` for the line search.
-#[derive(Clone, Copy)]
-pub struct NewtonProblem<'a> {
-    equations: &'a MomentEquations<f64>,
+/// A square system `R(x) = 0` with its Jacobian, in `f64`: what [`newton`] solves (the Sonine
+/// moment equations, and those of the tail-adapted basis, [`crate::tail`]).
+pub trait SquareSystem {
+    /// The residuals at `x`.
+    fn residual(&self, x: &[f64]) -> Vec<f64>;
+    /// The Jacobian `dR_i / dx_j` at `x` (rows `i`).
+    fn jacobian(&self, x: &[f64]) -> Vec<Vec<f64>>;
 }
 
-impl<'a> NewtonProblem<'a> {
-    /// Wrap equations evaluated in `f64`.
-    pub fn new(equations: &'a MomentEquations<f64>) -> Self {
+impl SquareSystem for MomentEquations<f64> {
+    fn residual(&self, x: &[f64]) -> Vec<f64> {
+        MomentEquations::residual(self, x)
+    }
+    fn jacobian(&self, x: &[f64]) -> Vec<Vec<f64>> {
+        MomentEquations::jacobian(self, x)
+    }
+}
+
+/// A square system as an argmin problem: residual and Jacobian for Newton, merit
+/// `|R|^2 / 2` and its gradient `J^T R` for the line search.
+pub struct NewtonProblem<'a, S: ?Sized> {
+    equations: &'a S,
+}
+
+impl<S: ?Sized> Clone for NewtonProblem<'_, S> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<S: ?Sized> Copy for NewtonProblem<'_, S> {}
+
+impl<'a, S: SquareSystem + ?Sized> NewtonProblem<'a, S> {
+    /// Wrap a system evaluated in `f64`.
+    pub fn new(equations: &'a S) -> Self {
         NewtonProblem { equations }
     }
 }
 
-impl Operator for NewtonProblem<'_> {
+impl<S: SquareSystem + ?Sized> Operator for NewtonProblem<'_, S> {
     type Param = Vec<f64>;
     type Output = Vec<f64>;
     fn apply(&self, x: &Vec<f64>) -> std::result::Result<Vec<f64>, ArgminError> {
@@ -442,7 +467,7 @@ impl Operator for NewtonProblem<'_> {
     }
 }
 
-impl Jacobian for NewtonProblem<'_> {
+impl<S: SquareSystem + ?Sized> Jacobian for NewtonProblem<'_, S> {
     type Param = Vec<f64>;
     type Jacobian = Mat<f64>;
     fn jacobian(&self, x: &Vec<f64>) -> std::result::Result<Mat<f64>, ArgminError> {
@@ -450,7 +475,7 @@ impl Jacobian for NewtonProblem<'_> {
     }
 }
 
-impl CostFunction for NewtonProblem<'_> {
+impl<S: SquareSystem + ?Sized> CostFunction for NewtonProblem<'_, S> {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, x: &Vec<f64>) -> std::result::Result<f64, ArgminError> {
@@ -464,7 +489,7 @@ impl CostFunction for NewtonProblem<'_> {
     }
 }
 
-impl Gradient for NewtonProblem<'_> {
+impl<S: SquareSystem + ?Sized> Gradient for NewtonProblem<'_, S> {
     type Param = Vec<f64>;
     type Gradient = Vec<f64>;
     fn gradient(&self, x: &Vec<f64>) -> std::result::Result<Vec<f64>, ArgminError> {
@@ -481,10 +506,13 @@ type Backtracking = BacktrackingLineSearch<Vec<f64>, Vec<f64>, ArmijoCondition<f
 
 /// Newton–Raphson for a square system `R(x) = 0`: step `J^{-1} R` by faer's partially
 /// pivoted LU, damped by a backtracking (Armijo) line search on `|R|^2 / 2`. The state's cost
-/// is `max_q |R_q|`; it terminates when that is below `tolerance`.
+/// is `max_q |R_q|`; it terminates when that is below `tolerance`, or (with a `floor`) when it
+/// is below the floor and the last step no longer halved it: the rounding floor of the
+/// residual's evaluation.
 #[derive(Clone)]
 pub struct NewtonRaphson {
     tolerance: f64,
+    floor: f64,
     linesearch: Backtracking,
 }
 
@@ -497,8 +525,15 @@ impl NewtonRaphson {
             .expect("0.5 is a valid contraction factor");
         NewtonRaphson {
             tolerance,
+            floor: 0.0,
             linesearch,
         }
+    }
+
+    /// Also accept a residual below `floor` on which the iteration stalls.
+    pub fn with_floor(mut self, floor: f64) -> Self {
+        self.floor = floor;
+        self
     }
 }
 
@@ -567,7 +602,9 @@ where
     }
 
     fn terminate(&mut self, state: &NewtonState) -> TerminationStatus {
-        if state.get_cost() <= self.tolerance {
+        let cost = state.get_cost();
+        let stalled = cost <= self.floor && cost > 0.5 * state.get_prev_cost();
+        if cost <= self.tolerance || stalled {
             TerminationStatus::Terminated(TerminationReason::SolverConverged)
         } else {
             TerminationStatus::NotTerminated
@@ -589,14 +626,26 @@ pub struct NewtonOutcome {
 }
 
 /// Run [`NewtonRaphson`] on `equations` from `start`.
-pub fn newton(
-    equations: &MomentEquations<f64>,
+pub fn newton<S: SquareSystem + ?Sized>(
+    equations: &S,
     start: Vec<f64>,
     tolerance: f64,
     max_iters: u64,
 ) -> NewtonOutcome {
+    newton_to_floor(equations, start, tolerance, 0.0, max_iters)
+}
+
+/// [`newton`], also accepting a residual below `floor` on which the iteration stalls (the
+/// rounding floor of a residual evaluated with cancellation).
+pub fn newton_to_floor<S: SquareSystem + ?Sized>(
+    equations: &S,
+    start: Vec<f64>,
+    tolerance: f64,
+    floor: f64,
+    max_iters: u64,
+) -> NewtonOutcome {
     let problem = NewtonProblem::new(equations);
-    let run = Executor::new(problem, NewtonRaphson::new(tolerance))
+    let run = Executor::new(problem, NewtonRaphson::new(tolerance).with_floor(floor))
         .configure(|s| s.param(start.clone()).max_iters(max_iters))
         .run();
     match run {

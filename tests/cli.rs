@@ -287,3 +287,131 @@ fn dsmc_on_the_command_line() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8(bad.stderr).unwrap().contains("--dim"));
 }
+
+#[test]
+fn tail_basis_rows_and_their_flags() {
+    let out = sonine(&[
+        "solve",
+        "--dim",
+        "3",
+        "--state",
+        "hcs",
+        "--scheme",
+        "nonlinear",
+        "--basis",
+        "tail",
+        "--order",
+        "12",
+        "--alpha",
+        "0,1",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "dim,state,basis,order,tail_scale,alpha,converged,status,iterations,residual,digits,a2,a3,a4,a5,a6,gamma_ratio,temperature_ratio,tail_A,a2_err,a3_err,a4_err,a5_err,a6_err"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(
+        rows[0][..8],
+        ["3", "hcs", "tail", "12", rows[0][4], "0", "true", "ok"]
+    );
+    // the tail scale used is printed: 1.5 A of the N = 2 solution
+    let k: f64 = rows[0][4].parse().unwrap();
+    assert!((5.0..6.0).contains(&k), "{k}");
+    // alpha = 1: Gaussian weight, no tail scale, no tail coefficient
+    assert_eq!(rows[1][4], "");
+    assert_eq!(rows[1][18], "");
+    for (flags, flag) in [
+        (&["--scheme", "linear"][..], "--scheme"),
+        (&["--method", "quadrature"][..], "--method"),
+        (&["--precision", "106"][..], "--precision"),
+        (&["--tail-scale", "-2"][..], "--tail-scale"),
+        (&["--order", "41"][..], "--order"),
+    ] {
+        let mut args = vec![
+            "solve",
+            "--dim",
+            "3",
+            "--state",
+            "hcs",
+            "--scheme",
+            "nonlinear",
+            "--basis",
+            "tail",
+            "--order",
+            "4",
+            "--alpha",
+            "0.5",
+        ];
+        for pair in flags.chunks(2) {
+            if let Some(i) = args.iter().position(|a| *a == pair[0]) {
+                args[i + 1] = pair[1];
+            } else {
+                args.extend(pair);
+            }
+        }
+        let out = sonine(&args);
+        assert_eq!(out.status.code(), Some(2), "{flags:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.starts_with(&format!("sonine: {flag}:")),
+            "{flags:?}: {err}"
+        );
+    }
+    // a tail scale with the Sonine basis does not apply
+    let out = solve(&[("--tail-scale", "3")]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn tail_distribution_reaches_far_into_the_tail() {
+    let out = sonine(&[
+        "distribution",
+        "--dim",
+        "3",
+        "--state",
+        "hcs",
+        "--basis",
+        "tail",
+        "--order",
+        "12",
+        "--alpha",
+        "0",
+        "--cmax",
+        "30",
+        "--step",
+        "0.5",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 61);
+    for row in &rows {
+        assert!(
+            row.iter().all(|c| !c.contains("inf") && !c.contains("NaN")),
+            "{row:?}"
+        );
+        // f > 0 everywhere at this degree: log f present
+        assert!(!row[4].is_empty(), "{row:?}");
+    }
+    // between c = 5 and 10 (f from 1e-9 to 1e-17) log f falls as the tail law -A c, within
+    // 3 % (the weight's own rate is 1.5 A: the polynomial carries the difference)
+    let log_f = |i: usize| rows[i][4].parse::<f64>().unwrap();
+    let slope = (log_f(20) - log_f(10)) / 5.0;
+    let a = -(rows[20][5].parse::<f64>().unwrap() - rows[10][5].parse::<f64>().unwrap()) / 5.0;
+    assert!((slope + a).abs() < 0.03 * a, "slope {slope}, A {a}");
+}
