@@ -1,5 +1,5 @@
 //! How the builders of the collision moments (exact, quadrature, Monte Carlo), the solves and
-//! a full `sonine table` cost, against the order N (d = 3).
+//! a full `sonine table` cost, against the order N (d = 3); and the tail-adapted basis.
 //!
 //! `cargo bench --bench build`; the README's table quotes these numbers.
 
@@ -147,8 +147,32 @@ fn solves(c: &mut Criterion) {
     group.finish();
 }
 
+/// The tail-adapted basis: one converged row (degree 20, every degree 2..20 solved, one tensor
+/// build), and a 101-alpha sweep (`0:0.01:1`), d = 3, cooling state.
+fn tail(c: &mut Criterion) {
+    let dim = Dimension::integer(3).unwrap();
+    let expansion = sonine::tail::TailExpansion::new(&dim, State::Cooling, 20).unwrap();
+    let mut group = c.benchmark_group("tail");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(10));
+    for alpha in ["0", "0.5"] {
+        let a = Restitution::parse(alpha).unwrap();
+        group.bench_function(format!("K20_d3_hcs_alpha{alpha}"), |b| {
+            b.iter(|| expansion.solve_at(black_box(&a)).unwrap())
+        });
+    }
+    let sweep = Restitution::parse_list("0:0.01:1").unwrap();
+    group.measurement_time(Duration::from_secs(60));
+    group.bench_function("K20_d3_hcs_101_alphas", |b| {
+        b.iter(|| expansion.solve(black_box(&sweep)).unwrap())
+    });
+    group.finish();
+}
+
 criterion_group!(
     benches,
+    tail,
     exact_build,
     high_order_build,
     numerical_builds,

@@ -4,7 +4,7 @@
 
 use crate::compare::DsmcSize;
 use crate::convergence::{OrderStudy, Verdict};
-use crate::dsmc::{DsmcResult, DsmcSetup, Estimate};
+use crate::dsmc::{DsmcResult, Estimate};
 use crate::equations::{Scheme, State};
 use crate::error::{Result, SonineError};
 use crate::params::{Dimension, Restitution, to_f64};
@@ -99,19 +99,7 @@ impl Beyond {
         self.dsmc = self
             .rows
             .iter()
-            .map(|row| {
-                DsmcSetup {
-                    dim: self.dim.clone(),
-                    state: self.state,
-                    alpha: row.alpha.clone(),
-                    particles: size.particles,
-                    collisions_per_particle: size.collisions_per_particle,
-                    relaxation: size.relaxation,
-                    replicas: size.replicas,
-                    seed: size.seed,
-                }
-                .run(None)
-            })
+            .map(|row| size.setup(&self.dim, self.state, &row.alpha).run(None))
             .collect::<Result<Vec<_>>>()?;
         Ok(self)
     }

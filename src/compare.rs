@@ -27,6 +27,22 @@ pub struct DsmcSize {
     pub seed: u64,
 }
 
+impl DsmcSize {
+    /// The DSMC run of this size for `d`, `state` and `alpha`.
+    pub fn setup(&self, dim: &Dimension, state: State, alpha: &Restitution) -> DsmcSetup {
+        DsmcSetup {
+            dim: dim.clone(),
+            state,
+            alpha: alpha.clone(),
+            particles: self.particles,
+            collisions_per_particle: self.collisions_per_particle,
+            relaxation: self.relaxation,
+            replicas: self.replicas,
+            seed: self.seed,
+        }
+    }
+}
+
 /// One comparison at a list of alphas.
 #[derive(Clone, Debug)]
 pub struct Comparison {
@@ -50,19 +66,7 @@ impl Comparison {
         let study = OrderStudy::run(dim, state, alphas, VERDICT_ORDER)?;
         let dsmc = alphas
             .iter()
-            .map(|alpha| {
-                DsmcSetup {
-                    dim: dim.clone(),
-                    state,
-                    alpha: alpha.clone(),
-                    particles: size.particles,
-                    collisions_per_particle: size.collisions_per_particle,
-                    relaxation: size.relaxation,
-                    replicas: size.replicas,
-                    seed: size.seed,
-                }
-                .run(None)
-            })
+            .map(|alpha| size.setup(dim, state, alpha).run(None))
             .collect::<Result<Vec<_>>>()?;
         Ok(Comparison { table, study, dsmc })
     }

@@ -35,6 +35,8 @@ pub struct Profile {
     /// The smallest `c` at which `f` is not positive (0 if it is not positive at `c = 0`),
     /// located by bisection.
     pub first_negative: Option<f64>,
+    /// What it is the profile of (the figure's title).
+    pub title: String,
 }
 
 fn no_solution(alpha: &Restitution, status: String) -> SonineError {
@@ -80,7 +82,11 @@ impl Profile {
         let tail = solution
             .gamma_ratio()
             .and_then(|g| tail_coefficient(state, dim, &solution.alpha, g));
-        Self::sample(state, dim, tail, at, c_max, step)
+        let title = format!(
+            "d = {dim}, {state}, alpha = {}: Sonine N = {}, f / phi",
+            solution.alpha, truncation.order
+        );
+        Self::sample(state, dim, tail, at, c_max, step, title)
     }
 
     /// The profile of a tail-basis row at its degree on `c = 0, step, .., c_max`.
@@ -100,6 +106,17 @@ impl Profile {
             let ratio = sum * (ln_w + c * c + d / 2.0 * std::f64::consts::PI.ln()).exp();
             (ratio, sum * ln_w.exp())
         };
+        let title = format!(
+            "d = {}, {}, alpha = {}: tail basis K = {}, k = {}, f / phi",
+            expansion.dim(),
+            expansion.state(),
+            solution.alpha,
+            solution.order,
+            solution
+                .tail_scale
+                .map(|k| format!("{k:.4}"))
+                .unwrap_or_else(|| "none (Gaussian)".into())
+        );
         Self::sample(
             expansion.state(),
             expansion.dim(),
@@ -107,6 +124,7 @@ impl Profile {
             at,
             c_max,
             step,
+            title,
         )
     }
 
@@ -118,6 +136,7 @@ impl Profile {
         at: impl Fn(f64) -> (f64, f64),
         c_max: f64,
         step: f64,
+        title: String,
     ) -> Result<Self> {
         if !(c_max > 0.0 && c_max <= C_MAX) {
             return Err(SonineError::invalid(
@@ -162,6 +181,7 @@ impl Profile {
             phi,
             f,
             first_negative,
+            title,
         })
     }
 
@@ -206,14 +226,11 @@ impl Profile {
         })
     }
 
-    /// SVG: `f / phi` on a log scale against `c`, with the DSMC histogram's ratio to the
-    /// Maxwellian (bins with at least 50 expected counts) as points.
-    pub fn plot(
-        &self,
-        title: &str,
-        path: &std::path::Path,
-        dsmc: Option<&DsmcResult>,
-    ) -> Result<()> {
+    /// SVG: `f / phi` on a log scale against `c`, the bulk and the onset of the tail
+    /// (`c <= 4`) on the left, the whole grid on the right, with the DSMC histogram's ratio to
+    /// the Maxwellian (bins with at least 25 counts, one snapshot per collision per particle)
+    /// as points.
+    pub fn plot(&self, path: &std::path::Path, dsmc: Option<&DsmcResult>) -> Result<()> {
         use plotters::prelude::*;
         let io = plot_error(path);
         let curve: Vec<(f64, f64)> = self
@@ -225,61 +242,93 @@ impl Profile {
             .collect();
         let points: Vec<(f64, f64)> = dsmc
             .map(|d| {
-                let per_bin = (d.setup.particles * d.setup.replicas) as f64;
+                let s = &d.setup;
+                let samples = (s.particles * s.replicas * s.collisions_per_particle) as f64;
                 let width = crate::dsmc::HISTOGRAM_MAX / crate::dsmc::HISTOGRAM_BINS as f64;
                 d.histogram_bins()
                     .into_iter()
-                    .filter(|(_, h, _)| *h * width * per_bin >= 50.0)
+                    .filter(|(_, h, _)| *h * width * samples >= 25.0)
                     .map(|(c, h, m)| (c, h / m))
                     .collect()
             })
             .unwrap_or_default();
-        let (lo, hi) = curve
-            .iter()
-            .chain(&points)
-            .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
-        let (lo, hi) = (lo.max(1e-30) / 2.0, hi.min(1e300) * 2.0);
         let c_max = self.c.last().copied().unwrap_or(1.0);
-        let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
+        let root = SVGBackend::new(path, (1200, 560)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| io(e.to_string()))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(80)
-            .build_cartesian_2d(0.0f64..c_max, (lo..hi).log_scale())
+        let (top, bottom) = root.split_vertically(36);
+        top.titled(&self.title, ("sans-serif", 18))
             .map_err(|e| io(e.to_string()))?;
-        chart
-            .configure_mesh()
-            .x_desc("scaled speed c")
-            .y_desc("f / phi")
-            .y_label_formatter(&|y| format!("{y:.0e}"))
-            .draw()
-            .map_err(|e| io(e.to_string()))?;
-        let red = RGBColor(200, 30, 30);
-        chart
-            .draw_series(LineSeries::new(curve, red.stroke_width(2)))
-            .map_err(|e| io(e.to_string()))?
-            .label("theory")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(2)));
-        if !points.is_empty() {
-            let green = RGBColor(20, 140, 60);
+        let panels = bottom.split_evenly((1, 2));
+        for (panel, right) in panels.iter().zip([c_max.min(4.0), c_max]) {
+            let within = |p: &&(f64, f64)| p.0 <= right;
+            let (lo, hi) = curve
+                .iter()
+                .filter(within)
+                .chain(points.iter().filter(within))
+                .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+            let (lo, hi) = (lo.max(1e-300) / 2.0, hi.min(1e300) * 2.0);
+            let mut chart = ChartBuilder::on(panel)
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(70)
+                .build_cartesian_2d(0.0f64..right, (lo..hi).log_scale())
+                .map_err(|e| io(e.to_string()))?;
             chart
-                .draw_series(points.iter().map(|p| Circle::new(*p, 3, green.filled())))
+                .configure_mesh()
+                .x_desc("scaled speed c")
+                .y_desc("f / phi")
+                .y_label_formatter(&|y| format!("{y:.0e}"))
+                .draw()
+                .map_err(|e| io(e.to_string()))?;
+            let red = RGBColor(200, 30, 30);
+            chart
+                .draw_series(LineSeries::new(
+                    curve.iter().copied().filter(|p| p.0 <= right),
+                    red.stroke_width(2),
+                ))
                 .map_err(|e| io(e.to_string()))?
-                .label("DSMC histogram / Maxwellian")
-                .legend(move |(x, y)| Circle::new((x + 10, y), 3, green.filled()));
+                .label("theory")
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(2))
+                });
+            if !points.is_empty() {
+                let green = RGBColor(20, 140, 60);
+                chart
+                    .draw_series(
+                        points
+                            .iter()
+                            .filter(within)
+                            .map(|p| Circle::new(*p, 3, green.filled())),
+                    )
+                    .map_err(|e| io(e.to_string()))?
+                    .label("DSMC histogram / Maxwellian")
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 3, green.filled()));
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperLeft)
+                .draw()
+                .map_err(|e| io(e.to_string()))?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(|e| io(e.to_string()))?;
         root.present().map_err(|e| io(e.to_string()))?;
         Ok(())
     }
+}
+
+/// The DSMC run whose speed histogram goes on a profile's figure: 2 replicas × 20 000
+/// particles × 200 collisions per particle after 50 of relaxation, seed 1.
+pub fn histogram_run(dim: &Dimension, state: State, alpha: &Restitution) -> Result<DsmcResult> {
+    crate::compare::DsmcSize {
+        particles: 20_000,
+        collisions_per_particle: 200,
+        relaxation: 50,
+        replicas: 2,
+        seed: 1,
+    }
+    .setup(dim, state, alpha)
+    .run(None)
 }
 
 /// `alpha` of a profile request, checked to be a single value.

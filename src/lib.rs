@@ -13,7 +13,20 @@
 //! - [`derived`], [`distribution`]: physical quantities, the truncated `f` and its tail;
 //! - [`convergence`], [`stability`]: error against run time, truncation order, stiff cases;
 //! - [`dsmc`], [`compare`]: Direct Simulation Monte Carlo, and the comparison with it;
+//! - [`tail`], [`beyond`]: beyond the Sonine series, a basis whose weight carries the
+//!   high-energy tail (converges at every alpha), and its comparison with DSMC;
 //! - [`report`]: CSV rows, tables and figures of `tables/`.
+//!
+//! The tail-adapted basis in three lines (d = 3, cooling state, alpha = 0, degree 12):
+//!
+//! ```
+//! use sonine::{Dimension, Restitution, equations::State, tail::TailExpansion};
+//! let s = TailExpansion::new(&Dimension::integer(3)?, State::Cooling, 12)?
+//!     .solve_at(&Restitution::parse("0")?)?;
+//! let a = s.coefficients().unwrap(); // a_2 .. a_6 of the computed f
+//! assert!((a[0] - 0.1627).abs() < 5e-4); // DSMC: 0.16292 ± 0.00027
+//! # Ok::<(), sonine::SonineError>(())
+//! ```
 //!
 //! ```
 //! use sonine::equations::{Scheme, State};

@@ -143,9 +143,9 @@ enum Command {
         /// One coefficient of restitution in [0, 1].
         #[arg(long, value_name = "A")]
         alpha: String,
-        /// Largest speed c.
-        #[arg(long, value_name = "C", default_value = "6")]
-        cmax: String,
+        /// Largest speed c, at most 100 [default: 6 for the Sonine basis, 12 for the tail basis].
+        #[arg(long, value_name = "C")]
+        cmax: Option<String>,
         /// Grid step in c.
         #[arg(long, value_name = "H", default_value = "0.05")]
         step: String,
@@ -342,23 +342,32 @@ impl BasisArgs {
     }
 }
 
-/// `sonine: k of n rows ...` on stderr and exit code 3 if any tail row did not converge.
-fn tail_exit(solutions: &[sonine::tail::TailSolution]) -> ExitCode {
-    let failed: Vec<String> = solutions
-        .iter()
-        .filter(|s| !s.converged())
-        .map(|s| format!("alpha={} ({})", s.alpha, s.status.label()))
-        .collect();
+/// Exit code 3 with the failed rows (`alpha=A (status)`) and the remedy on stderr if any row
+/// failed, else 0.
+fn rows_exit(failed: Vec<String>, total: usize, what: &str, remedy: &str) -> ExitCode {
     if failed.is_empty() {
         return ExitCode::SUCCESS;
     }
     eprintln!(
-        "sonine: {} of {} rows did not converge in the degree K: {}. Raise --order, or set --tail-scale below 2A (README, \"Beyond the Sonine series\").",
+        "sonine: {} of {total} rows {what}: {}. {remedy}",
         failed.len(),
-        solutions.len(),
         failed.join(", ")
     );
     ExitCode::from(3)
+}
+
+/// [`rows_exit`] for tail-basis rows.
+fn tail_exit(solutions: &[sonine::tail::TailSolution]) -> ExitCode {
+    rows_exit(
+        solutions
+            .iter()
+            .filter(|s| !s.converged())
+            .map(|s| format!("alpha={} ({})", s.alpha, s.status.label()))
+            .collect(),
+        solutions.len(),
+        "did not converge in the degree K",
+        "Raise --order, or set --tail-scale below 2A (README, \"Beyond the Sonine series\").",
+    )
 }
 
 fn parse_count(flag: &'static str, text: &str, min: u64) -> sonine::Result<u64> {
@@ -448,21 +457,16 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             let alphas = Restitution::parse_list(&alpha)?;
             let solutions = expansion.solve(&alphas)?;
             report::write_solutions(std::io::stdout().lock(), &expansion, &solutions)?;
-            let failed: Vec<String> = solutions
-                .iter()
-                .filter(|s| !s.converged())
-                .map(|s| format!("alpha={} ({})", s.alpha, s.status.label()))
-                .collect();
-            if failed.is_empty() {
-                return Ok(ExitCode::SUCCESS);
-            }
-            eprintln!(
-                "sonine: {} of {} rows have no solution: {}. A lost branch is a property of the truncated equations (try a lower order or the linear scheme; README, \"The cooling state at strong inelasticity\"); an unresolved row needs --precision 106 or a lower order; newton-failed: a smaller --alpha spacing.",
-                failed.len(),
+            Ok(rows_exit(
+                solutions
+                    .iter()
+                    .filter(|s| !s.converged())
+                    .map(|s| format!("alpha={} ({})", s.alpha, s.status.label()))
+                    .collect(),
                 solutions.len(),
-                failed.join(", ")
-            );
-            Ok(ExitCode::from(3))
+                "have no solution",
+                "A lost branch is a property of the truncated equations (try a lower order or the linear scheme; README, \"The cooling state at strong inelasticity\"); an unresolved row needs --precision 106 or a lower order; newton-failed: a smaller --alpha spacing.",
+            ))
         }
         Command::Convergence {
             dim,
@@ -609,21 +613,14 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             let (dim, state) = (Dimension::parse(&dim)?, state.parse::<State>()?);
             let alphas = Restitution::parse_list(&alpha)?;
             let alpha = sonine::distribution::single_alpha(&alphas)?;
-            let (cmax, step) = (number("cmax", &cmax)?, number("step", &step)?);
-            let (profile, title) = match basis.tail(&dim, state, &order)? {
+            let tail = basis.tail(&dim, state, &order)?;
+            let default_cmax = if tail.is_some() { "12" } else { "6" };
+            let cmax = number("cmax", cmax.as_deref().unwrap_or(default_cmax))?;
+            let step = number("step", &step)?;
+            let profile = match tail {
                 Some(tail) => {
                     let solution = tail.solve_at(alpha)?;
-                    (
-                        sonine::distribution::Profile::tail(&tail, &solution, cmax, step)?,
-                        format!(
-                            "d = {dim}, {state}, alpha = {alpha}: tail basis K = {}, k = {}",
-                            tail.order(),
-                            solution
-                                .tail_scale
-                                .map(|k| format!("{k:.4}"))
-                                .unwrap_or_else(|| "none (Gaussian)".into())
-                        ),
-                    )
+                    sonine::distribution::Profile::tail(&tail, &solution, cmax, step)?
                 }
                 None => {
                     let truncation = parse_order(&order)?;
@@ -636,31 +633,15 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                         precision: Precision::Double,
                     };
                     let solution = expansion.solve(std::slice::from_ref(alpha))?.remove(0);
-                    (
-                        sonine::distribution::Profile::new(
-                            &solution, &dim, state, truncation, cmax, step,
-                        )?,
-                        format!(
-                            "d = {dim}, {state}, alpha = {alpha}: Sonine {} N = {}",
-                            expansion.scheme, truncation.order
-                        ),
-                    )
+                    sonine::distribution::Profile::new(
+                        &solution, &dim, state, truncation, cmax, step,
+                    )?
                 }
             };
             profile.write(std::io::stdout().lock())?;
             if let Some(svg) = &plot {
-                let dsmc = sonine::dsmc::DsmcSetup {
-                    dim: dim.clone(),
-                    state,
-                    alpha: alpha.clone(),
-                    particles: 20_000,
-                    collisions_per_particle: 200,
-                    relaxation: 50,
-                    replicas: 2,
-                    seed: 1,
-                }
-                .run(None)?;
-                profile.plot(&title, svg, Some(&dsmc))?;
+                let dsmc = sonine::distribution::histogram_run(&dim, state, alpha)?;
+                profile.plot(svg, Some(&dsmc))?;
             }
             if let Some(c) = profile.first_negative {
                 eprintln!(

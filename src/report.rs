@@ -336,6 +336,8 @@ pub fn convergence_case() -> (Expansion, Restitution) {
 
 /// File stem of the error-against-time study in `tables/`.
 pub const CONVERGENCE_STEM: &str = "convergence_d3_hcs_N6_alpha0.5";
+/// The figure of the tail basis's distribution in `tables/figures/`.
+pub const TAIL_DISTRIBUTION_FIGURE: &str = "tail_distribution_d3_hcs_alpha0.svg";
 /// The stability report in `tables/`.
 pub const STABILITY_FILE: &str = "stability.csv";
 /// Highest order of the truncation-order studies in `tables/`.
@@ -429,6 +431,23 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
         comparison.write(create_file(&path)?)?;
         written.push(path);
     }
+    // the tail basis's f / phi far out, with a DSMC histogram (d = 3, HCS, alpha = 0)
+    let (dim, alpha) = (
+        Dimension::integer(3).expect("3 is a valid dimension"),
+        Restitution::parse("0").expect("0 is a valid alpha"),
+    );
+    let tail = beyond_tail(&dim, State::Cooling)?;
+    let profile = crate::distribution::Profile::tail(&tail, &tail.solve_at(&alpha)?, 12.0, 0.05)?;
+    let svg = figures.join(TAIL_DISTRIBUTION_FIGURE);
+    profile.plot(
+        &svg,
+        Some(&crate::distribution::histogram_run(
+            &dim,
+            State::Cooling,
+            &alpha,
+        )?),
+    )?;
+    written.push(svg);
     let path = dir.join(STABILITY_FILE);
     crate::stability::write(
         &crate::stability::run(&crate::stability::default_cases())?,

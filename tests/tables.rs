@@ -6,10 +6,11 @@
 //! level (< 1e-12) count as equal; wall-clock columns (`seconds`, and the summary's fitted
 //! slopes of error against time) are not compared; empty cells must match exactly.
 
+use sonine::beyond::Beyond;
 use sonine::convergence::{MethodStudy, OrderStudy, default_settings};
 use sonine::report::{
-    CONVERGENCE_STEM, CumulantTable, ORDER_MAX, STABILITY_FILE, convergence_case, order_alphas,
-    order_stem, table_alphas, table_cases,
+    CONVERGENCE_STEM, CumulantTable, ORDER_MAX, STABILITY_FILE, beyond_tail, convergence_case,
+    order_alphas, order_stem, table_alphas, table_cases,
 };
 use std::path::Path;
 
@@ -20,10 +21,10 @@ fn checked_in(name: &str) -> String {
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-fn same_number(x: &str, y: &str) -> bool {
+fn same_number(x: &str, y: &str, rel: f64) -> bool {
     match (x.parse::<f64>(), y.parse::<f64>()) {
         (Ok(x), Ok(y)) => {
-            (x - y).abs() <= 1e-12 * x.abs().max(y.abs()) || (x.abs() < 1e-12 && y.abs() < 1e-12)
+            (x - y).abs() <= rel * x.abs().max(y.abs()) || (x.abs() < 1e-12 && y.abs() < 1e-12)
         }
         _ => x == y,
     }
@@ -37,6 +38,18 @@ fn assert_same_csv(
     new: &str,
     skip_columns: &[&str],
     skip_rows_with: Option<&str>,
+) {
+    assert_same_csv_within(name, old, new, skip_columns, skip_rows_with, 1e-12)
+}
+
+/// [`assert_same_csv`] with numbers compared to `rel` relative.
+fn assert_same_csv_within(
+    name: &str,
+    old: &str,
+    new: &str,
+    skip_columns: &[&str],
+    skip_rows_with: Option<&str>,
+    rel: f64,
 ) {
     let (old, new): (Vec<&str>, Vec<&str>) = (old.lines().collect(), new.lines().collect());
     assert_eq!(
@@ -61,7 +74,7 @@ fn assert_same_csv(
         for (col, (x, y)) in a.split(',').zip(b.split(',')).enumerate() {
             if !skip.contains(&col) {
                 assert!(
-                    same_number(x, y),
+                    same_number(x, y, rel),
                     "{name} row {row} column {col}: checked in {x}, now {y}; regenerate with `sonine table`"
                 );
             }
@@ -134,6 +147,7 @@ fn truncation_order_tables_are_current() {
         let name = format!("{}.csv", order_stem(&dim, state));
         let fresh = render(|out| study.write(out).unwrap());
         assert_same_csv(&name, &checked_in(&name), &fresh, &[], None);
+        beyond_table_is_current(&study);
         let figure = format!("{}.svg", order_stem(&dim, state));
         assert_figure_current(&figure, |path| study.plot(path).unwrap());
         // the heated Sonine series converges at every alpha, in both schemes (d = 2, 3)
@@ -157,6 +171,82 @@ fn truncation_order_tables_are_current() {
                 }
             }
         }
+    }
+}
+
+/// The theory columns of `tables/beyond_*.csv` are what the code gives now (the tail basis to
+/// 1e-9: Newton on an ill-conditioned system may move the last bits with the machine's SIMD
+/// paths); the DSMC columns are checked for what they claim: at the alphas of the acceptance
+/// rule the tail basis converged in K (relative error bar of `a_2` below 1e-3) and agrees
+/// with the DSMC (`max(0.5 %, 3 sigma)` on `a_2`, `max(1 %, 3 sigma)` on `a_3`).
+fn beyond_table_is_current(study: &OrderStudy) {
+    let (dim, state) = (&study.dim, study.state);
+    let beyond = Beyond::theory(study, beyond_tail(dim, state).unwrap()).unwrap();
+    let name = format!("{}.csv", Beyond::stem(dim, state));
+    let fresh = render(|out| beyond.write(out).unwrap());
+    let old = checked_in(&name);
+    let dsmc = [
+        "dsmc_a2",
+        "dsmc_a2_err",
+        "dsmc_a3",
+        "dsmc_a3_err",
+        "tail_agrees_with_dsmc",
+    ];
+    assert_same_csv_within(&name, &old, &fresh, &dsmc, None, 1e-9);
+    let header: Vec<&str> = old.lines().next().unwrap().split(',').collect();
+    let column =
+        |row: &[&str], name: &str| row[header.iter().position(|h| *h == name).unwrap()].to_string();
+    let mut checked = 0;
+    for line in old.lines().skip(1) {
+        let row: Vec<&str> = line.split(',').collect();
+        if !["0", "0.1", "0.3", "0.5", "0.7", "0.9"].contains(&row[0]) {
+            continue;
+        }
+        checked += 1;
+        assert_eq!(
+            column(&row, "tail_agrees_with_dsmc"),
+            "true",
+            "{name} alpha = {}",
+            row[0]
+        );
+        assert_eq!(
+            column(&row, "tail_verdict"),
+            "converged",
+            "{name} alpha = {}",
+            row[0]
+        );
+        let (a2, err): (f64, f64) = (
+            column(&row, "tail_a2").parse().unwrap(),
+            column(&row, "tail_a2_err").parse().unwrap(),
+        );
+        assert!(
+            err < 1e-3 * a2.abs(),
+            "{name} alpha = {}: a2 = {a2} ± {err}",
+            row[0]
+        );
+    }
+    assert_eq!(checked, 6, "{name}: the acceptance alphas");
+}
+
+#[test]
+fn tail_distribution_figure_is_current() {
+    use sonine::report::TAIL_DISTRIBUTION_FIGURE;
+    let (dim, alpha) = (
+        sonine::Dimension::integer(3).unwrap(),
+        sonine::Restitution::parse("0").unwrap(),
+    );
+    let state = sonine::equations::State::Cooling;
+    let tail = beyond_tail(&dim, state).unwrap();
+    let profile =
+        sonine::distribution::Profile::tail(&tail, &tail.solve_at(&alpha).unwrap(), 12.0, 0.05)
+            .unwrap();
+    let dsmc = sonine::distribution::histogram_run(&dim, state, &alpha).unwrap();
+    assert_figure_current(&format!("figures/{TAIL_DISTRIBUTION_FIGURE}"), |path| {
+        profile.plot(path, Some(&dsmc)).unwrap()
+    });
+    for (dim, state) in table_cases() {
+        let name = format!("figures/{}.svg", Beyond::stem(&dim, state));
+        assert!(checked_in(&name).contains("<svg"), "{name}");
     }
 }
 

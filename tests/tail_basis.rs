@@ -5,7 +5,6 @@
 use sonine::collision::{CollisionTensor, Scope, position};
 use sonine::compare::DsmcSize;
 use sonine::convergence::OrderStudy;
-use sonine::dsmc::DsmcSetup;
 use sonine::equations::{Scheme, State};
 use sonine::solve::SquareSystem;
 use sonine::tail::{TailBasis, TailEquations, TailExpansion, TailStatus};
@@ -188,18 +187,7 @@ fn matches_dsmc_where_the_sonine_series_fails() {
         replicas: 2,
         seed: 7,
     };
-    let dsmc = DsmcSetup {
-        dim: dim(d),
-        state: State::Cooling,
-        alpha: a.clone(),
-        particles: size.particles,
-        collisions_per_particle: size.collisions_per_particle,
-        relaxation: size.relaxation,
-        replicas: size.replicas,
-        seed: size.seed,
-    }
-    .run(None)
-    .unwrap();
+    let dsmc = size.setup(&dim(d), State::Cooling, &a).run(None).unwrap();
     let s = TailExpansion::new(&dim(d), State::Cooling, 20)
         .unwrap()
         .solve_at(&a)

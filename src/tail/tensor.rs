@@ -14,8 +14,11 @@
 //!
 //! with $e^{(i)}_n = z_i^{*2n} - z_i^{2n}$ and the one-particle transverse integrals
 //! $M_{j,r}(z) = \Omega_{d-1} \int_0^\infty \rho^{d-2} w(z^2 + \rho^2) P_j(z^2 + \rho^2)
-//! \rho^{2r} d\rho$. So the four-dimensional integral is a sum over pairs of one-dimensional
-//! nodes of rank-two outer products: `O(n_z^2 K^3)` for all `p`, no `K^4`.
+//! \rho^{2r} d\rho$. By the symmetry of a collision under exchanging the particles and
+//! reflecting `z`, the second bracket's term is the transpose of the first's. So the
+//! four-dimensional integral is, per node `z_1`, a sum over the nodes `z_2 < z_1` of
+//! `e^{(1)}_n M_{k,0}(z_2)` (`O(K^2)` per pair of nodes) and one `O(K^4)` contraction with
+//! `M_{j,r}(z_1)`.
 //!
 //! The quadrature: composite Gauss–Legendre on panels of `z` (width 1/2 in the bulk, growing
 //! by 1.25 in the tail, `[-c_max, c_max]`), the pairs of panels above the diagonal as
