@@ -46,9 +46,11 @@ enum Command {
         method: MethodArgs,
         #[command(flatten)]
         basis: BasisArgs,
-        /// Bits of the nonlinear solve: 53 (f64 Newton with continuation) or 106 (then Newton
-        /// in double-double at each alpha). Every row's `digits` estimates its correct digits.
-        #[arg(long, value_name = "BITS", default_value = "53")]
+        /// Arithmetic of the nonlinear solve: auto (f64 Newton with continuation, then Newton in
+        /// double-double at every alpha whose f64 row has fewer than 12 correct digits in some
+        /// coefficient), 53 (f64 only) or 106 (double-double at every alpha). Every row's
+        /// `digits` is the fewest correct digits over its coefficients, `precision` the bits used.
+        #[arg(long, value_name = "BITS", default_value = "auto")]
         precision: String,
     },
     /// Convergence reports at one alpha: error against run time of the three methods
@@ -435,7 +437,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                         "the tail basis builds its own collision moments (quadrature in the collision frame): leave --method and --nodes out",
                     ));
                 }
-                if precision.trim() != "53" {
+                if !["53", "auto"].contains(&precision.trim()) {
                     return Err(SonineError::invalid(
                         "precision",
                         "the tail basis is solved in f64 only (its error bars come from the convergence in K)",

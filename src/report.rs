@@ -8,7 +8,6 @@ use crate::beyond::Beyond;
 use crate::convergence;
 use crate::equations::{Scheme, State};
 use crate::error::{Result, SonineError};
-use crate::method::Method;
 use crate::paper;
 use crate::params::{Dimension, Restitution, to_f64};
 use crate::solve::{Expansion, Solution};
@@ -33,8 +32,8 @@ fn cell(x: Option<f64>) -> String {
     x.map(format_float).unwrap_or_default()
 }
 
-/// The CSV header of `sonine solve`: the coefficients `a2 .. aN`, `gamma_ratio`, and for Monte
-/// Carlo the standard errors `a2_err .. aN_err`.
+/// The CSV header of `sonine solve`: the coefficients `a2 .. aN`, derived quantities, and the
+/// error bar of every coefficient `a2_err .. aN_err`.
 pub fn solution_header(expansion: &Expansion) -> Vec<String> {
     let truncation = expansion.truncation;
     let mut header: Vec<String> = [
@@ -50,20 +49,15 @@ pub fn solution_header(expansion: &Expansion) -> Vec<String> {
         "iterations",
         "residual",
         "digits",
+        "precision",
     ]
     .iter()
     .map(|s| s.to_string())
     .collect();
     header.extend((2..=truncation.order).map(|p| format!("a{p}")));
     header.extend(["gamma_ratio", "omega_ratio", "temperature_ratio", "tail_A"].map(String::from));
-    if has_errors(expansion) {
-        header.extend((2..=truncation.order).map(|p| format!("a{p}_err")));
-    }
+    header.extend((2..=truncation.order).map(|p| format!("a{p}_err")));
     header
-}
-
-fn has_errors(expansion: &Expansion) -> bool {
-    matches!(expansion.method, Method::MonteCarlo { .. })
 }
 
 /// One CSV record of `sonine solve`.
@@ -84,6 +78,11 @@ pub fn solution_record(expansion: &Expansion, solution: &Solution) -> Vec<String
             .digits
             .map(|d| format!("{d:.1}"))
             .unwrap_or_default(),
+        match (solution.converged(), solution.bits) {
+            (false, _) => String::new(),
+            (true, None) => "exact".into(),
+            (true, Some(bits)) => bits.to_string(),
+        },
     ];
     let unknowns = expansion.truncation.unknowns();
     let cells = |values: &Option<Vec<f64>>| -> Vec<String> {
@@ -98,9 +97,7 @@ pub fn solution_record(expansion: &Expansion, solution: &Solution) -> Vec<String
     record.push(cell(d.map(|d| d.omega_ratio)));
     record.push(cell(d.and_then(|d| d.temperature_ratio)));
     record.push(cell(d.and_then(|d| d.tail_coefficient)));
-    if has_errors(expansion) {
-        record.extend(cells(&solution.errors));
-    }
+    record.extend(cells(&solution.errors));
     record
 }
 

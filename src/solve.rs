@@ -84,13 +84,17 @@ pub struct Solution {
     pub iterations: u64,
     /// Max-norm of the scaled residual at the reported coefficients (`f64` evaluation).
     pub residual: Option<f64>,
-    /// Standard errors of `a_2 .. a_N` (Monte Carlo only: delete-one-group jackknife).
+    /// Error bars of `a_2 .. a_N`, one per coefficient: exact rationals, their rounding to
+    /// `f64`; Newton rows (exact tensor, and quadrature rows measured on it), twice the
+    /// double-double Newton correction on the exact equations plus the rounding; Monte Carlo,
+    /// the delete-one-group jackknife standard errors.
     pub errors: Option<Vec<f64>>,
-    /// Estimated number of correct significant digits of the printed coefficients (norm-wise):
-    /// `-log10(|δa| / |a|)` with `|δa| <= |R(a)| / σ_min(J)`, the residual evaluated in
-    /// double-double on the exact tensor, plus the final rounding to `f64`. Exact rationals
-    /// rounded once carry [`F64_DIGITS`].
+    /// The fewest correct significant digits over the printed coefficients,
+    /// `min_k -log10(errors_k / |a_k|)` in `[0, F64_DIGITS]`.
     pub digits: Option<f64>,
+    /// Bits of the arithmetic that produced the coefficients (53 or 106; `None` for exact
+    /// rationals).
+    pub bits: Option<u32>,
 }
 
 /// Significant decimal digits of a correctly rounded `f64`: `53 log10(2)`.
@@ -118,6 +122,7 @@ impl Solution {
             residual: None,
             errors: None,
             digits: None,
+            bits: None,
         }
     }
 }
@@ -147,17 +152,13 @@ pub enum Precision {
     /// Double-double (106 bits, [`faer::fx128`]): the `f64` continuation, then Newton in
     /// double-double at every requested alpha, on the exact tensor evaluated in double-double.
     DoubleDouble,
+    /// The `f64` continuation, then Newton in double-double wherever the `f64` row has fewer
+    /// than [`ADAPTIVE_DIGITS`] correct digits in any coefficient.
+    Adaptive,
 }
 
-impl Precision {
-    /// Bits of the significand.
-    pub fn bits(self) -> u32 {
-        match self {
-            Precision::Double => 53,
-            Precision::DoubleDouble => 106,
-        }
-    }
-}
+/// Correct digits below which [`Precision::Adaptive`] refines a row in double-double.
+pub const ADAPTIVE_DIGITS: f64 = 12.0;
 
 impl std::str::FromStr for Precision {
     type Err = SonineError;
@@ -165,10 +166,11 @@ impl std::str::FromStr for Precision {
         match s.trim() {
             "53" => Ok(Precision::Double),
             "106" => Ok(Precision::DoubleDouble),
+            "auto" => Ok(Precision::Adaptive),
             other => Err(SonineError::invalid(
                 "precision",
                 format!(
-                    "{other} bits is not available: 53 (f64) or 106 (double-double); arbitrary MPFR precisions are not built in"
+                    "'{other}' is not available: auto (f64, refined in double-double below {ADAPTIVE_DIGITS} digits), 53 (f64) or 106 (double-double)"
                 ),
             )),
         }
@@ -208,10 +210,9 @@ impl Expansion {
                         let mut solution =
                             solve_moments(&moments, &self.dim, self.state, self.scheme, a)?;
                         if let Some(x) = &solution.coefficients {
-                            solution.digits = Some(
-                                assess(&exact, self.state, self.scheme, a, x, Precision::Double)?
-                                    .digits,
-                            );
+                            let assessed = assess(&exact, self.state, self.scheme, a, x, false)?;
+                            solution.digits = Some(assessed.digits);
+                            solution.errors = Some(assessed.errors);
                         }
                         Ok(solution)
                     })
@@ -227,9 +228,9 @@ impl Expansion {
                     if solution.converged() {
                         solution.errors =
                             jackknife_errors(&mc.jackknife, &self.dim, self.state, self.scheme, a)?;
-                        // statistical digits: -log10(|error| / |a|)
+                        // statistical digits: the fewest over the coefficients
                         solution.digits = match (&solution.errors, &solution.coefficients) {
-                            (Some(e), Some(x)) => Some(digits_of(norm(e), norm(x))),
+                            (Some(e), Some(x)) => Some(fewest_digits(e, x)),
                             _ => None,
                         };
                     }
@@ -310,6 +311,7 @@ pub fn solve_moments(
         iterations,
         errors: None,
         digits: None,
+        bits: Some(53),
     })
 }
 
@@ -369,13 +371,14 @@ pub fn solve_linear(
     Ok(Solution {
         alpha: alpha.clone(),
         status: Status::Converged,
-        coefficients: Some(coefficients),
         exact: Some(exact),
         derived: Some(derived),
         iterations: 0,
         residual: Some(residual),
-        errors: None,
+        errors: Some(rounding_errors(&coefficients)),
+        coefficients: Some(coefficients),
         digits: Some(F64_DIGITS),
+        bits: None,
     })
 }
 
@@ -699,8 +702,11 @@ impl Default for Continuation {
 }
 
 impl Continuation {
-    /// The row for a converged `x` at `alpha`: assessed (and refined) on the exact tensor;
-    /// fewer than one correct digit is reported as [`Status::Unresolved`], without coefficients.
+    /// The row for a converged `x` at `alpha`: assessed (and, in double-double or where the
+    /// adaptive precision asks for it, refined) on the exact tensor. A row whose largest error
+    /// bar exceeds a tenth of the size of the solution, `max(max_k |a_k|, 1e-4 (1 - alpha))`, is
+    /// [`Status::Unresolved`], without coefficients: judged on absolute errors against the size
+    /// of the solution, so that a coefficient crossing zero (`a_2` near `1/sqrt 2`) is printed.
     fn finish(
         &self,
         tensor: &CollisionTensor,
@@ -709,8 +715,25 @@ impl Continuation {
         x: &[f64],
         iterations: u64,
     ) -> Result<Solution> {
-        let assessed = assess(tensor, state, Scheme::Nonlinear, alpha, x, self.precision)?;
-        if assessed.digits < 1.0 {
+        let refine = |on: bool| assess(tensor, state, Scheme::Nonlinear, alpha, x, on);
+        let (assessed, bits) = match self.precision {
+            Precision::Double => (refine(false)?, 53),
+            Precision::DoubleDouble => (refine(true)?, 106),
+            Precision::Adaptive => {
+                let plain = refine(false)?;
+                if plain.digits >= ADAPTIVE_DIGITS {
+                    (plain, 53)
+                } else {
+                    (refine(true)?, 106)
+                }
+            }
+        };
+        let size = assessed
+            .x
+            .iter()
+            .fold(1e-4 * (1.0 - alpha.to_f64()), |m, v| m.max(v.abs()));
+        let largest = assessed.errors.iter().fold(0.0f64, |m, e| m.max(*e));
+        if !(largest <= 0.1 * size) {
             return Ok(Solution {
                 digits: Some(assessed.digits),
                 ..Solution::failed(
@@ -731,8 +754,9 @@ impl Continuation {
             coefficients: Some(assessed.x),
             exact: None,
             iterations: iterations + assessed.iterations,
-            errors: None,
+            errors: Some(assessed.errors),
             digits: Some(assessed.digits),
+            bits: Some(bits),
         })
     }
 }
@@ -846,6 +870,7 @@ impl Continuation {
 /// A solution checked (and, in double-double, refined) on the exact tensor.
 struct Assessed {
     x: Vec<f64>,
+    errors: Vec<f64>,
     digits: f64,
     iterations: u64,
 }
@@ -865,43 +890,62 @@ pub fn relative_difference(x: &[f64], y: &[f64]) -> f64 {
     }
 }
 
-/// Correct significant digits of a vector of norm `size` with error of norm `error`, including
-/// the final rounding to `f64`, in `[0, F64_DIGITS]`.
-fn digits_of(error: f64, size: f64) -> f64 {
-    if size == 0.0 {
-        return if error == 0.0 { F64_DIGITS } else { 0.0 };
-    }
-    (-(error / size + 10f64.powf(-F64_DIGITS)).log10()).clamp(0.0, F64_DIGITS)
+/// Half an ulp of each `f64`: the error of a correctly rounded value.
+fn rounding_errors(x: &[f64]) -> Vec<f64> {
+    x.iter().map(|v| v.abs() * f64::EPSILON / 2.0).collect()
+}
+
+/// The fewest correct significant digits over coefficients `x` with error bars `errors`:
+/// `min_k -log10(errors_k / |x_k| + 2^-53)` in `[0, F64_DIGITS]` (a coefficient that is exactly
+/// zero with a zero error has all its digits).
+fn fewest_digits(errors: &[f64], x: &[f64]) -> f64 {
+    errors
+        .iter()
+        .zip(x)
+        .map(|(e, v)| {
+            if *e == 0.0 {
+                F64_DIGITS
+            } else if *v == 0.0 {
+                0.0
+            } else {
+                (-(e / v.abs() + 10f64.powf(-F64_DIGITS)).log10()).clamp(0.0, F64_DIGITS)
+            }
+        })
+        .fold(F64_DIGITS, f64::min)
 }
 
 /// Check `x` against the exact equations of `scheme` at `alpha` evaluated in double-double:
-/// with [`Precision::DoubleDouble`] first refine it by Newton in double-double ([`solve_dense`]
-/// for the steps); then bound the error by `|R(x)| / σ_min(J(x))` and count the digits.
+/// with `refine` first refine it by Newton in double-double ([`solve_dense`] for the steps);
+/// then take the Newton correction `δ = -J^{-1} R` in double-double at the final point as the
+/// error of each coefficient: `errors_k = 2 |δ_k|` plus the rounding of the printed `f64`.
 fn assess(
     tensor: &CollisionTensor,
     state: State,
     scheme: Scheme,
     alpha: &Restitution,
     x: &[f64],
-    precision: Precision,
+    refine: bool,
 ) -> Result<Assessed> {
     use crate::real::Real;
     use faer::fx128;
     let eq = MomentEquations::<fx128>::exact(tensor, state, scheme, alpha)?;
     let mut xd: Vec<fx128> = x.iter().map(|v| fx128::from_f64(*v)).collect();
+    let step = |xd: &[fx128]| -> Result<Vec<fx128>> {
+        let r = eq.residual(xd);
+        let rhs: Vec<fx128> = r.into_iter().map(|v| -v).collect();
+        solve_dense(eq.jacobian(xd), rhs).ok_or_else(|| {
+            SonineError::Newton(format!(
+                "singular Jacobian in double-double at alpha = {alpha}"
+            ))
+        })
+    };
     let mut iterations = 0;
-    if precision == Precision::DoubleDouble {
+    if refine {
         let mut previous = f64::INFINITY;
         for _ in 0..10 {
-            let r = eq.residual(&xd);
-            let rhs: Vec<fx128> = r.into_iter().map(|v| -v).collect();
-            let Some(step) = solve_dense(eq.jacobian(&xd), rhs) else {
-                return Err(SonineError::Newton(format!(
-                    "singular Jacobian in double-double at alpha = {alpha}"
-                )));
-            };
+            let delta = step(&xd)?;
             let mut largest = 0.0f64;
-            for (xk, sk) in xd.iter_mut().zip(&step) {
+            for (xk, sk) in xd.iter_mut().zip(&delta) {
                 *xk += *sk;
                 largest = largest.max(sk.to_f64().abs());
             }
@@ -919,17 +963,19 @@ fn assess(
             previous = largest;
         }
     }
-    let r: Vec<f64> = eq.residual(&xd).iter().map(|v| v.to_f64()).collect();
-    let j = eq.jacobian(&xd);
-    let n = r.len();
-    let sigma_min = Mat::from_fn(n, n, |a, b| j[a][b].to_f64())
-        .singular_values()
-        .map_err(|e| SonineError::Newton(format!("SVD of the Jacobian failed: {e:?}")))?
-        .into_iter()
-        .fold(f64::INFINITY, f64::min);
     let out: Vec<f64> = xd.iter().map(|v| v.to_f64()).collect();
+    let delta = step(&xd)?;
+    // the printed f64 differs from xd by its rounding; xd from the root by about δ
+    let newton: Vec<f64> = delta.iter().map(|d| 2.0 * d.to_f64().abs()).collect();
+    let errors: Vec<f64> = newton
+        .iter()
+        .zip(xd.iter().zip(&out))
+        .map(|(n, (full, printed))| n + (*full - fx128::from_f64(*printed)).to_f64().abs())
+        .collect();
     Ok(Assessed {
-        digits: digits_of(norm(&r) / sigma_min, norm(&out)),
+        // the rounding to f64 is the floor `fewest_digits` adds itself
+        digits: fewest_digits(&newton, &out),
+        errors,
         x: out,
         iterations,
     })

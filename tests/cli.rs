@@ -39,7 +39,7 @@ fn solve_prints_one_row_per_alpha_with_17_digits() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "dim,state,scheme,method,setting,order,alpha,converged,status,iterations,residual,digits,a2,a3,gamma_ratio,omega_ratio,temperature_ratio,tail_A"
+        "dim,state,scheme,method,setting,order,alpha,converged,status,iterations,residual,digits,precision,a2,a3,gamma_ratio,omega_ratio,temperature_ratio,tail_A,a2_err,a3_err"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 5);
@@ -49,15 +49,20 @@ fn solve_prints_one_row_per_alpha_with_17_digits() {
             "3", "hcs", "linear", "exact", "", "3", "0.5", "true", "ok", "0"
         ]
     );
+    // exact rationals, rounded once: error bar half an ulp
+    assert_eq!(rows[2][12], "exact");
+    let a2: f64 = rows[2][13].parse().unwrap();
+    let err: f64 = rows[2][19].parse().unwrap();
+    assert_eq!(err, a2.abs() * f64::EPSILON / 2.0);
     // a2 at alpha = 0.5, N = 3 (exact rational, rounded once), 17 significant digits
-    let a2 = rows[2][12];
+    let a2 = rows[2][13];
     assert_eq!(
         a2.split('e').next().unwrap().replace(['.', '-'], "").len(),
         17,
         "{a2}"
     );
     assert_eq!(rows[4][6], "1");
-    assert_eq!(rows[4][12].parse::<f64>().unwrap(), 0.0);
+    assert_eq!(rows[4][13].parse::<f64>().unwrap(), 0.0);
 }
 
 #[test]
