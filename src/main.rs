@@ -372,6 +372,17 @@ fn tail_exit(solutions: &[sonine::tail::TailSolution]) -> ExitCode {
     )
 }
 
+/// A whole number in `[min, max]`, or an error naming the flag and the range.
+fn parse_range(flag: &'static str, text: &str, min: u64, max: u64) -> sonine::Result<u64> {
+    match text.trim().parse::<u64>() {
+        Ok(n) if (min..=max).contains(&n) => Ok(n),
+        _ => Err(SonineError::invalid(
+            flag,
+            format!("'{text}' is not a whole number in {min}..={max}"),
+        )),
+    }
+}
+
 fn parse_count(flag: &'static str, text: &str, min: u64) -> sonine::Result<u64> {
     match text.trim().parse::<u64>() {
         Ok(n) if n >= min => Ok(n),
@@ -393,7 +404,12 @@ impl MethodArgs {
                 },
             }),
             "montecarlo" => Ok(Method::MonteCarlo {
-                samples: parse_count("samples", &self.samples, 2)?,
+                samples: parse_range(
+                    "samples",
+                    &self.samples,
+                    sonine::montecarlo::MIN_SAMPLES,
+                    sonine::montecarlo::MAX_SAMPLES,
+                )?,
                 seed: parse_count("seed", &self.seed, 0)?,
             }),
             other => Err(SonineError::invalid(

@@ -8,11 +8,13 @@
 //! Each sample is used with `+u` and `-u` (antithetic variates: odd parts cancel exactly) and
 //! its `(k, l)` and `(l, k)` contributions are averaged (the tensor is symmetric).
 //!
-//! Determinism: samples are cut into chunks of [`CHUNK`]; chunk `c` draws from ChaCha8 with
-//! stream `c` of the seed, chunks run in parallel (rayon) and are summed in chunk order, so the
-//! same seed gives the same numbers on any number of threads. Errors of quantities solved from
-//! the tensor come from a delete-one-group jackknife over [`GROUPS`] groups of chunks, which
-//! carries the correlations between entries and the nonlinearity of the solve.
+//! Determinism: samples are cut into chunks of at most [`CHUNK`] (and at least [`GROUPS`]
+//! chunks, [`chunk_size`]); chunk `c` draws from ChaCha8 with stream `c` of the seed, chunks
+//! run in parallel (rayon) and are summed in chunk order, so the same seed gives the same
+//! numbers on any number of threads. Errors of quantities solved from the tensor come from a
+//! delete-one-group jackknife over [`GROUPS`] groups of chunks, which carries the correlations
+//! between entries and the nonlinearity of the solve. Fewer than [`MIN_SAMPLES`] samples are
+//! refused: with fewer groups than [`GROUPS`] the jackknife had no error or one 10× too small.
 
 use crate::basis::SonineBasis;
 use crate::collision::{CollisionMoments, Scope};
@@ -28,6 +30,16 @@ use rayon::prelude::*;
 pub const CHUNK: u64 = 4096;
 /// Jackknife groups.
 pub const GROUPS: usize = 16;
+/// The fewest samples that give every jackknife group [`MIN_SAMPLES`]` / GROUPS` samples.
+pub const MIN_SAMPLES: u64 = 4096;
+/// The most samples of one run (about a minute at N = 6 here).
+pub const MAX_SAMPLES: u64 = 1 << 27;
+
+/// Samples per chunk for a run of `samples`: [`CHUNK`], or fewer so that there are at least
+/// [`GROUPS`] chunks (one per jackknife group).
+pub fn chunk_size(samples: u64) -> u64 {
+    CHUNK.min(samples.div_ceil(GROUPS as u64)).max(1)
+}
 
 /// Temperature of the proposal, relative to the Maxwellian: the integrands of order `N` are
 /// polynomials of degree up to `6N` in the velocities, whose mass lies far in the Maxwellian's
@@ -79,7 +91,8 @@ pub fn moments(
     let entries = pairs.len() * (order + 2);
     let shape = (dim.to_f64() - 1.0) / 2.0;
     let perpendicular = (shape > 0.0).then(|| Gamma::new(shape, 1.0).expect("shape > 0"));
-    let chunks = samples.div_ceil(CHUNK);
+    let chunk = chunk_size(samples);
+    let chunks = samples.div_ceil(chunk);
     let theta = proposal_temperature(truncation);
     // target over proposal: theta (for t = u^2) * sqrt(theta) (v) * theta^shape (each P)
     let weight_norm = theta.powf(1.5 + 2.0 * shape);
@@ -89,7 +102,7 @@ pub fn moments(
         .map(|c| {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
             rng.set_stream(c);
-            let count = CHUNK.min(samples - c * CHUNK);
+            let count = chunk.min(samples - c * chunk);
             let mut sums = ChunkSums {
                 sum: vec![0.0; entries],
                 squares: vec![0.0; entries],
@@ -138,6 +151,8 @@ pub fn moments(
                     };
                     sample[pairs.len() * order + e] =
                         0.25 * weight * u * u * (cool(i, j) + cool(j, i));
+                    sample[pairs.len() * (order + 1) + e] =
+                        0.5 * weight * (cool(i, j) + cool(j, i));
                 }
                 for (k, x) in sample.iter().enumerate() {
                     sums.sum[k] += x;

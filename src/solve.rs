@@ -213,10 +213,24 @@ impl Expansion {
                             let assessed = assess(&exact, self.state, self.scheme, a, x, false)?;
                             solution.digits = Some(assessed.digits);
                             solution.errors = Some(assessed.errors);
+                            if let Some(unresolved) = unresolved(&solution, a) {
+                                return Ok(unresolved);
+                            }
                         }
                         Ok(solution)
                     })
                     .collect()
+            }
+            Method::MonteCarlo { samples, .. } if samples < montecarlo::MIN_SAMPLES => {
+                Err(SonineError::invalid(
+                    "samples",
+                    format!(
+                        "at least {} samples (one jackknife group of {} per {} groups), got {samples}",
+                        montecarlo::MIN_SAMPLES,
+                        montecarlo::MIN_SAMPLES / montecarlo::GROUPS as u64,
+                        montecarlo::GROUPS
+                    ),
+                ))
             }
             Method::MonteCarlo { samples, seed } => alphas
                 .iter()
@@ -233,6 +247,9 @@ impl Expansion {
                             (Some(e), Some(x)) => Some(fewest_digits(e, x)),
                             _ => None,
                         };
+                        if let Some(unresolved) = unresolved(&solution, a) {
+                            return Ok(unresolved);
+                        }
                     }
                     Ok(solution)
                 })
@@ -728,25 +745,8 @@ impl Continuation {
                 }
             }
         };
-        let size = assessed
-            .x
-            .iter()
-            .fold(1e-4 * (1.0 - alpha.to_f64()), |m, v| m.max(v.abs()));
-        let largest = assessed.errors.iter().fold(0.0f64, |m, e| m.max(*e));
-        if !(largest <= 0.1 * size) {
-            return Ok(Solution {
-                digits: Some(assessed.digits),
-                ..Solution::failed(
-                    alpha,
-                    Status::Unresolved {
-                        digits: assessed.digits,
-                    },
-                    iterations,
-                )
-            });
-        }
         let equations = MomentEquations::<f64>::exact(tensor, state, Scheme::Nonlinear, alpha)?;
-        Ok(Solution {
+        let solution = Solution {
             alpha: alpha.clone(),
             status: Status::Converged,
             derived: Some(Derived::of(&equations, &assessed.x, tensor.dim(), alpha)),
@@ -757,7 +757,8 @@ impl Continuation {
             errors: Some(assessed.errors),
             digits: Some(assessed.digits),
             bits: Some(bits),
-        })
+        };
+        Ok(unresolved(&solution, alpha).unwrap_or(solution))
     }
 }
 
@@ -888,6 +889,26 @@ pub fn relative_difference(x: &[f64], y: &[f64]) -> f64 {
     } else {
         norm(&diff) / scale
     }
+}
+
+/// The size of a solution against which its errors are judged: `max(max_k |a_k|,
+/// 1e-4 (1 - alpha))` (the floor is the scale of `a_2` near its zero crossing, far below any
+/// solution elsewhere).
+fn solution_size(x: &[f64], alpha: &Restitution) -> f64 {
+    x.iter()
+        .fold(1e-4 * (1.0 - alpha.to_f64()), |m, v| m.max(v.abs()))
+}
+
+/// `Some(row without coefficients, Status::Unresolved)` if the largest error bar of
+/// `solution` exceeds a tenth of the size of the solution (or there is none).
+fn unresolved(solution: &Solution, alpha: &Restitution) -> Option<Solution> {
+    let (x, errors) = (solution.coefficients.as_ref()?, solution.errors.as_ref());
+    let largest = errors.map_or(f64::INFINITY, |e| e.iter().fold(0.0f64, |m, v| m.max(*v)));
+    let digits = solution.digits.unwrap_or(0.0);
+    (!(largest <= 0.1 * solution_size(x, alpha))).then(|| Solution {
+        digits: Some(digits),
+        ..Solution::failed(alpha, Status::Unresolved { digits }, solution.iterations)
+    })
 }
 
 /// Half an ulp of each `f64`: the error of a correctly rounded value.

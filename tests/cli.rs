@@ -148,7 +148,7 @@ fn methods_on_the_command_line() {
     assert_eq!(row[3..5], ["quadrature", "nodes=10"]);
     let mc = solve(&[
         ("--method", "montecarlo"),
-        ("--samples", "20000"),
+        ("--samples", "200000"),
         ("--seed", "5"),
         ("--alpha", "0.5"),
     ]);
@@ -162,12 +162,12 @@ fn methods_on_the_command_line() {
             .ends_with("gamma_ratio,omega_ratio,temperature_ratio,tail_A,a2_err,a3_err")
     );
     let row: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(row[3..5], ["montecarlo", "samples=20000;seed=5"]);
+    assert_eq!(row[3..5], ["montecarlo", "samples=200000;seed=5"]);
     assert!(row[row.len() - 1].parse::<f64>().unwrap() > 0.0);
     // same seed, same output
     let again = solve(&[
         ("--method", "montecarlo"),
-        ("--samples", "20000"),
+        ("--samples", "200000"),
         ("--seed", "5"),
         ("--alpha", "0.5"),
     ]);

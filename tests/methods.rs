@@ -275,3 +275,59 @@ fn method_study_shows_saturation_and_the_half_power_law() {
         .unwrap();
     assert!(quad_hit.2.is_some());
 }
+
+/// Monte Carlo error bars are honest across seeds: at 65 536 samples (N = 2 and 3, d = 3,
+/// HCS, alpha = 0.5) the spread of `a_2` over 20 seeds is within a factor 1.6 of the mean
+/// reported jackknife error; fewer samples than `MIN_SAMPLES` are refused, and a row whose
+/// largest error exceeds a tenth of the solution is not printed as converged.
+#[test]
+fn monte_carlo_error_bars_are_honest_across_seeds() {
+    use sonine::solve::Status;
+    let dim = Dimension::integer(3).unwrap();
+    let alpha = Restitution::parse_list("0.5").unwrap();
+    let run = |order: usize, samples: u64, seed: u64| {
+        Expansion {
+            dim: dim.clone(),
+            state: State::Cooling,
+            scheme: Scheme::Linear,
+            truncation: Truncation::new(order).unwrap(),
+            method: Method::MonteCarlo { samples, seed },
+            precision: Precision::Double,
+        }
+        .solve(&alpha)
+    };
+    for order in [2, 3] {
+        let rows: Vec<_> = (1..=20)
+            .map(|seed| run(order, 65_536, seed).unwrap().remove(0))
+            .collect();
+        assert!(rows.iter().all(|r| r.converged()));
+        let a: Vec<f64> = rows
+            .iter()
+            .map(|r| r.coefficients.as_ref().unwrap()[0])
+            .collect();
+        let mean = a.iter().sum::<f64>() / 20.0;
+        let spread = (a.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 19.0).sqrt();
+        let reported = rows
+            .iter()
+            .map(|r| r.errors.as_ref().unwrap()[0])
+            .sum::<f64>()
+            / 20.0;
+        let ratio = spread / reported;
+        assert!(
+            (1.0 / 1.6..1.6).contains(&ratio),
+            "N = {order}: spread / error = {ratio}"
+        );
+        // omega_ratio is a number (it was NaN: the frequency entries were never sampled)
+        assert!(
+            rows.iter()
+                .all(|r| r.derived.as_ref().unwrap().omega_ratio.is_finite())
+        );
+    }
+    assert!(run(2, 4095, 1).is_err());
+    let small = run(3, 4096, 1).unwrap().remove(0);
+    assert!(
+        matches!(small.status, Status::Unresolved { .. }),
+        "{:?}",
+        small.status
+    );
+}
