@@ -52,6 +52,15 @@ pub const BLOCK: usize = 20;
 pub const RECENTER_EVERY: usize = 8;
 /// Histogram bins of `c` on `[0, HISTOGRAM_MAX)`.
 pub const HISTOGRAM_BINS: usize = 60;
+/// Most particles per replica.
+pub const MAX_PARTICLES: usize = 50_000_000;
+/// Most replicas.
+pub const MAX_REPLICAS: usize = 64;
+/// Most collisions per particle (measured, and relaxation).
+pub const MAX_COLLISIONS_PER_PARTICLE: usize = 10_000_000;
+/// Collisions per particle, times `1 - alpha^2`, that the heated state relaxes at least
+/// ([`DsmcSetup::effective_relaxation`]).
+pub const HEATED_RELAXATION: f64 = 20.0;
 /// Upper end of the histogram of `c`.
 pub const HISTOGRAM_MAX: f64 = 6.0;
 
@@ -425,13 +434,55 @@ impl DsmcSetup {
         if self.particles < 16 {
             return Err(SonineError::invalid("particles", "at least 16 particles"));
         }
-        if self.collisions_per_particle < BLOCK || self.replicas == 0 {
+        if !(1..=MAX_REPLICAS).contains(&self.replicas) {
+            return Err(SonineError::invalid(
+                "replicas",
+                format!("the replicas must number 1..={MAX_REPLICAS}"),
+            ));
+        }
+        if self.particles > MAX_PARTICLES {
+            return Err(SonineError::invalid(
+                "particles",
+                format!("at most {MAX_PARTICLES} particles per replica (about 1.6 GB in 3D)"),
+            ));
+        }
+        if self.collisions_per_particle > MAX_COLLISIONS_PER_PARTICLE
+            || self.relaxation > MAX_COLLISIONS_PER_PARTICLE
+        {
             return Err(SonineError::invalid(
                 "collisions-per-particle",
-                format!("at least {BLOCK} collisions per particle (one block) and one replica"),
+                format!(
+                    "at most {MAX_COLLISIONS_PER_PARTICLE} collisions per particle (measured and relaxation each)"
+                ),
+            ));
+        }
+        // an error bar needs two block means
+        if (self.collisions_per_particle / BLOCK) * self.replicas < 2 {
+            return Err(SonineError::invalid(
+                "collisions-per-particle",
+                format!(
+                    "at least two blocks of {BLOCK} collisions per particle in all replicas ({} with {} replica(s)), so that every value has an error bar",
+                    (2usize).div_ceil(self.replicas) * BLOCK,
+                    self.replicas
+                ),
             ));
         }
         Ok(d as usize)
+    }
+
+    /// The relaxation actually run: the heated state's temperature relaxes over about
+    /// `1 / (1 - alpha^2)` collisions per particle (its heating and cooling are both
+    /// `∝ 1 - alpha^2`), so it is at least [`HEATED_RELAXATION`]` / (1 - alpha^2)` (capped at
+    /// 20 000). Measured at alpha = 0.99, d = 3: `<v^2>` = 18.8 after 50 collisions per
+    /// particle, 22.4 after 250, 22.98 after 1000, 23.04 after 3000 (stationary: 23.0).
+    pub fn effective_relaxation(&self) -> usize {
+        let eps = 1.0 - self.alpha.to_f64().powi(2);
+        if self.state == State::Heated && eps > 0.0 {
+            let needed = (HEATED_RELAXATION / eps).ceil().min(20_000.0) as usize;
+            self.relaxation.max(needed)
+        } else {
+            self.relaxation
+        }
     }
 
     /// Run every replica and combine.
@@ -486,7 +537,10 @@ impl DsmcSetup {
             }
         }
         Ok(DsmcResult {
-            setup: self.clone(),
+            setup: DsmcSetup {
+                relaxation: self.effective_relaxation(),
+                ..self.clone()
+            },
             a,
             gamma_ratio,
             mean_square_speed,
@@ -562,7 +616,7 @@ impl DsmcSetup {
             }
             (scaled_loss / n as f64 / total, since_kick)
         };
-        for _ in 0..self.relaxation.max(1) {
+        for _ in 0..self.effective_relaxation().max(1) {
             let (_, dt) = collide_sweep(&mut gas, &mut rng);
             thermostat(&mut gas, &mut rng, dt);
         }
@@ -669,6 +723,7 @@ impl DsmcResult {
             "particles",
             "replicas",
             "collisions_per_particle",
+            "relaxation",
             "seed",
             "a2",
             "a2_err",
@@ -695,6 +750,7 @@ impl DsmcResult {
             s.particles.to_string(),
             s.replicas.to_string(),
             s.collisions_per_particle.to_string(),
+            s.relaxation.to_string(),
             s.seed.to_string(),
         ];
         for e in self.a {

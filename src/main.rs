@@ -5,6 +5,7 @@
 use clap::{Parser, Subcommand};
 use sonine::equations::{Scheme, State};
 use sonine::method::Method;
+use sonine::report::OutputFile;
 use sonine::solve::{Expansion, Precision};
 use sonine::tail::TailExpansion;
 use sonine::{Dimension, Restitution, SonineError, Truncation};
@@ -26,7 +27,7 @@ enum Command {
     /// Solve the truncated moment equations and print one CSV row per alpha to stdout.
     Solve {
         /// Spatial dimension d >= 1 (integer, decimal or fraction: 2, 3, 2.5, 5/2).
-        #[arg(long, value_name = "D")]
+        #[arg(long, value_name = "D", allow_hyphen_values = true)]
         dim: String,
         /// hcs (homogeneous cooling state, eq:mu2) or heated (white-noise thermostat, eq:rec1).
         #[arg(long, value_name = "STATE")]
@@ -36,7 +37,7 @@ enum Command {
         #[arg(long, value_name = "SCHEME")]
         scheme: String,
         /// Truncation order N >= 2: unknowns a_2 .. a_N, equations for p = 4, 6, .., 2N.
-        #[arg(long, value_name = "N")]
+        #[arg(long, value_name = "N", allow_hyphen_values = true)]
         order: String,
         /// Coefficients of restitution in [0, 1]: a comma list (0,0.5,0.9) or a range
         /// start:step:stop (0:0.05:1). Decimals are taken as exact rationals.
@@ -50,7 +51,12 @@ enum Command {
         /// double-double at every alpha whose f64 row has fewer than 12 correct digits in some
         /// coefficient), 53 (f64 only) or 106 (double-double at every alpha). Every row's
         /// `digits` is the fewest correct digits over its coefficients, `precision` the bits used.
-        #[arg(long, value_name = "BITS", default_value = "auto")]
+        #[arg(
+            long,
+            value_name = "BITS",
+            default_value = "auto",
+            allow_hyphen_values = true
+        )]
         precision: String,
     },
     /// Convergence reports at one alpha: error against run time of the three methods
@@ -58,13 +64,13 @@ enum Command {
     /// (--over order, both schemes, orders 2..N).
     Convergence {
         /// Spatial dimension d >= 1.
-        #[arg(long, value_name = "D")]
+        #[arg(long, value_name = "D", allow_hyphen_values = true)]
         dim: String,
         /// hcs or heated.
         #[arg(long, value_name = "STATE")]
         state: String,
         /// Truncation order N (--over order: the highest order).
-        #[arg(long, value_name = "N")]
+        #[arg(long, value_name = "N", allow_hyphen_values = true)]
         order: String,
         /// Coefficient of restitution in [0, 1] (--over order: a list, 0,0.5 or 0:0.1:1).
         #[arg(long, value_name = "A", allow_hyphen_values = true)]
@@ -99,16 +105,16 @@ enum Command {
     /// marked physical (the branch continued from alpha = 1) or spurious, with residuals.
     Roots {
         /// Spatial dimension d >= 1.
-        #[arg(long, value_name = "D")]
+        #[arg(long, value_name = "D", allow_hyphen_values = true)]
         dim: String,
         /// hcs or heated.
         #[arg(long, value_name = "STATE")]
         state: String,
         /// Truncation order N >= 2.
-        #[arg(long, value_name = "N")]
+        #[arg(long, value_name = "N", allow_hyphen_values = true)]
         order: String,
         /// One coefficient of restitution in [0, 1].
-        #[arg(long, value_name = "A")]
+        #[arg(long, value_name = "A", allow_hyphen_values = true)]
         alpha: String,
         /// Random Newton starts (besides a = 0, the linear solution and the branch).
         #[arg(
@@ -131,7 +137,7 @@ enum Command {
     /// phi, f, log f and the high-energy tail law; reports on stderr where f turns negative.
     Distribution {
         /// Spatial dimension d >= 1.
-        #[arg(long, value_name = "D")]
+        #[arg(long, value_name = "D", allow_hyphen_values = true)]
         dim: String,
         /// hcs or heated.
         #[arg(long, value_name = "STATE")]
@@ -140,16 +146,21 @@ enum Command {
         #[arg(long, value_name = "SCHEME", default_value = "nonlinear")]
         scheme: String,
         /// Truncation order N >= 2.
-        #[arg(long, value_name = "N")]
+        #[arg(long, value_name = "N", allow_hyphen_values = true)]
         order: String,
         /// One coefficient of restitution in [0, 1].
-        #[arg(long, value_name = "A")]
+        #[arg(long, value_name = "A", allow_hyphen_values = true)]
         alpha: String,
         /// Largest speed c, at most 100 [default: 6 for the Sonine basis, 12 for the tail basis].
-        #[arg(long, value_name = "C")]
+        #[arg(long, value_name = "C", allow_hyphen_values = true)]
         cmax: Option<String>,
         /// Grid step in c.
-        #[arg(long, value_name = "H", default_value = "0.05")]
+        #[arg(
+            long,
+            value_name = "H",
+            default_value = "0.05",
+            allow_hyphen_values = true
+        )]
         step: String,
         #[command(flatten)]
         basis: BasisArgs,
@@ -163,25 +174,45 @@ enum Command {
     /// <v^2> at xi_0^2 = 1. One CSV row on stdout; progress on stderr.
     Dsmc {
         /// Spatial dimension, a whole number 1..16.
-        #[arg(long, value_name = "D")]
+        #[arg(long, value_name = "D", allow_hyphen_values = true)]
         dim: String,
         /// hcs or heated.
         #[arg(long, value_name = "STATE")]
         state: String,
         /// One coefficient of restitution in [0, 1].
-        #[arg(long, value_name = "A")]
+        #[arg(long, value_name = "A", allow_hyphen_values = true)]
         alpha: String,
         /// Particles per replica.
-        #[arg(long, value_name = "N", default_value = "10000")]
+        #[arg(
+            long,
+            value_name = "N",
+            default_value = "10000",
+            allow_hyphen_values = true
+        )]
         particles: String,
         /// Measured collisions per particle (after relaxation), per replica.
-        #[arg(long, value_name = "C", default_value = "200")]
+        #[arg(
+            long,
+            value_name = "C",
+            default_value = "200",
+            allow_hyphen_values = true
+        )]
         collisions_per_particle: String,
         /// Relaxation, collisions per particle, before measuring.
-        #[arg(long, value_name = "C", default_value = "50")]
+        #[arg(
+            long,
+            value_name = "C",
+            default_value = "50",
+            allow_hyphen_values = true
+        )]
         relaxation: String,
         /// Independent replicas, run in parallel.
-        #[arg(long, value_name = "R", default_value = "2")]
+        #[arg(
+            long,
+            value_name = "R",
+            default_value = "2",
+            allow_hyphen_values = true
+        )]
         replicas: String,
         /// Seed (same seed, same output, on any number of threads).
         #[arg(
@@ -199,22 +230,42 @@ enum Command {
     /// 2..8, and the convergence verdict with its best estimate, per alpha (CSV on stdout).
     Compare {
         /// Spatial dimension, a whole number.
-        #[arg(long, value_name = "D")]
+        #[arg(long, value_name = "D", allow_hyphen_values = true)]
         dim: String,
         /// hcs or heated.
         #[arg(long, value_name = "STATE")]
         state: String,
         /// Coefficients of restitution: a comma list or start:step:stop.
-        #[arg(long, value_name = "LIST", default_value = "0.1,0.3,0.5,0.7,0.9")]
+        #[arg(
+            long,
+            value_name = "LIST",
+            default_value = "0.1,0.3,0.5,0.7,0.9",
+            allow_hyphen_values = true
+        )]
         alpha: String,
         /// DSMC particles per replica.
-        #[arg(long, value_name = "N", default_value = "20000")]
+        #[arg(
+            long,
+            value_name = "N",
+            default_value = "20000",
+            allow_hyphen_values = true
+        )]
         particles: String,
         /// DSMC measured collisions per particle.
-        #[arg(long, value_name = "C", default_value = "1000")]
+        #[arg(
+            long,
+            value_name = "C",
+            default_value = "1000",
+            allow_hyphen_values = true
+        )]
         collisions_per_particle: String,
         /// DSMC replicas.
-        #[arg(long, value_name = "R", default_value = "2")]
+        #[arg(
+            long,
+            value_name = "R",
+            default_value = "2",
+            allow_hyphen_values = true
+        )]
         replicas: String,
         /// DSMC seed.
         #[arg(
@@ -227,7 +278,12 @@ enum Command {
         #[command(flatten)]
         basis: BasisArgs,
         /// Tail basis: the degree K (the verdict runs over the degrees of its parity).
-        #[arg(long, value_name = "K", default_value = "20")]
+        #[arg(
+            long,
+            value_name = "K",
+            default_value = "20",
+            allow_hyphen_values = true
+        )]
         order: String,
     },
     /// The stability report: stiff and extreme cases (alpha = 0, alpha = 1 - 1e-12, d = 1,
@@ -399,7 +455,9 @@ impl MethodArgs {
             "exact" => Ok(Method::Exact),
             "quadrature" => Ok(Method::Quadrature {
                 nodes: match &self.nodes {
-                    Some(k) => parse_count("nodes", k, 1)? as usize,
+                    Some(k) => {
+                        parse_range("nodes", k, 1, sonine::method::MAX_NODES as u64)? as usize
+                    }
                     None => Method::exact_nodes(truncation),
                 },
             }),
@@ -501,7 +559,44 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             let dim = Dimension::parse(&dim)?;
             let state = state.parse::<State>()?;
             let alphas = Restitution::parse_list(&alpha)?;
-            let create = |path: &PathBuf| report::create_file(path);
+            // every output is checked (and distinct) before the work; written atomically
+            let summary_path = out.as_ref().map(|path| {
+                path.with_file_name(format!(
+                    "{}_summary.csv",
+                    path.file_stem()
+                        .and_then(|s| s.to_str())
+                        .unwrap_or("convergence")
+                ))
+            });
+            let mut flags: Vec<(&'static str, &std::path::Path)> = Vec::new();
+            if let Some(p) = &out {
+                flags.push(("out", p));
+            }
+            if over == "method" {
+                if let Some(p) = &summary_path {
+                    flags.push(("out", p));
+                }
+            }
+            if let Some(p) = &plot {
+                flags.push(("plot", p));
+            }
+            report::distinct_outputs(&flags)?;
+            let csv_file = out.as_deref().map(OutputFile::prepare).transpose()?;
+            let svg_file = plot.as_deref().map(OutputFile::prepare).transpose()?;
+            let csv_out =
+                |write: &dyn Fn(&mut dyn std::io::Write) -> sonine::Result<()>| match &csv_file {
+                    Some(f) => write(&mut f.file()?),
+                    None => write(&mut std::io::stdout().lock()),
+                };
+            let finish = |csv: Option<OutputFile>, svg: Option<OutputFile>| -> sonine::Result<()> {
+                if let Some(f) = csv {
+                    f.commit()?;
+                }
+                if let Some(f) = svg {
+                    f.commit()?;
+                }
+                Ok(())
+            };
             if let Some(tail) = basis.tail(&dim, state, &order)? {
                 if over != "order" {
                     return Err(SonineError::invalid(
@@ -510,19 +605,11 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                     ));
                 }
                 let solutions = tail.solve(&alphas)?;
-                match &out {
-                    Some(path) => {
-                        sonine::tail::table::write_orders(create(path)?, &tail, &solutions)?
-                    }
-                    None => sonine::tail::table::write_orders(
-                        std::io::stdout().lock(),
-                        &tail,
-                        &solutions,
-                    )?,
+                csv_out(&|w| sonine::tail::table::write_orders(w, &tail, &solutions))?;
+                if let Some(svg) = &svg_file {
+                    sonine::tail::table::plot_orders(svg.temp_path(), &solutions)?;
                 }
-                if let Some(svg) = &plot {
-                    sonine::tail::table::plot_orders(svg, &solutions)?;
-                }
+                finish(csv_file, svg_file)?;
                 return Ok(ExitCode::SUCCESS);
             }
             let truncation = parse_order(&order)?;
@@ -534,6 +621,10 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                             "--over method takes one alpha",
                         ));
                     };
+                    let summary_file = summary_path
+                        .as_deref()
+                        .map(OutputFile::prepare)
+                        .transpose()?;
                     let expansion = Expansion {
                         dim,
                         state,
@@ -545,36 +636,27 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                     let settings =
                         convergence::default_settings(truncation, parse_count("seed", &seed, 0)?);
                     let study = convergence::MethodStudy::run(&expansion, alpha, &settings)?;
-                    match &out {
-                        Some(path) => {
-                            study.write(create(path)?)?;
-                            let summary = path.with_file_name(format!(
-                                "{}_summary.csv",
-                                path.file_stem()
-                                    .and_then(|s| s.to_str())
-                                    .unwrap_or("convergence")
-                            ));
-                            study.write_summary(create(&summary)?)?;
-                        }
-                        None => {
-                            study.write(std::io::stdout().lock())?;
-                            study.write_summary(std::io::stderr().lock())?;
-                        }
+                    csv_out(&|w| study.write(w))?;
+                    match &summary_file {
+                        Some(f) => study.write_summary(f.file()?)?,
+                        None => study.write_summary(std::io::stderr().lock())?,
                     }
-                    if let Some(svg) = &plot {
-                        study.plot(svg)?;
+                    if let Some(svg) = &svg_file {
+                        study.plot(svg.temp_path())?;
                     }
+                    if let Some(f) = summary_file {
+                        f.commit()?;
+                    }
+                    finish(csv_file, svg_file)?;
                 }
                 "order" => {
                     let study =
                         convergence::OrderStudy::run(&dim, state, &alphas, truncation.order)?;
-                    match &out {
-                        Some(path) => study.write(create(path)?)?,
-                        None => study.write(std::io::stdout().lock())?,
+                    csv_out(&|w| study.write(w))?;
+                    if let Some(svg) = &svg_file {
+                        study.plot(svg.temp_path())?;
                     }
-                    if let Some(svg) = &plot {
-                        study.plot(svg)?;
-                    }
+                    finish(csv_file, svg_file)?;
                 }
                 other => {
                     return Err(SonineError::invalid(
@@ -631,13 +713,23 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             let (dim, state) = (Dimension::parse(&dim)?, state.parse::<State>()?);
             let alphas = Restitution::parse_list(&alpha)?;
             let alpha = sonine::distribution::single_alpha(&alphas)?;
+            let svg_file = plot.as_deref().map(OutputFile::prepare).transpose()?;
             let tail = basis.tail(&dim, state, &order)?;
             let default_cmax = if tail.is_some() { "12" } else { "6" };
             let cmax = number("cmax", cmax.as_deref().unwrap_or(default_cmax))?;
             let step = number("step", &step)?;
+            let no_solution = |status: String| {
+                eprintln!(
+                    "sonine: no solution at alpha = {alpha} ({status}): no distribution to draw"
+                );
+                Ok(ExitCode::from(3))
+            };
             let profile = match tail {
                 Some(tail) => {
                     let solution = tail.solve_at(alpha)?;
+                    if solution.last().is_none() {
+                        return no_solution(solution.status.label());
+                    }
                     sonine::distribution::Profile::tail(&tail, &solution, cmax, step)?
                 }
                 None => {
@@ -651,15 +743,19 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                         precision: Precision::Double,
                     };
                     let solution = expansion.solve(std::slice::from_ref(alpha))?.remove(0);
+                    if !solution.converged() {
+                        return no_solution(solution.status.label());
+                    }
                     sonine::distribution::Profile::new(
                         &solution, &dim, state, truncation, cmax, step,
                     )?
                 }
             };
             profile.write(std::io::stdout().lock())?;
-            if let Some(svg) = &plot {
+            if let Some(svg) = svg_file {
                 let dsmc = sonine::distribution::histogram_run(&dim, state, alpha)?;
-                profile.plot(svg, Some(&dsmc))?;
+                profile.plot(svg.temp_path(), Some(&dsmc))?;
+                svg.commit()?;
             }
             if let Some(c) = profile.first_negative {
                 eprintln!(
@@ -693,12 +789,14 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                 replicas: parse_count("replicas", &replicas, 1)? as usize,
                 seed: parse_count("seed", &seed, 0)?,
             };
+            let histogram_file = histogram.as_deref().map(OutputFile::prepare).transpose()?;
             let bar = indicatif::ProgressBar::new(setup.replicas as u64);
             let result = setup.run(Some(&bar))?;
             bar.finish_and_clear();
             result.write(std::io::stdout().lock())?;
-            if let Some(path) = &histogram {
-                result.write_histogram(report::create_file(path)?)?;
+            if let Some(file) = histogram_file {
+                result.write_histogram(file.file()?)?;
+                file.commit()?;
             }
             eprintln!(
                 "sonine: {} collisions in {:.2} s ({:.2e} per second)",
@@ -749,8 +847,10 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Stability { out } => {
+            let file = OutputFile::prepare(&out)?;
             let rows = sonine::stability::run(&sonine::stability::default_cases())?;
-            sonine::stability::write(&rows, report::create_file(&out)?)?;
+            sonine::stability::write(&rows, file.file()?)?;
+            file.commit()?;
             eprintln!("wrote {}", out.display());
             Ok(ExitCode::SUCCESS)
         }

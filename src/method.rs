@@ -3,6 +3,9 @@
 use crate::params::Truncation;
 use std::fmt;
 
+/// Most quadrature nodes per rule (exact from `3N + 1`, so 121 at the largest order).
+pub const MAX_NODES: usize = 200;
+
 /// A builder of the collision-moment tensor `M_p[k][l]` at given `d`, alpha, order and scope.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Method {

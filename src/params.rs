@@ -11,9 +11,20 @@ use dashu::rational::RBig;
 use std::fmt;
 use std::str::FromStr;
 
+/// Longest number text accepted (characters).
+pub const MAX_NUMBER_LENGTH: usize = 200;
+/// Largest decimal exponent accepted, `|e| <= 400`.
+pub const MAX_EXPONENT: i64 = 400;
+/// Largest dimension: `Γ(d/2)` and `Omega_d` stay finite in `f64` well beyond it.
+pub const MAX_DIMENSION: u32 = 300;
+/// Largest truncation order (N = 36 takes about a minute and 1 GB here; the cost grows as
+/// `N^6`).
+pub const MAX_ORDER: usize = 40;
+
 /// Parse an exact rational from a decimal (`-1.25e-3`, `0.5`, `3`) or a fraction (`7/10`).
 ///
-/// Returns `None` for anything else (including `nan`, `inf`, empty strings).
+/// Returns `None` for anything else (including `nan`, `inf`, empty strings, texts longer than
+/// [`MAX_NUMBER_LENGTH`] and exponents beyond [`MAX_EXPONENT`]).
 pub fn parse_rational(text: &str) -> Option<RBig> {
     let s = text.trim();
     if let Some((num, den)) = s.split_once('/') {
@@ -24,10 +35,18 @@ pub fn parse_rational(text: &str) -> Option<RBig> {
         }
         return Some(RBig::from_parts_signed(num, den));
     }
+    if s.len() > MAX_NUMBER_LENGTH {
+        return None;
+    }
     let (mantissa, exponent) = match s.find(['e', 'E']) {
         Some(i) => (&s[..i], i64::from_str(&s[i + 1..]).ok()?),
         None => (s, 0),
     };
+    // a decimal exponent beyond this would build a gigantic integer (and no physical input
+    // needs it)
+    if exponent.abs() > MAX_EXPONENT {
+        return None;
+    }
     let (negative, digits) = match mantissa.strip_prefix('-') {
         Some(rest) => (true, rest),
         None => (false, mantissa.strip_prefix('+').unwrap_or(mantissa)),
@@ -67,10 +86,13 @@ pub struct Dimension(RBig);
 impl Dimension {
     /// A dimension, checked to be `>= 1`.
     pub fn new(d: RBig) -> Result<Self> {
-        if d < RBig::ONE {
+        if d < RBig::ONE || d > RBig::from(MAX_DIMENSION) {
             return Err(SonineError::invalid(
                 "dim",
-                format!("the dimension must be >= 1, got {}", to_f64(&d)),
+                format!(
+                    "the dimension must lie in [1, {MAX_DIMENSION}], got {}",
+                    to_f64(&d)
+                ),
             ));
         }
         Ok(Dimension(d))
@@ -222,11 +244,11 @@ pub struct Truncation {
 impl Truncation {
     /// A truncation, checked to be `>= 2` (there is no unknown below `a_2`).
     pub fn new(order: usize) -> Result<Self> {
-        if order < 2 {
+        if !(2..=MAX_ORDER).contains(&order) {
             return Err(SonineError::invalid(
                 "order",
                 format!(
-                    "the truncation order must be >= 2 (a_2 is the first unknown), got {order}"
+                    "the truncation order must lie in 2..={MAX_ORDER} (a_2 is the first unknown), got {order}"
                 ),
             ));
         }

@@ -13,7 +13,7 @@ use crate::params::{Dimension, Restitution, to_f64};
 use crate::solve::{Expansion, Solution};
 use crate::tail::TailExpansion;
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The error for a failed plot into `path` (plotters reports its errors as text).
 pub(crate) fn plot_error(path: &Path) -> impl Fn(String) -> SonineError + '_ {
@@ -308,12 +308,107 @@ pub fn table_alphas() -> Vec<Restitution> {
     Restitution::parse_list("0:0.01:1").expect("the table grid is valid")
 }
 
-/// Create (truncate) a file, with the path in the error.
-pub fn create_file(path: &Path) -> Result<std::fs::File> {
-    std::fs::File::create(path).map_err(|source| SonineError::Io {
+/// A file written atomically: [`OutputFile::prepare`] creates a temporary file beside `path`
+/// at once (so that a path that cannot be written fails before any work), the writers write
+/// into it, and [`OutputFile::commit`] renames it over `path`; dropped uncommitted, it is
+/// removed and `path` is untouched.
+#[derive(Debug)]
+pub struct OutputFile {
+    path: PathBuf,
+    temp: PathBuf,
+    committed: bool,
+}
+
+fn io_error(path: &Path) -> impl Fn(std::io::Error) -> SonineError + '_ {
+    move |source| SonineError::Io {
         path: path.display().to_string(),
         source,
-    })
+    }
+}
+
+impl OutputFile {
+    /// Check that `path` can be written by creating its temporary file now.
+    ///
+    /// # Errors
+    /// [`SonineError::Io`] naming `path` if it is a directory or its directory cannot be
+    /// written.
+    pub fn prepare(path: &Path) -> Result<Self> {
+        let io = io_error(path);
+        if path.is_dir() {
+            return Err(io(std::io::Error::other("is a directory")));
+        }
+        let name = path
+            .file_name()
+            .ok_or_else(|| io(std::io::Error::other("not a file name")))?;
+        let temp = path.with_file_name(format!(
+            ".{}.sonine-{}.tmp",
+            name.to_string_lossy(),
+            std::process::id()
+        ));
+        std::fs::File::create(&temp).map_err(&io)?;
+        Ok(OutputFile {
+            path: path.to_path_buf(),
+            temp,
+            committed: false,
+        })
+    }
+
+    /// The temporary file, opened for writing (truncated).
+    pub fn file(&self) -> Result<std::fs::File> {
+        std::fs::File::create(&self.temp).map_err(io_error(&self.path))
+    }
+
+    /// The temporary file's path (for writers that open the file themselves, like plots).
+    pub fn temp_path(&self) -> &Path {
+        &self.temp
+    }
+
+    /// Rename the temporary file over the target.
+    pub fn commit(mut self) -> Result<()> {
+        std::fs::rename(&self.temp, &self.path).map_err(io_error(&self.path))?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for OutputFile {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_file(&self.temp);
+        }
+    }
+}
+
+/// Refuse two outputs that name the same file: `flags` are `(flag, path)` in order; the later
+/// of two equal paths is named in the error.
+pub fn distinct_outputs(flags: &[(&'static str, &Path)]) -> Result<()> {
+    let absolute = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    for (i, (flag, path)) in flags.iter().enumerate() {
+        if let Some((first, _)) = flags[..i]
+            .iter()
+            .find(|(_, other)| absolute(other) == absolute(path))
+        {
+            return Err(SonineError::invalid(
+                flag,
+                format!("{} is also the file of --{first}", path.display()),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Write `path` atomically with `write`.
+pub fn write_file(path: &Path, write: impl FnOnce(std::fs::File) -> Result<()>) -> Result<()> {
+    let out = OutputFile::prepare(path)?;
+    write(out.file()?)?;
+    out.commit()
+}
+
+/// Draw `path` atomically with `draw` (given the temporary path).
+pub fn plot_file(path: &Path, draw: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    let out = OutputFile::prepare(path)?;
+    draw(out.temp_path())?;
+    out.commit()
 }
 
 /// The error-against-time study of `tables/`: d = 3, cooling state, linear scheme, N = 6,
@@ -368,7 +463,7 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
     for (dim, state) in table_cases() {
         let table = CumulantTable::compute(&dim, state, &alphas)?;
         let path = dir.join(CumulantTable::file_name(&dim, state));
-        table.write(create_file(&path)?)?;
+        write_file(&path, |f| table.write(f))?;
         written.push(path);
         if plots {
             let figures = dir.join("figures");
@@ -377,7 +472,7 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
                 source,
             })?;
             let svg = figures.join(CumulantTable::figure_name(&dim, state));
-            table.plot(&dim, state, &svg)?;
+            plot_file(&svg, |p| table.plot(&dim, state, p))?;
             written.push(svg);
         }
     }
@@ -387,9 +482,9 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
     let csv = dir.join(format!("{CONVERGENCE_STEM}.csv"));
     let summary = dir.join(format!("{CONVERGENCE_STEM}_summary.csv"));
     let svg = dir.join(format!("{CONVERGENCE_STEM}.svg"));
-    study.write(create_file(&csv)?)?;
-    study.write_summary(create_file(&summary)?)?;
-    study.plot(&svg)?;
+    write_file(&csv, |f| study.write(f))?;
+    write_file(&summary, |f| study.write_summary(f))?;
+    plot_file(&svg, |p| study.plot(p))?;
     written.extend([csv, summary, svg]);
     let figures = dir.join("figures");
     std::fs::create_dir_all(&figures).map_err(|source| SonineError::Io {
@@ -403,8 +498,8 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
             dir.join(format!("{stem}.csv")),
             dir.join(format!("{stem}.svg")),
         );
-        study.write(create_file(&csv)?)?;
-        study.plot(&svg)?;
+        write_file(&csv, |f| study.write(f))?;
+        plot_file(&svg, |p| study.plot(p))?;
         written.extend([csv, svg]);
         let beyond = Beyond::theory(&study, beyond_tail(&dim, state)?)?
             .with_dsmc(&crate::beyond::table_size())?;
@@ -413,8 +508,8 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
             dir.join(format!("{stem}.csv")),
             figures.join(format!("{stem}.svg")),
         );
-        beyond.write(create_file(&csv)?)?;
-        beyond.plot(&svg)?;
+        write_file(&csv, |f| beyond.write(f))?;
+        plot_file(&svg, |p| beyond.plot(p))?;
         written.extend([csv, svg]);
     }
     for (dim, state) in table_cases() {
@@ -425,7 +520,7 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
             &crate::compare::table_size(),
         )?;
         let path = dir.join(format!("compare_d{dim}_{}.csv", state.name()));
-        comparison.write(create_file(&path)?)?;
+        write_file(&path, |f| comparison.write(f))?;
         written.push(path);
     }
     // the tail basis's f / phi far out, with a DSMC histogram (d = 3, HCS, alpha = 0)
@@ -436,20 +531,12 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
     let tail = beyond_tail(&dim, State::Cooling)?;
     let profile = crate::distribution::Profile::tail(&tail, &tail.solve_at(&alpha)?, 12.0, 0.05)?;
     let svg = figures.join(TAIL_DISTRIBUTION_FIGURE);
-    profile.plot(
-        &svg,
-        Some(&crate::distribution::histogram_run(
-            &dim,
-            State::Cooling,
-            &alpha,
-        )?),
-    )?;
+    let dsmc = crate::distribution::histogram_run(&dim, State::Cooling, &alpha)?;
+    plot_file(&svg, |p| profile.plot(p, Some(&dsmc)))?;
     written.push(svg);
     let path = dir.join(STABILITY_FILE);
-    crate::stability::write(
-        &crate::stability::run(&crate::stability::default_cases())?,
-        create_file(&path)?,
-    )?;
+    let rows = crate::stability::run(&crate::stability::default_cases())?;
+    write_file(&path, |f| crate::stability::write(&rows, f))?;
     written.push(path);
     Ok(written.iter().map(|p| p.display().to_string()).collect())
 }

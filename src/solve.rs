@@ -199,6 +199,15 @@ impl Expansion {
                 let tensor = CollisionTensor::build(&self.dim, self.truncation, scope);
                 self.solve_with(&tensor, alphas)
             }
+            Method::Quadrature { nodes } if !(1..=crate::method::MAX_NODES).contains(&nodes) => {
+                Err(SonineError::invalid(
+                    "nodes",
+                    format!(
+                        "quadrature takes 1..={} nodes per rule, got {nodes}",
+                        crate::method::MAX_NODES
+                    ),
+                ))
+            }
             Method::Quadrature { nodes } => {
                 // digits of a quadrature row: measured against the exact equations
                 let exact = CollisionTensor::build(&self.dim, self.truncation, scope);

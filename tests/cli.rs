@@ -267,11 +267,9 @@ fn dsmc_on_the_command_line() {
         String::from_utf8_lossy(&out.stderr)
     );
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(
-        text.starts_with(
-            "dim,state,alpha,particles,replicas,collisions_per_particle,seed,a2,a2_err"
-        )
-    );
+    assert!(text.starts_with(
+        "dim,state,alpha,particles,replicas,collisions_per_particle,relaxation,seed,a2,a2_err"
+    ));
     assert_eq!(text.lines().count(), 2);
     let again = sonine(&args);
     let strip = |t: &str| {
@@ -419,4 +417,94 @@ fn tail_distribution_reaches_far_into_the_tail() {
     let slope = (log_f(20) - log_f(10)) / 5.0;
     let a = -(rows[20][5].parse::<f64>().unwrap() - rows[10][5].parse::<f64>().unwrap()) / 5.0;
     assert!((slope + a).abs() < 0.03 * a, "slope {slope}, A {a}");
+}
+
+#[test]
+fn outputs_are_checked_before_the_work_and_written_atomically() {
+    let dir = std::env::temp_dir().join(format!("sonine-cli-outputs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("x.csv");
+    let study = |extra: &[&str]| {
+        let mut args = vec![
+            "convergence",
+            "--dim",
+            "3",
+            "--state",
+            "hcs",
+            "--order",
+            "3",
+            "--alpha",
+            "0.5",
+            "--over",
+            "order",
+        ];
+        args.extend(extra);
+        sonine(&args)
+    };
+    // the same file twice
+    let out = study(&[
+        "--out",
+        csv.to_str().unwrap(),
+        "--plot",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).starts_with("sonine: --plot:"));
+    // a path that cannot be written fails at once, and leaves nothing behind
+    let bad = dir.join("missing").join("x.csv");
+    let out = study(&["--out", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    // a good run leaves exactly its two files (no temporary)
+    let svg = dir.join("x.svg");
+    let out = study(&[
+        "--out",
+        csv.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["x.csv", "x.svg"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn no_solution_is_exit_3_and_one_block_is_refused() {
+    let out = sonine(&[
+        "distribution",
+        "--dim",
+        "3",
+        "--state",
+        "hcs",
+        "--order",
+        "8",
+        "--alpha",
+        "0",
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    let out = sonine(&[
+        "dsmc",
+        "--dim",
+        "3",
+        "--state",
+        "hcs",
+        "--alpha",
+        "0.5",
+        "--particles",
+        "1000",
+        "--collisions-per-particle",
+        "20",
+        "--replicas",
+        "1",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).starts_with("sonine: --collisions-per-particle:"));
 }

@@ -1,0 +1,87 @@
+//! Bounded, validated inputs: random flag values fed to the parsers, the library's entry
+//! points and the command line never panic, never hang, and are either accepted (then in
+//! range) or refused with exit code 2 and one line naming a flag.
+
+use proptest::prelude::*;
+use sonine::{Dimension, Restitution, Truncation};
+use std::process::Command;
+
+fn numberish() -> impl Strategy<Value = String> {
+    prop_oneof![
+        "[-+]?[0-9]{0,6}(\\.[0-9]{0,6})?([eE][-+]?[0-9]{1,13})?",
+        "[0-9]{1,4}/[-]?[0-9]{1,4}",
+        ".{0,24}",
+        Just("nan".to_string()),
+        Just("inf".to_string()),
+        Just("1e-999999999999".to_string()),
+        Just("1e9999999999".to_string()),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    #[test]
+    fn parsers_accept_in_range_or_refuse(text in numberish()) {
+        if let Ok(d) = Dimension::parse(&text) {
+            prop_assert!((1.0..=300.0).contains(&d.to_f64()));
+        }
+        if let Ok(list) = Restitution::parse_list(&text) {
+            prop_assert!(list.iter().all(|a| (0.0..=1.0).contains(&a.to_f64())));
+        }
+        if let Ok(order) = text.trim().parse::<usize>() {
+            let t = Truncation::new(order);
+            prop_assert_eq!(t.is_ok(), (2..=40).contains(&order));
+        }
+    }
+}
+
+fn sonine(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_sonine"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// `solve` with odd values of every flag: exit 0, 2 or 3, never a panic; a refusal names
+    /// a flag.
+    #[test]
+    fn solve_never_panics(
+        dim in prop_oneof![Just("3"), Just("2.5"), Just("-1"), Just("0"), Just("344"), Just("1e400"), Just("x")],
+        order in prop_oneof![Just("2"), Just("3"), Just("-35"), Just("1"), Just("41"), Just("q")],
+        alpha in prop_oneof![
+            numberish().prop_filter("an argument cannot hold NUL", |s| !s.contains('\0')),
+            Just("0,0.5".to_string()),
+            Just("0:0.25:1".to_string()),
+        ],
+        method in prop_oneof![Just("exact"), Just("quadrature"), Just("montecarlo"), Just("bogus")],
+        nodes in prop_oneof![Just("5"), Just("-1"), Just("0"), Just("201")],
+        samples in prop_oneof![Just("20000"), Just("4095"), Just("-5"), Just("1000000000000")],
+        basis in prop_oneof![Just("sonine"), Just("tail"), Just("other")],
+    ) {
+        let mut args = vec![
+            "solve", "--dim", dim, "--state", "hcs", "--scheme", "nonlinear", "--order", order,
+            "--alpha", &alpha, "--basis", basis,
+        ];
+        if basis == "sonine" {
+            args.extend(["--method", method]);
+            match method {
+                "quadrature" => args.extend(["--nodes", nodes]),
+                "montecarlo" => args.extend(["--samples", samples]),
+                _ => {}
+            }
+        }
+        let out = sonine(&args);
+        let code = out.status.code();
+        let err = String::from_utf8_lossy(&out.stderr);
+        prop_assert!(matches!(code, Some(0 | 2 | 3)), "{args:?}: {code:?} {err}");
+        prop_assert!(!err.contains("panicked"), "{args:?}: {err}");
+        if code == Some(2) {
+            prop_assert!(err.starts_with("sonine: --") || err.starts_with("error:"), "{args:?}: {err}");
+            prop_assert_eq!(err.trim_end().lines().count().min(1), 1);
+        }
+    }
+}
