@@ -822,13 +822,17 @@ impl Continuation {
             x: origin,
         };
         let mut previous: Option<BranchPoint> = None;
-        let mut lost: Option<f64> = None;
+        // where the branch ends, and whether it ends in a confirmed fold
+        let mut lost: Option<Status> = None;
         let mut step = self.max_step.clone();
+        let elastic_sigma = smallest_singular_value(&elastic, &current.x);
+        // a sign change of the Jacobian's determinant since the last accepted point
+        let mut sign_changed = false;
 
         for &index in &order {
             let target = &alphas[index];
-            if let Some(at) = lost {
-                out[index] = Some(Solution::failed(target, Status::BranchLost { at }, 0));
+            if let Some(status) = &lost {
+                out[index] = Some(Solution::failed(target, status.clone(), 0));
                 continue;
             }
             let mut iterations = 0;
@@ -858,16 +862,37 @@ impl Continuation {
                     if h == step && step < self.max_step {
                         step = &step * RBig::from(2);
                     }
+                    sign_changed = false;
                 } else {
+                    sign_changed |= outcome.converged && sign != current.det_sign;
                     step = &h / RBig::from(2);
                     if step < self.min_step {
-                        lost = Some(to_f64(&current.alpha));
+                        // a fold is claimed only where it is confirmed: the Jacobian's
+                        // determinant changes sign across the step, or its smallest singular
+                        // value has fallen tenfold from alpha = 1 (f64 Newton gives up some way
+                        // before the fold itself, where that value is still falling as the
+                        // square root of the distance)
+                        let here = MomentEquations::<f64>::exact(
+                            tensor,
+                            state,
+                            Scheme::Nonlinear,
+                            &Restitution::new(current.alpha.clone())?,
+                        )?;
+                        let sigma = smallest_singular_value(&here, &current.x);
+                        let fold = sign_changed || sigma < 1e-1 * elastic_sigma;
+                        lost = Some(if fold {
+                            Status::BranchLost {
+                                at: to_f64(&current.alpha),
+                            }
+                        } else {
+                            Status::NotConverged
+                        });
                         break;
                     }
                 }
             }
-            out[index] = Some(match lost {
-                Some(at) => Solution::failed(target, Status::BranchLost { at }, iterations),
+            out[index] = Some(match &lost {
+                Some(status) => Solution::failed(target, status.clone(), iterations),
                 None => self.finish(tensor, state, target, &current.x, iterations)?,
             });
         }
@@ -1024,6 +1049,14 @@ fn predict(current: &BranchPoint, previous: Option<&BranchPoint>, alpha: &RBig) 
                 .map(|(c, p)| c + t * (c - p))
                 .collect()
         }
+    }
+}
+
+/// The smallest singular value of the Jacobian at `x` (0 if the SVD fails).
+fn smallest_singular_value(equations: &MomentEquations<f64>, x: &[f64]) -> f64 {
+    match to_mat(&equations.jacobian(x)).singular_values() {
+        Ok(sv) => sv.iter().fold(f64::INFINITY, |l, v| l.min(*v)),
+        Err(_) => 0.0,
     }
 }
 
