@@ -211,13 +211,25 @@ impl Expansion {
             Method::Quadrature { nodes } => {
                 // digits of a quadrature row: measured against the exact equations
                 let exact = CollisionTensor::build(&self.dim, self.truncation, scope);
+                let branch = self.exact_branch(&exact, alphas)?;
                 alphas
                     .iter()
-                    .map(|a| {
+                    .zip(&branch)
+                    .map(|(a, branch)| {
+                        let start = match branch {
+                            Err(lost) => return Ok(lost.clone()),
+                            Ok(start) => start.as_deref(),
+                        };
                         let moments =
                             quadrature::moments(&self.dim, self.truncation, scope, a, nodes);
-                        let mut solution =
-                            solve_moments(&moments, &self.dim, self.state, self.scheme, a)?;
+                        let mut solution = solve_moments_from(
+                            &moments,
+                            &self.dim,
+                            self.state,
+                            self.scheme,
+                            a,
+                            start,
+                        )?;
                         if let Some(x) = &solution.coefficients {
                             let assessed = assess(&exact, self.state, self.scheme, a, x, false)?;
                             solution.digits = Some(assessed.digits);
@@ -241,29 +253,83 @@ impl Expansion {
                     ),
                 ))
             }
-            Method::MonteCarlo { samples, seed } => alphas
-                .iter()
-                .map(|a| {
-                    let mc =
-                        montecarlo::moments(&self.dim, self.truncation, scope, a, samples, seed);
-                    let mut solution =
-                        solve_moments(&mc.mean, &self.dim, self.state, self.scheme, a)?;
-                    if solution.converged() {
-                        solution.errors =
-                            jackknife_errors(&mc.jackknife, &self.dim, self.state, self.scheme, a)?;
-                        // statistical digits: the fewest over the coefficients
-                        solution.digits = match (&solution.errors, &solution.coefficients) {
-                            (Some(e), Some(x)) => Some(fewest_digits(e, x)),
-                            _ => None,
+            Method::MonteCarlo { samples, seed } => {
+                let branch = match self.scheme {
+                    Scheme::Linear => vec![Ok(None); alphas.len()],
+                    Scheme::Nonlinear => self.exact_branch(
+                        &CollisionTensor::build(&self.dim, self.truncation, scope),
+                        alphas,
+                    )?,
+                };
+                alphas
+                    .iter()
+                    .zip(&branch)
+                    .map(|(a, branch)| {
+                        let start = match branch {
+                            Err(lost) => return Ok(lost.clone()),
+                            Ok(start) => start.as_deref(),
                         };
-                        if let Some(unresolved) = unresolved(&solution, a) {
-                            return Ok(unresolved);
+                        let mc = montecarlo::moments(
+                            &self.dim,
+                            self.truncation,
+                            scope,
+                            a,
+                            samples,
+                            seed,
+                        );
+                        let mut solution = solve_moments_from(
+                            &mc.mean,
+                            &self.dim,
+                            self.state,
+                            self.scheme,
+                            a,
+                            start,
+                        )?;
+                        if solution.converged() {
+                            solution.errors = jackknife_errors(
+                                &mc.jackknife,
+                                &self.dim,
+                                self.state,
+                                self.scheme,
+                                a,
+                                start,
+                            )?;
+                            // statistical digits: the fewest over the coefficients
+                            solution.digits = match (&solution.errors, &solution.coefficients) {
+                                (Some(e), Some(x)) => Some(fewest_digits(e, x)),
+                                _ => None,
+                            };
+                            if let Some(unresolved) = unresolved(&solution, a) {
+                                return Ok(unresolved);
+                            }
                         }
-                    }
-                    Ok(solution)
-                })
-                .collect(),
+                        Ok(solution)
+                    })
+                    .collect()
+            }
         }
+    }
+
+    /// For the nonlinear scheme with an approximate tensor: the exact branch at every alpha,
+    /// `Ok(Some(root))` to start Newton from, or `Err(row)` where the exact branch has no
+    /// solution (the approximate row reports the same status instead of a spurious root);
+    /// `Ok(None)` everywhere for the linear scheme.
+    fn exact_branch(
+        &self,
+        exact: &CollisionTensor,
+        alphas: &[Restitution],
+    ) -> Result<Vec<std::result::Result<Option<Vec<f64>>, Solution>>> {
+        if self.scheme == Scheme::Linear {
+            return Ok(vec![Ok(None); alphas.len()]);
+        }
+        let rows = Continuation::default().follow(exact, self.state, alphas)?;
+        Ok(rows
+            .into_iter()
+            .map(|row| match row.coefficients {
+                Some(x) => Ok(Some(x)),
+                None => Err(row),
+            })
+            .collect())
     }
 
     /// As [`Expansion::solve`] for the exact method, with a tensor already built (of at least
@@ -298,6 +364,20 @@ pub fn solve_moments(
     scheme: Scheme,
     alpha: &Restitution,
 ) -> Result<Solution> {
+    solve_moments_from(moments, dim, state, scheme, alpha, None)
+}
+
+/// [`solve_moments`] with the nonlinear Newton started from `branch` (the exact branch's root
+/// at this alpha) instead of the linear solution, so that an approximate tensor's root is the
+/// one on the physical branch.
+fn solve_moments_from(
+    moments: &CollisionMoments<f64>,
+    dim: &Dimension,
+    state: State,
+    scheme: Scheme,
+    alpha: &Restitution,
+    branch: Option<&[f64]>,
+) -> Result<Solution> {
     let linear = MomentEquations::new(moments, dim, state, Scheme::Linear)?;
     let (r0, j0) = linear.linearization();
     let n = r0.len();
@@ -313,7 +393,7 @@ pub fn solve_moments(
             let equations = MomentEquations::new(moments, dim, state, Scheme::Nonlinear)?;
             let outcome = newton(
                 &equations,
-                start,
+                branch.map_or(start, <[f64]>::to_vec),
                 Continuation::default().tolerance,
                 Continuation::default().max_iters,
             );
@@ -349,10 +429,11 @@ fn jackknife_errors(
     state: State,
     scheme: Scheme,
     alpha: &Restitution,
+    start: Option<&[f64]>,
 ) -> Result<Option<Vec<f64>>> {
     let mut values = Vec::with_capacity(replicas.len());
     for m in replicas {
-        match solve_moments(m, dim, state, scheme, alpha)?.coefficients {
+        match solve_moments_from(m, dim, state, scheme, alpha, start)?.coefficients {
             Some(a) => values.push(a),
             None => return Ok(None),
         }

@@ -331,3 +331,50 @@ fn monte_carlo_error_bars_are_honest_across_seeds() {
         small.status
     );
 }
+
+/// With an approximate tensor the nonlinear rows follow the exact physical branch: where it
+/// is lost (d = 2, HCS, N = 8, below alpha = 0.437) quadrature and Monte Carlo report the same
+/// status instead of a spurious root (quadrature used to print a_2 = -1.296 / -1.496 as
+/// converged there), and where it exists quadrature lands on its root.
+#[test]
+fn approximate_methods_follow_the_exact_branch() {
+    use sonine::solve::Status;
+    let dim = Dimension::integer(2).unwrap();
+    let alphas = Restitution::parse_list("0,0.2,0.6").unwrap();
+    let run = |method: Method| {
+        Expansion {
+            dim: dim.clone(),
+            state: State::Cooling,
+            scheme: Scheme::Nonlinear,
+            truncation: Truncation::new(8).unwrap(),
+            method,
+            precision: Precision::Double,
+        }
+        .solve(&alphas)
+        .unwrap()
+    };
+    let exact = run(Method::Exact);
+    for method in [
+        Method::Quadrature { nodes: 25 },
+        Method::MonteCarlo {
+            samples: 100_000,
+            seed: 3,
+        },
+    ] {
+        let rows = run(method.clone());
+        for (row, reference) in rows.iter().zip(&exact).take(2) {
+            assert!(
+                matches!(row.status, Status::BranchLost { .. }),
+                "{method}: {:?}",
+                row.status
+            );
+            assert_eq!(row.status, reference.status);
+        }
+    }
+    let quadrature = run(Method::Quadrature { nodes: 25 });
+    let (x, y) = (
+        quadrature[2].coefficients.as_ref().unwrap(),
+        exact[2].coefficients.as_ref().unwrap(),
+    );
+    assert!((x[0] - y[0]).abs() < 1e-12, "{} vs {}", x[0], y[0]);
+}
