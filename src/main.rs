@@ -50,14 +50,10 @@ enum Command {
         /// Arithmetic of the nonlinear solve: auto (f64 Newton with continuation, then Newton in
         /// double-double at every alpha whose f64 row has fewer than 12 correct digits in some
         /// coefficient), 53 (f64 only) or 106 (double-double at every alpha). Every row's
-        /// `digits` is the fewest correct digits over its coefficients, `precision` the bits used.
-        #[arg(
-            long,
-            value_name = "BITS",
-            default_value = "auto",
-            allow_hyphen_values = true
-        )]
-        precision: String,
+        /// `digits` is the fewest correct digits over its coefficients, `precision` the bits used
+        /// [default: auto; --method exact only].
+        #[arg(long, value_name = "BITS", allow_hyphen_values = true)]
+        precision: Option<String>,
     },
     /// Convergence reports at one alpha: error against run time of the three methods
     /// (--over method), or the change of a_p and gamma_ratio with truncation order
@@ -325,22 +321,12 @@ struct MethodArgs {
     /// Quadrature: nodes per one-dimensional rule [default: 3N+1, where it is exact].
     #[arg(long, value_name = "K", allow_hyphen_values = true)]
     nodes: Option<String>,
-    /// Monte Carlo: number of samples.
-    #[arg(
-        long,
-        value_name = "M",
-        default_value = "100000",
-        allow_hyphen_values = true
-    )]
-    samples: String,
-    /// Monte Carlo: seed (same seed, same numbers, on any number of threads).
-    #[arg(
-        long,
-        value_name = "S",
-        default_value = "1",
-        allow_hyphen_values = true
-    )]
-    seed: String,
+    /// Monte Carlo: number of samples, 4096..2^27 [default: 100000].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    samples: Option<String>,
+    /// Monte Carlo: seed (same seed, same numbers, on any number of threads) [default: 1].
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
+    seed: Option<String>,
 }
 
 /// Which trial space.
@@ -451,6 +437,33 @@ fn parse_count(flag: &'static str, text: &str, min: u64) -> sonine::Result<u64> 
 
 impl MethodArgs {
     fn method(&self, truncation: Truncation) -> sonine::Result<Method> {
+        // a flag of another method is an error, not silently ignored
+        let not_for = |flag: &'static str, given: bool, method: &str| {
+            if given {
+                Err(SonineError::invalid(
+                    flag,
+                    format!("applies to --method {method} only"),
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        let is = |name: &str| self.method == name;
+        not_for(
+            "nodes",
+            self.nodes.is_some() && !is("quadrature"),
+            "quadrature",
+        )?;
+        not_for(
+            "samples",
+            self.samples.is_some() && !is("montecarlo"),
+            "montecarlo",
+        )?;
+        not_for(
+            "seed",
+            self.seed.is_some() && !is("montecarlo"),
+            "montecarlo",
+        )?;
         match self.method.as_str() {
             "exact" => Ok(Method::Exact),
             "quadrature" => Ok(Method::Quadrature {
@@ -464,11 +477,11 @@ impl MethodArgs {
             "montecarlo" => Ok(Method::MonteCarlo {
                 samples: parse_range(
                     "samples",
-                    &self.samples,
+                    self.samples.as_deref().unwrap_or("100000"),
                     sonine::montecarlo::MIN_SAMPLES,
                     sonine::montecarlo::MAX_SAMPLES,
                 )?,
-                seed: parse_count("seed", &self.seed, 0)?,
+                seed: parse_count("seed", self.seed.as_deref().unwrap_or("1"), 0)?,
             }),
             other => Err(SonineError::invalid(
                 "method",
@@ -511,7 +524,10 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                         "the tail basis builds its own collision moments (quadrature in the collision frame): leave --method and --nodes out",
                     ));
                 }
-                if !["53", "auto"].contains(&precision.trim()) {
+                if precision
+                    .as_deref()
+                    .is_some_and(|p| p.trim() != "53" && p.trim() != "auto")
+                {
                     return Err(SonineError::invalid(
                         "precision",
                         "the tail basis is solved in f64 only (its error bars come from the convergence in K)",
@@ -528,20 +544,45 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                 scheme: scheme.parse::<Scheme>()?,
                 truncation,
                 method: method.method(truncation)?,
-                precision: precision.parse::<Precision>()?,
+                precision: precision
+                    .as_deref()
+                    .unwrap_or("auto")
+                    .parse::<Precision>()?,
             };
+            if precision.is_some() && expansion.method != Method::Exact {
+                return Err(SonineError::invalid(
+                    "precision",
+                    "applies to --method exact only (the approximate methods are solved in f64 and assessed on the exact equations)",
+                ));
+            }
             let alphas = Restitution::parse_list(&alpha)?;
             let solutions = expansion.solve(&alphas)?;
             report::write_solutions(std::io::stdout().lock(), &expansion, &solutions)?;
+            let failed: Vec<&sonine::solve::Solution> =
+                solutions.iter().filter(|s| !s.converged()).collect();
+            let mut remedies = Vec::new();
+            let seen = |f: fn(&sonine::solve::Status) -> bool| failed.iter().any(|s| f(&s.status));
+            if seen(|s| matches!(s, sonine::solve::Status::BranchLost { .. })) {
+                remedies.push("a lost branch is a property of the truncated equations: try a lower order, the linear scheme or --basis tail (README, \"The cooling state at strong inelasticity\")");
+            }
+            if seen(|s| matches!(s, sonine::solve::Status::Unresolved { .. })) {
+                remedies.push("an unresolved row needs --precision 106, a lower order, or (Monte Carlo) more --samples");
+            }
+            if seen(|s| matches!(s, sonine::solve::Status::NotConverged)) {
+                remedies.push("newton-failed: a smaller --alpha spacing or --precision 106");
+            }
+            if seen(|s| matches!(s, sonine::solve::Status::Singular)) {
+                remedies.push("singular: the linear system has no unique solution at that alpha (d = 1 at alpha = 1)");
+            }
+            let remedy = remedies.join("; ") + ".";
             Ok(rows_exit(
-                solutions
+                failed
                     .iter()
-                    .filter(|s| !s.converged())
                     .map(|s| format!("alpha={} ({})", s.alpha, s.status.label()))
                     .collect(),
                 solutions.len(),
                 "have no solution",
-                "A lost branch is a property of the truncated equations (try a lower order or the linear scheme; README, \"The cooling state at strong inelasticity\"); an unresolved row needs --precision 106 or a lower order; newton-failed: a smaller --alpha spacing.",
+                &remedy,
             ))
         }
         Command::Convergence {

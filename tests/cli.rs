@@ -508,3 +508,33 @@ fn no_solution_is_exit_3_and_one_block_is_refused() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).starts_with("sonine: --collisions-per-particle:"));
 }
+
+#[test]
+fn flags_of_another_method_are_refused_and_stderr_names_only_the_remedy_seen() {
+    for (extra, flag) in [
+        (&[("--nodes", "5")][..], "--nodes"),
+        (&[("--samples", "20000")][..], "--samples"),
+        (
+            &[("--method", "quadrature"), ("--precision", "106")][..],
+            "--precision",
+        ),
+    ] {
+        let out = solve(extra);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.starts_with(&format!("sonine: {flag}:")), "{err}");
+    }
+    let out = solve(&[
+        ("--scheme", "nonlinear"),
+        ("--order", "8"),
+        ("--alpha", "0,0.5"),
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("lost branch")
+            && !err.contains("unresolved")
+            && !err.contains("newton-failed"),
+        "{err}"
+    );
+}
