@@ -211,7 +211,7 @@ impl Expansion {
             Method::Quadrature { nodes } => {
                 // digits of a quadrature row: measured against the exact equations
                 let exact = CollisionTensor::build(&self.dim, self.truncation, scope);
-                let branch = self.exact_branch(&exact, alphas)?;
+                let branch = self.exact_branch(Some(&exact), alphas)?;
                 alphas
                     .iter()
                     .zip(&branch)
@@ -254,13 +254,7 @@ impl Expansion {
                 ))
             }
             Method::MonteCarlo { samples, seed } => {
-                let branch = match self.scheme {
-                    Scheme::Linear => vec![Ok(None); alphas.len()],
-                    Scheme::Nonlinear => self.exact_branch(
-                        &CollisionTensor::build(&self.dim, self.truncation, scope),
-                        alphas,
-                    )?,
-                };
+                let branch = self.exact_branch(None, alphas)?;
                 alphas
                     .iter()
                     .zip(&branch)
@@ -313,15 +307,23 @@ impl Expansion {
     /// For the nonlinear scheme with an approximate tensor: the exact branch at every alpha,
     /// `Ok(Some(root))` to start Newton from, or `Err(row)` where the exact branch has no
     /// solution (the approximate row reports the same status instead of a spurious root);
-    /// `Ok(None)` everywhere for the linear scheme.
+    /// `Ok(None)` everywhere for the linear scheme. The exact tensor is `exact`, or built here.
     fn exact_branch(
         &self,
-        exact: &CollisionTensor,
+        exact: Option<&CollisionTensor>,
         alphas: &[Restitution],
     ) -> Result<Vec<std::result::Result<Option<Vec<f64>>, Solution>>> {
         if self.scheme == Scheme::Linear {
             return Ok(vec![Ok(None); alphas.len()]);
         }
+        let built;
+        let exact = match exact {
+            Some(tensor) => tensor,
+            None => {
+                built = CollisionTensor::build(&self.dim, self.truncation, self.scheme.scope());
+                &built
+            }
+        };
         let rows = Continuation::default().follow(exact, self.state, alphas)?;
         Ok(rows
             .into_iter()
