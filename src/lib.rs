@@ -60,6 +60,7 @@ pub mod distribution;
 pub mod dsmc;
 pub mod equations;
 pub mod error;
+pub mod fold;
 pub mod integrand;
 pub mod method;
 pub mod montecarlo;

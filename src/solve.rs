@@ -915,7 +915,7 @@ impl Continuation {
         for &index in &order {
             let target = &alphas[index];
             if let Some(status) = &lost {
-                out[index] = Some(Solution::failed(target, status.clone(), 0));
+                out[index] = Some(Solution::failed(target, beyond_reach(status, target), 0));
                 continue;
             }
             let mut iterations = 0;
@@ -950,11 +950,12 @@ impl Continuation {
                     sign_changed |= outcome.converged && sign != current.det_sign;
                     step = &h / RBig::from(2);
                     if step < self.min_step {
-                        // a fold is claimed only where it is confirmed: the Jacobian's
-                        // determinant changes sign across the step, or its smallest singular
-                        // value has fallen tenfold from alpha = 1 (f64 Newton gives up some way
-                        // before the fold itself, where that value is still falling as the
-                        // square root of the distance)
+                        // a fold is claimed only where it is confirmed: located by Newton on
+                        // the extended system within 0.05 below, or, if that fails, the
+                        // Jacobian's determinant changes sign across the step or its smallest
+                        // singular value has fallen tenfold from alpha = 1 (f64 Newton gives up
+                        // some way before the fold itself, where that value is still falling
+                        // as the square root of the distance)
                         let here = MomentEquations::<f64>::exact(
                             tensor,
                             state,
@@ -962,20 +963,25 @@ impl Continuation {
                             &Restitution::new(current.alpha.clone())?,
                         )?;
                         let sigma = smallest_singular_value(&here, &current.x);
-                        let fold = sign_changed || sigma < 1e-1 * elastic_sigma;
-                        lost = Some(if fold {
-                            Status::BranchLost {
-                                at: to_f64(&current.alpha),
+                        let last = to_f64(&current.alpha);
+                        // where exactly: Newton on the extended system from the last point
+                        // followed (the same fold for every alpha grid)
+                        let located = crate::fold::moore_spence(tensor, state, last, &current.x)?
+                            .map(|f| f.alpha)
+                            .filter(|a| *a <= last + 1e-9 && *a >= last - 0.05);
+                        lost = Some(match located {
+                            Some(at) => Status::BranchLost { at },
+                            None if sign_changed || sigma < 1e-1 * elastic_sigma => {
+                                Status::BranchLost { at: last }
                             }
-                        } else {
-                            Status::NotConverged
+                            None => Status::NotConverged,
                         });
                         break;
                     }
                 }
             }
             out[index] = Some(match &lost {
-                Some(status) => Solution::failed(target, status.clone(), iterations),
+                Some(status) => Solution::failed(target, beyond_reach(status, target), iterations),
                 None => self.finish(tensor, state, target, &current.x, iterations)?,
             });
         }
@@ -1132,6 +1138,16 @@ fn predict(current: &BranchPoint, previous: Option<&BranchPoint>, alpha: &RBig) 
                 .map(|(c, p)| c + t * (c - p))
                 .collect()
         }
+    }
+}
+
+/// The status of a row the continuation did not reach: below the fold the branch does not
+/// exist (`status`); between the fold and the last point followed it exists but was not
+/// followed (`newton-failed`).
+fn beyond_reach(status: &Status, target: &Restitution) -> Status {
+    match status {
+        Status::BranchLost { at } if target.to_f64() >= *at => Status::NotConverged,
+        other => other.clone(),
     }
 }
 

@@ -281,3 +281,46 @@ fn cooling_branch_loss_is_reported_and_is_a_fold() {
         .unwrap();
     assert!(heated[0].converged());
 }
+
+/// The fold where the cooling branch ends is located by Newton on the extended system: the
+/// same alpha for every alpha grid (to 1e-10), and where the smallest singular value of the
+/// Jacobian along the branch, whose square falls linearly to zero at a fold, extrapolates to
+/// zero (to 1e-5): an independent estimate from two branch points just above it.
+#[test]
+fn folds_are_located_exactly_and_independently_of_the_grid() {
+    for (d, order) in [(3u32, 6usize), (2, 8)] {
+        let dim = Dimension::integer(d).unwrap();
+        let e = Expansion::exact(&dim, State::Cooling, Scheme::Nonlinear, order).unwrap();
+        let fold = |grid: &str| match e.solve(&Restitution::parse_list(grid).unwrap()).unwrap()[0]
+            .status
+        {
+            Status::BranchLost { at } => at,
+            ref other => panic!("d = {d}, N = {order}: {other:?}"),
+        };
+        let (a, b) = (fold("0,0.5"), fold("0.01:0.013:0.9"));
+        assert!((a - b).abs() < 1e-10, "d = {d}, N = {order}: {a} vs {b}");
+        let tensor = CollisionTensor::build(&dim, e.truncation, e.scheme.scope());
+        let sigma2 = |alpha: f64| {
+            let r = Restitution::from_f64(alpha).unwrap();
+            let x = e.solve_with(&tensor, std::slice::from_ref(&r)).unwrap()[0]
+                .coefficients
+                .clone()
+                .unwrap();
+            let j = MomentEquations::<f64>::exact(&tensor, State::Cooling, Scheme::Nonlinear, &r)
+                .unwrap()
+                .jacobian(&x);
+            let n = j.len();
+            let s = faer::Mat::from_fn(n, n, |i, k| j[i][k])
+                .singular_values()
+                .unwrap();
+            s.iter().fold(f64::INFINITY, |m, v| m.min(*v)).powi(2)
+        };
+        let (h1, h2) = (a + 1e-4, a + 2e-4);
+        let (s1, s2) = (sigma2(h1), sigma2(h2));
+        let extrapolated = h1 - s1 * (h2 - h1) / (s2 - s1);
+        assert!(
+            (extrapolated - a).abs() < 1e-5,
+            "d = {d}, N = {order}: Moore-Spence {a}, sigma^2 extrapolation {extrapolated}"
+        );
+    }
+}
