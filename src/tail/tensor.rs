@@ -1,5 +1,5 @@
 //! The collision moments of the tail-adapted basis,
-//! $\mu_p(b) = \sum_{j,k} b_j b_k\, T_p[j][k]$, by quadrature.
+//! $\mu_p(b) = \sum_{j,k} b_j b_k\, T_p^{(jk)}$, by quadrature.
 //!
 //! Collision frame (MATH.md): by rotation invariance the $s$ integral is $\Omega_d$ times its
 //! value at $s = e_z$; a collision then changes only the $z$ components,
@@ -8,7 +8,7 @@
 //! through $\rho_i^2 = |c_{i\perp}|^2$ only. With $c_i^{2q} = \sum_r \binom{q}{r} \rho_i^{2r}
 //! z_i^{2(q-r)}$,
 //!
-//! $$ T_{2q}[j][k] = -\tfrac{\Omega_d}{2} \iint_{z_1 > z_2} (z_1 - z_2) \sum_{r<q}
+//! $$ T_{2q}^{(jk)} = -\tfrac{\Omega_d}{2} \iint_{z_1 > z_2} (z_1 - z_2) \sum_{r<q}
 //!    \binom{q}{r} \Big[ e^{(1)}_{q-r} M_{j,r}(z_1) M_{k,0}(z_2)
 //!    + e^{(2)}_{q-r} M_{j,0}(z_1) M_{k,r}(z_2) \Big] dz_1\, dz_2, $$
 //!
