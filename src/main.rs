@@ -651,7 +651,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                     sonine::tail::table::plot_orders(svg.temp_path(), &solutions)?;
                 }
                 finish(csv_file, svg_file)?;
-                return Ok(ExitCode::SUCCESS);
+                return Ok(tail_exit(&solutions));
             }
             let truncation = parse_order(&order)?;
             match over.as_str() {
@@ -698,6 +698,18 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                         study.plot(svg.temp_path())?;
                     }
                     finish(csv_file, svg_file)?;
+                    let (total, failed) = study.rows.iter().fold((0, 0), |(t, f), (_, _, sols)| {
+                        (
+                            t + sols.len(),
+                            f + sols.iter().filter(|s| !s.converged()).count(),
+                        )
+                    });
+                    if failed > 0 {
+                        eprintln!(
+                            "sonine: {failed} of {total} (scheme, order, alpha) rows have no solution; their status column says why"
+                        );
+                        return Ok(ExitCode::from(3));
+                    }
                 }
                 other => {
                     return Err(SonineError::invalid(
@@ -878,10 +890,10 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                     &alphas,
                     sonine::beyond::SONINE_ORDER,
                 )?;
-                sonine::beyond::Beyond::theory(&study, tail)?
-                    .with_dsmc(&size)?
-                    .write(std::io::stdout().lock())?;
-                return Ok(ExitCode::SUCCESS);
+                let beyond = sonine::beyond::Beyond::theory(&study, tail)?.with_dsmc(&size)?;
+                beyond.write(std::io::stdout().lock())?;
+                let tails: Vec<_> = beyond.rows.into_iter().map(|r| r.tail).collect();
+                return Ok(tail_exit(&tails));
             }
             let comparison = sonine::compare::Comparison::run(&dim, state, &alphas, &size)?;
             comparison.write(std::io::stdout().lock())?;
