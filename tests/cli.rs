@@ -491,6 +491,21 @@ fn no_solution_is_exit_3_and_one_block_is_refused() {
     ]);
     assert_eq!(out.status.code(), Some(3));
     let out = sonine(&[
+        "convergence",
+        "--dim",
+        "3",
+        "--state",
+        "hcs",
+        "--order",
+        "8",
+        "--alpha",
+        "0,0.5",
+        "--over",
+        "order",
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("2 of 28"));
+    let out = sonine(&[
         "dsmc",
         "--dim",
         "3",
