@@ -67,6 +67,7 @@ pub fn moore_spence(
     let l = v.clone();
     let (mut x, mut alpha) = (x0.to_vec(), alpha0);
     let h_alpha = 1e-5;
+    let mut last_step = f64::INFINITY;
     for iteration in 0..40 {
         let eq = equations(tensor, state, alpha)?;
         let f = eq.residual(&x);
@@ -81,7 +82,9 @@ pub fn moore_spence(
         if !residual.is_finite() {
             return Ok(None);
         }
-        if residual < 1e-13 {
+        // converged; or on the rounding floor of the residual (high orders), where the steps
+        // have stopped moving alpha
+        if residual < 1e-13 || (residual < 1e-10 && last_step < 1e-11) {
             return Ok(Some(Fold {
                 alpha,
                 x,
@@ -169,6 +172,7 @@ pub fn moore_spence(
             v[k] += step[(n + k, 0)];
         }
         alpha += step[(2 * n, 0)];
+        last_step = step[(2 * n, 0)].abs();
         if !(0.0..=1.0).contains(&alpha) {
             return Ok(None);
         }

@@ -60,7 +60,7 @@ impl Status {
             Status::Converged => "ok".into(),
             Status::Singular => "singular".into(),
             Status::NotConverged => "newton-failed".into(),
-            Status::BranchLost { at } => format!("branch-lost-below-alpha={at}"),
+            Status::BranchLost { at } => format!("branch-lost-below-alpha={at:.10}"),
             Status::Unresolved { digits } => format!("unresolved-digits={digits:.1}"),
         }
     }
@@ -930,7 +930,8 @@ impl Continuation {
                     &Restitution::new(next_alpha.clone())?,
                 )?;
                 let guess = predict(&current, previous.as_ref(), &next_alpha);
-                let outcome = newton(&equations, guess, self.tolerance, self.max_iters);
+                let outcome =
+                    newton_to_floor(&equations, guess, self.tolerance, 1e-11, self.max_iters);
                 let sign = determinant_sign(&equations, &outcome.x);
                 if outcome.converged && sign == current.det_sign {
                     iterations = outcome.iterations;
