@@ -290,6 +290,13 @@ enum Command {
         #[arg(long, value_name = "FILE", default_value = "tables/stability.csv")]
         out: PathBuf,
     },
+    /// Where the nonlinear cooling branch ends for d = 2, 3 and orders 4..24: the fold alpha
+    /// (Newton on the Moore-Spence extended system), newton-failed, or kept to alpha = 0.
+    Folds {
+        /// Where to write the CSV.
+        #[arg(long, value_name = "FILE", default_value = "tables/folds.csv")]
+        out: PathBuf,
+    },
     /// Every number the paper states: the paper's value, sonine's at the paper's order, and
     /// with the best truncation; disagreements between the paper's text and its formulas are
     /// flagged, never fudged.
@@ -903,6 +910,14 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             let file = OutputFile::prepare(&out)?;
             let rows = sonine::stability::run(&sonine::stability::default_cases())?;
             sonine::stability::write(&rows, file.file()?)?;
+            file.commit()?;
+            eprintln!("wrote {}", out.display());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Folds { out } => {
+            let file = OutputFile::prepare(&out)?;
+            let rows = sonine::fold::fold_table(&report::fold_dims(), report::FOLD_ORDERS)?;
+            sonine::fold::write_fold_table(&rows, file.file()?)?;
             file.commit()?;
             eprintln!("wrote {}", out.display());
             Ok(ExitCode::SUCCESS)

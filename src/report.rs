@@ -428,6 +428,18 @@ pub fn convergence_case() -> (Expansion, Restitution) {
 
 /// File stem of the error-against-time study in `tables/`.
 pub const CONVERGENCE_STEM: &str = "convergence_d3_hcs_N6_alpha0.5";
+/// The fold table in `tables/`.
+pub const FOLD_FILE: &str = "folds.csv";
+/// Orders of the fold table.
+pub const FOLD_ORDERS: std::ops::RangeInclusive<usize> = 4..=24;
+
+/// Dimensions of the fold table: 2 and 3.
+pub fn fold_dims() -> Vec<Dimension> {
+    [2, 3]
+        .map(|d| Dimension::integer(d).expect("2 and 3 are valid dimensions"))
+        .to_vec()
+}
+
 /// The figure of the tail basis's distribution in `tables/figures/`.
 pub const TAIL_DISTRIBUTION_FIGURE: &str = "tail_distribution_d3_hcs_alpha0.svg";
 /// The stability report in `tables/`.
@@ -534,6 +546,10 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
     let dsmc = crate::distribution::histogram_run(&dim, State::Cooling, &alpha)?;
     plot_file(&svg, |p| profile.plot(p, Some(&dsmc)))?;
     written.push(svg);
+    let path = dir.join(FOLD_FILE);
+    let folds = crate::fold::fold_table(&fold_dims(), FOLD_ORDERS)?;
+    write_file(&path, |f| crate::fold::write_fold_table(&folds, f))?;
+    written.push(path);
     let path = dir.join(STABILITY_FILE);
     let rows = crate::stability::run(&crate::stability::default_cases())?;
     write_file(&path, |f| crate::stability::write(&rows, f))?;

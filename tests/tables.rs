@@ -228,6 +228,27 @@ fn beyond_table_is_current(study: &OrderStudy) {
     assert_eq!(checked, 6, "{name}: the acceptance alphas");
 }
 
+/// `tables/folds.csv`: every (d, N) of the recipe, and its low orders as the code computes
+/// them now (the high orders take minutes: `sonine folds` regenerates the whole table).
+#[test]
+fn fold_table_is_current() {
+    use sonine::report::{FOLD_FILE, FOLD_ORDERS, fold_dims};
+    let old = checked_in(FOLD_FILE);
+    assert_eq!(
+        old.lines().count(),
+        1 + 2 * FOLD_ORDERS.count(),
+        "{FOLD_FILE}: one row per (d, N); regenerate with `sonine folds`"
+    );
+    let rows = sonine::fold::fold_table(&fold_dims(), 4..=9).unwrap();
+    let fresh = render(|out| sonine::fold::write_fold_table(&rows, out).unwrap());
+    for line in fresh.lines().skip(1) {
+        assert!(
+            old.contains(line),
+            "{FOLD_FILE} lacks {line}; regenerate with `sonine folds`"
+        );
+    }
+}
+
 #[test]
 fn tail_distribution_figure_is_current() {
     use sonine::report::TAIL_DISTRIBUTION_FIGURE;
