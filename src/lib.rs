@@ -9,6 +9,7 @@
 //! - [`equations`]: the moment equations of the cooling (`eq:mu2`) and heated (`eq:rec1`) states;
 //! - [`solve`]: the linear scheme (exact) and the nonlinear scheme (Newton + continuation, `f64`
 //!   or double-double), with the digits each result carries; [`roots`]: all real roots;
+//!   [`fold`], [`folds`]: where the cooling branch ends, located exactly;
 //! - [`paper`]: the paper's closed forms and stated numbers (`eq:a2`, `eq:a2h`, Goldshtein–Shapiro);
 //! - [`derived`], [`distribution`]: physical quantities, the truncated `f` and its tail;
 //! - [`convergence`], [`stability`]: error against run time, truncation order, stiff cases;
@@ -61,6 +62,7 @@ pub mod dsmc;
 pub mod equations;
 pub mod error;
 pub mod fold;
+pub mod folds;
 pub mod integrand;
 pub mod method;
 pub mod montecarlo;

@@ -916,8 +916,8 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
         }
         Command::Folds { out } => {
             let file = OutputFile::prepare(&out)?;
-            let rows = sonine::fold::fold_table(&report::fold_dims(), report::FOLD_ORDERS)?;
-            sonine::fold::write_fold_table(&rows, file.file()?)?;
+            let rows = sonine::folds::fold_table(&report::fold_dims(), report::FOLD_ORDERS)?;
+            sonine::folds::write_fold_table(&rows, file.file()?)?;
             file.commit()?;
             eprintln!("wrote {}", out.display());
             Ok(ExitCode::SUCCESS)

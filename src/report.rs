@@ -547,8 +547,8 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
     plot_file(&svg, |p| profile.plot(p, Some(&dsmc)))?;
     written.push(svg);
     let path = dir.join(FOLD_FILE);
-    let folds = crate::fold::fold_table(&fold_dims(), FOLD_ORDERS)?;
-    write_file(&path, |f| crate::fold::write_fold_table(&folds, f))?;
+    let folds = crate::folds::fold_table(&fold_dims(), FOLD_ORDERS)?;
+    write_file(&path, |f| crate::folds::write_fold_table(&folds, f))?;
     written.push(path);
     let path = dir.join(STABILITY_FILE);
     let rows = crate::stability::run(&crate::stability::default_cases())?;

@@ -239,8 +239,8 @@ fn fold_table_is_current() {
         1 + 2 * FOLD_ORDERS.count(),
         "{FOLD_FILE}: one row per (d, N); regenerate with `sonine folds`"
     );
-    let rows = sonine::fold::fold_table(&fold_dims(), 4..=9).unwrap();
-    let fresh = render(|out| sonine::fold::write_fold_table(&rows, out).unwrap());
+    let rows = sonine::folds::fold_table(&fold_dims(), 4..=9).unwrap();
+    let fresh = render(|out| sonine::folds::write_fold_table(&rows, out).unwrap());
     for line in fresh.lines().skip(1) {
         assert!(
             old.contains(line),
