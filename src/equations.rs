@@ -274,6 +274,39 @@ impl<T: Scalar> MomentEquations<T> {
         }
     }
 
+    /// The size of the terms summed into each residual at `x`: `s_q (|a|^T |M_{2q}| |a| +
+    /// |a|^T |M_2| |a| |L_q| |a|)` (nonlinear) or `|R(0)| + |J(0)| |x|` (linear). Rounding in a
+    /// `b`-bit arithmetic perturbs residual `q` by a small multiple of `2^-b` times it.
+    pub fn residual_terms(&self, x: &[T]) -> Vec<f64> {
+        let magnitudes = |v: &[T]| -> Vec<f64> { v.iter().map(Scalar::magnitude).collect() };
+        let dot_abs = |row: &[T], a: &[f64]| -> f64 {
+            row.iter().zip(a).map(|(m, v)| m.magnitude() * v).sum()
+        };
+        let quadratic_abs = |m: &[Vec<T>], a: &[f64]| -> f64 {
+            m.iter().zip(a).map(|(row, v)| v * dot_abs(row, a)).sum()
+        };
+        match self.scheme {
+            Scheme::Nonlinear => {
+                let a = magnitudes(&self.full(x));
+                let mu2 = quadratic_abs(&self.mu[0], &a);
+                (0..self.unknowns())
+                    .map(|e| {
+                        self.scale[e].magnitude()
+                            * (quadratic_abs(&self.mu[e + 1], &a) + mu2 * dot_abs(&self.rhs[e], &a))
+                    })
+                    .collect()
+            }
+            Scheme::Linear => {
+                let (r0, j0) = self.linearization();
+                let x = magnitudes(x);
+                r0.iter()
+                    .zip(&j0)
+                    .map(|(r, row)| r.magnitude() + dot_abs(row, &x))
+                    .collect()
+            }
+        }
+    }
+
     /// `R(0)` and `J(0)`: the linear scheme is `J(0) x = -R(0)`.
     pub fn linearization(&self) -> (Vec<T>, Vec<Vec<T>>) {
         let two = T::from_rational(&RBig::from(2));

@@ -11,14 +11,17 @@
 //! derivatives it needs are central differences, exact for the quadratic `J(a)` (the
 //! equations are cubic in `a`); the alpha derivatives are central differences of the exact
 //! tensor evaluated at `alpha ± h`: they only shape the Newton steps, never the residual, so
-//! the fold is as accurate as `F` and `J v` evaluate (about 1e-12 in alpha here).
+//! the fold is as accurate as `F` and `J v` evaluate (in double-double: far below the 1e-10
+//! in alpha the fold table prints).
 
 use crate::collision::CollisionTensor;
+use crate::dense::solve_dense;
 use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::Result;
 use crate::params::Restitution;
-use faer::Mat;
-use faer::linalg::solvers::Solve;
+use crate::poly::Scalar;
+use dashu::rational::RBig;
+use faer::{Mat, fx128};
 
 /// A located fold.
 #[derive(Clone, Debug, PartialEq)]
@@ -33,8 +36,12 @@ pub struct Fold {
     pub residual: f64,
 }
 
-fn equations(tensor: &CollisionTensor, state: State, alpha: f64) -> Result<MomentEquations<f64>> {
-    MomentEquations::<f64>::exact(
+fn equations<T: Scalar>(
+    tensor: &CollisionTensor,
+    state: State,
+    alpha: f64,
+) -> Result<MomentEquations<T>> {
+    MomentEquations::<T>::exact(
         tensor,
         state,
         Scheme::Nonlinear,
@@ -42,137 +49,139 @@ fn equations(tensor: &CollisionTensor, state: State, alpha: f64) -> Result<Momen
     )
 }
 
-fn mat_vec(m: &[Vec<f64>], v: &[f64]) -> Vec<f64> {
-    m.iter()
-        .map(|row| row.iter().zip(v).map(|(a, b)| a * b).sum())
+fn mat_vec<T: Scalar>(m: &[Vec<T>], v: &[T]) -> Vec<T> {
+    m.iter().map(|row| dot(row, v)).collect()
+}
+
+fn dot<T: Scalar>(a: &[T], b: &[T]) -> T {
+    a.iter()
+        .zip(b)
+        .fold(T::zero(), |acc, (x, y)| acc + x.clone() * y.clone())
+}
+
+/// `(a - b) / h` per entry.
+fn difference<T: Scalar>(a: &[T], b: &[T], h: f64) -> Vec<T> {
+    let h = T::from_rational(&RBig::try_from(h).unwrap_or(RBig::ONE));
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x.clone() - y.clone()) / h.clone())
         .collect()
 }
 
 /// The fold nearest the branch point `(x0, alpha0)` by Newton on the extended system, or
-/// `None` if Newton does not converge there (or lands outside `[0, 1]`).
+/// `None` if Newton does not converge there (or lands outside `[0, 1]`). The residuals and
+/// steps are in double-double (the `f64` rounding floor of `F` at `N >= 23` lies above the
+/// accuracy a fold needs); alpha itself is an `f64`, which resolves the fold to `1e-16`.
 pub fn moore_spence(
     tensor: &CollisionTensor,
     state: State,
     alpha0: f64,
     x0: &[f64],
 ) -> Result<Option<Fold>> {
+    type T = fx128;
     let n = x0.len();
     // start: the right singular vector of the smallest singular value
-    let j0 = equations(tensor, state, alpha0)?.jacobian(x0);
+    let j0 = equations::<f64>(tensor, state, alpha0)?.jacobian(x0);
     let svd = Mat::from_fn(n, n, |i, k| j0[i][k])
         .svd()
         .map_err(|e| crate::error::SonineError::Newton(format!("SVD failed: {e:?}")))?;
     let v_mat = svd.V();
-    let mut v: Vec<f64> = (0..n).map(|i| v_mat[(i, n - 1)]).collect();
+    let lift = |v: f64| T::from_f64(v);
+    let mut v: Vec<T> = (0..n).map(|i| lift(v_mat[(i, n - 1)])).collect();
     let l = v.clone();
-    let (mut x, mut alpha) = (x0.to_vec(), alpha0);
-    let h_alpha = 1e-5;
+    let mut x: Vec<T> = x0.iter().map(|v| lift(*v)).collect();
+    let mut alpha = alpha0;
+    let h_alpha = 1.0 / 65536.0;
     let mut last_step = f64::INFINITY;
     for iteration in 0..40 {
-        let eq = equations(tensor, state, alpha)?;
+        let eq = equations::<T>(tensor, state, alpha)?;
         let f = eq.residual(&x);
         let j = eq.jacobian(&x);
         let jv = mat_vec(&j, &v);
-        let lv: f64 = l.iter().zip(&v).map(|(a, b)| a * b).sum::<f64>() - 1.0;
+        let lv = dot(&l, &v) - lift(1.0);
         let residual = f
             .iter()
             .chain(&jv)
             .chain(std::iter::once(&lv))
-            .fold(0.0f64, |m, r| m.max(r.abs()));
+            .fold(0.0f64, |m, r| m.max(r.magnitude()));
         if !residual.is_finite() {
             return Ok(None);
         }
-        // converged; or on the rounding floor of the residual (high orders), where the steps
-        // have stopped moving alpha
-        if residual < 1e-13 || (residual < 1e-10 && last_step < 1e-11) {
+        // converged: alpha no longer moving by more than a few of its f64 ulps (the residual
+        // then sits on the floor `|dF/dalpha| ulp(alpha)` of an f64 alpha), or the residual far
+        // below any such floor
+        if (residual < 1e-9 && last_step < 1e-14) || residual < 1e-24 {
             return Ok(Some(Fold {
                 alpha,
-                x,
+                x: x.iter().map(Scalar::to_f64).collect(),
                 iterations: iteration,
                 residual,
             }));
         }
         let (up, down) = (
-            equations(tensor, state, alpha + h_alpha)?,
-            equations(tensor, state, alpha - h_alpha)?,
+            equations::<T>(tensor, state, alpha + h_alpha)?,
+            equations::<T>(tensor, state, alpha - h_alpha)?,
         );
-        let f_alpha: Vec<f64> = up
-            .residual(&x)
-            .iter()
-            .zip(down.residual(&x))
-            .map(|(a, b)| (a - b) / (2.0 * h_alpha))
-            .collect();
-        let jv_alpha: Vec<f64> = mat_vec(&up.jacobian(&x), &v)
-            .iter()
-            .zip(mat_vec(&down.jacobian(&x), &v))
-            .map(|(a, b)| (a - b) / (2.0 * h_alpha))
-            .collect();
+        let f_alpha = difference(&up.residual(&x), &down.residual(&x), 2.0 * h_alpha);
+        let jv_alpha = difference(
+            &mat_vec(&up.jacobian(&x), &v),
+            &mat_vec(&down.jacobian(&x), &v),
+            2.0 * h_alpha,
+        );
         // d(J v)/da_k, exact by central differences for the quadratic J(a)
-        let h = 1e-3;
-        let djv: Vec<Vec<f64>> = (0..n)
+        let h = 1.0 / 1024.0;
+        let djv: Vec<Vec<T>> = (0..n)
             .map(|k| {
                 let mut plus = x.clone();
                 let mut minus = x.clone();
-                plus[k] += h;
-                minus[k] -= h;
-                mat_vec(&eq.jacobian(&plus), &v)
-                    .iter()
-                    .zip(mat_vec(&eq.jacobian(&minus), &v))
-                    .map(|(a, b)| (a - b) / (2.0 * h))
-                    .collect()
+                plus[k] += lift(h);
+                minus[k] -= lift(h);
+                difference(
+                    &mat_vec(&eq.jacobian(&plus), &v),
+                    &mat_vec(&eq.jacobian(&minus), &v),
+                    2.0 * h,
+                )
             })
             .collect();
         let size = 2 * n + 1;
-        let big = Mat::from_fn(size, size, |r, c| match (r < n, r < 2 * n) {
-            // F rows
-            (true, _) => {
-                if c < n {
-                    j[r][c]
-                } else if c < 2 * n {
-                    0.0
-                } else {
-                    f_alpha[r]
-                }
-            }
-            // J v rows
-            (false, true) => {
-                let i = r - n;
-                if c < n {
-                    djv[c][i]
-                } else if c < 2 * n {
-                    j[i][c - n]
-                } else {
-                    jv_alpha[i]
-                }
-            }
-            // normalization
-            (false, false) => {
-                if (n..2 * n).contains(&c) {
-                    l[c - n]
-                } else {
-                    0.0
-                }
-            }
-        });
-        let rhs = Mat::from_fn(size, 1, |r, _| {
-            -(if r < n {
-                f[r]
-            } else if r < 2 * n {
-                jv[r - n]
-            } else {
-                lv
+        let big: Vec<Vec<T>> = (0..size)
+            .map(|r| {
+                (0..size)
+                    .map(|c| match (r < n, r < 2 * n) {
+                        // F rows
+                        (true, _) if c < n => j[r][c],
+                        (true, _) if c < 2 * n => T::ZERO,
+                        (true, _) => f_alpha[r],
+                        // J v rows
+                        (false, true) if c < n => djv[c][r - n],
+                        (false, true) if c < 2 * n => j[r - n][c - n],
+                        (false, true) => jv_alpha[r - n],
+                        // normalization
+                        (false, false) if (n..2 * n).contains(&c) => l[c - n],
+                        (false, false) => T::ZERO,
+                    })
+                    .collect()
             })
-        });
-        let step = big.partial_piv_lu().solve(&rhs);
-        if (0..size).any(|i| !step[(i, 0)].is_finite()) {
+            .collect();
+        let rhs: Vec<T> = f
+            .iter()
+            .chain(&jv)
+            .chain(std::iter::once(&lv))
+            .map(|r| -*r)
+            .collect();
+        let Some(step) = solve_dense(big, rhs) else {
+            return Ok(None);
+        };
+        if step.iter().any(|s| !s.magnitude().is_finite()) {
             return Ok(None);
         }
         for k in 0..n {
-            x[k] += step[(k, 0)];
-            v[k] += step[(n + k, 0)];
+            x[k] += step[k];
+            v[k] += step[n + k];
         }
-        alpha += step[(2 * n, 0)];
-        last_step = step[(2 * n, 0)].abs();
+        let d_alpha = step[2 * n].to_f64();
+        alpha += d_alpha;
+        last_step = d_alpha.abs();
         if !(0.0..=1.0).contains(&alpha) {
             return Ok(None);
         }

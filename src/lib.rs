@@ -56,6 +56,7 @@ pub mod beyond;
 pub mod collision;
 pub mod compare;
 pub mod convergence;
+mod dense;
 pub mod derived;
 pub mod distribution;
 pub mod dsmc;
@@ -77,6 +78,7 @@ mod scaled;
 pub mod solve;
 pub mod stability;
 pub mod tail;
+mod wide;
 
 pub use error::{Result, SonineError};
 pub use params::{Dimension, Restitution, Truncation};

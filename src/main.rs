@@ -49,7 +49,8 @@ enum Command {
         basis: BasisArgs,
         /// Arithmetic of the nonlinear solve: auto (f64 Newton with continuation, then Newton in
         /// double-double at every alpha whose f64 row has fewer than 12 correct digits in some
-        /// coefficient), 53 (f64 only) or 106 (double-double at every alpha). Every row's
+        /// coefficient, and wider where the condition asks for it), 53 (f64 only), 106
+        /// (double-double at every alpha) or any width from 54 to 4096 bits. Every row's
         /// `digits` is the fewest correct digits over its coefficients, `precision` the bits used
         /// [default: auto; --method exact only].
         #[arg(long, value_name = "BITS", allow_hyphen_values = true)]
@@ -573,7 +574,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                 remedies.push("a lost branch is a property of the truncated equations: try a lower order, the linear scheme or --basis tail (README, \"The cooling state at strong inelasticity\")");
             }
             if seen(|s| matches!(s, sonine::solve::Status::Unresolved { .. })) {
-                remedies.push("an unresolved row needs --precision 106, a lower order, or (Monte Carlo) more --samples");
+                remedies.push("an unresolved row needs a wider --precision (e.g. 256), a lower order, or (Monte Carlo) more --samples");
             }
             if seen(|s| matches!(s, sonine::solve::Status::NotConverged)) {
                 remedies.push("newton-failed: a smaller --alpha spacing or --precision 106");

@@ -152,8 +152,12 @@ pub trait Scalar:
     fn zero() -> Self;
     /// The nearest value of an exact rational.
     fn from_rational(x: &RBig) -> Self;
+    /// The nearest `f64`.
+    fn to_f64(&self) -> f64;
     /// `|x|` as `f64`, for choosing pivots.
-    fn magnitude(&self) -> f64;
+    fn magnitude(&self) -> f64 {
+        self.to_f64().abs()
+    }
 }
 
 impl Scalar for f64 {
@@ -163,8 +167,8 @@ impl Scalar for f64 {
     fn from_rational(x: &RBig) -> Self {
         x.to_f64().value()
     }
-    fn magnitude(&self) -> f64 {
-        self.abs()
+    fn to_f64(&self) -> f64 {
+        *self
     }
 }
 
@@ -175,8 +179,8 @@ impl Scalar for faer::fx128 {
     fn from_rational(x: &RBig) -> Self {
         crate::real::from_rational(x)
     }
-    fn magnitude(&self) -> f64 {
-        (self.0 + self.1).abs()
+    fn to_f64(&self) -> f64 {
+        self.0 + self.1
     }
 }
 
@@ -187,8 +191,8 @@ impl Scalar for RBig {
     fn from_rational(x: &RBig) -> Self {
         x.clone()
     }
-    fn magnitude(&self) -> f64 {
-        self.to_f64().value().abs()
+    fn to_f64(&self) -> f64 {
+        RBig::to_f64(self).value()
     }
 }
 

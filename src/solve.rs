@@ -15,12 +15,14 @@
 //! the condition number), hence [`NewtonRaphson`] here.
 
 use crate::collision::{CollisionMoments, CollisionTensor};
+use crate::dense::{Lu, solve_dense};
 use crate::derived::Derived;
 use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::{Result, SonineError};
 use crate::method::Method;
 use crate::params::{Dimension, Restitution, Truncation, to_f64};
 use crate::poly::Scalar;
+use crate::wide::{self, Wide};
 use crate::{montecarlo, quadrature};
 use argmin::core::{
     CostFunction, Error as ArgminError, Executor, Gradient, IterState, Jacobian, KV, Operator,
@@ -29,8 +31,8 @@ use argmin::core::{
 use argmin::solver::linesearch::condition::ArmijoCondition;
 use argmin::solver::linesearch::{BacktrackingLineSearch, LineSearch};
 use dashu::rational::RBig;
-use faer::Mat;
 use faer::linalg::solvers::Solve;
+use faer::{Mat, fx128};
 
 /// Why a row has or lacks coefficients.
 #[derive(Clone, Debug, PartialEq)]
@@ -94,7 +96,7 @@ pub struct Solution {
     pub digits: Option<f64>,
     /// Bits of the arithmetic that produced the coefficients (53 or 106; `None` for exact
     /// rationals).
-    pub bits: Option<u32>,
+    pub bits: Option<usize>,
 }
 
 /// Significant decimal digits of a correctly rounded `f64`: `53 log10(2)`.
@@ -152,27 +154,54 @@ pub enum Precision {
     /// Double-double (106 bits, [`faer::fx128`]): the `f64` continuation, then Newton in
     /// double-double at every requested alpha, on the exact tensor evaluated in double-double.
     DoubleDouble,
-    /// The `f64` continuation, then Newton in double-double wherever the `f64` row has fewer
-    /// than [`ADAPTIVE_DIGITS`] correct digits in any coefficient.
+    /// Binary floats of this many significant bits (dashu's `FBig`, 54 to [`MAX_BITS`]): the
+    /// `f64` continuation, then Newton at that width at every requested alpha, on the exact
+    /// tensor rounded to it.
+    Bits(usize),
+    /// The `f64` continuation, then, wherever a row has fewer than [`ADAPTIVE_DIGITS`] correct
+    /// digits in any coefficient, Newton in double-double, and where that is not enough either,
+    /// at the width the double-double row's lost digits call for (`log10` of the condition),
+    /// doubled until the row has them or the width reaches [`MAX_BITS`].
     Adaptive,
 }
 
-/// Correct digits below which [`Precision::Adaptive`] refines a row in double-double.
+/// Correct digits below which [`Precision::Adaptive`] refines a row.
 pub const ADAPTIVE_DIGITS: f64 = 12.0;
+
+/// The widest arithmetic offered (about 1233 decimal digits).
+pub const MAX_BITS: usize = 4096;
+
+impl Precision {
+    /// The bits of a fixed precision (`None` for [`Precision::Adaptive`]).
+    pub fn bits(self) -> Option<usize> {
+        match self {
+            Precision::Double => Some(53),
+            Precision::DoubleDouble => Some(106),
+            Precision::Bits(b) => Some(b),
+            Precision::Adaptive => None,
+        }
+    }
+}
 
 impl std::str::FromStr for Precision {
     type Err = SonineError;
     fn from_str(s: &str) -> Result<Self> {
-        match s.trim() {
-            "53" => Ok(Precision::Double),
-            "106" => Ok(Precision::DoubleDouble),
-            "auto" => Ok(Precision::Adaptive),
-            other => Err(SonineError::invalid(
+        let refuse = |what: &str| {
+            SonineError::invalid(
                 "precision",
                 format!(
-                    "'{other}' is not available: auto (f64, refined in double-double below {ADAPTIVE_DIGITS} digits), 53 (f64) or 106 (double-double)"
+                    "'{what}' is not available: auto (f64, refined where a row has fewer than {ADAPTIVE_DIGITS} correct digits), 53 (f64), 106 (double-double) or any number of bits from 54 to {MAX_BITS}"
                 ),
-            )),
+            )
+        };
+        match s.trim() {
+            "auto" => Ok(Precision::Adaptive),
+            "53" => Ok(Precision::Double),
+            "106" => Ok(Precision::DoubleDouble),
+            other => match other.parse::<usize>() {
+                Ok(b) if (54..=MAX_BITS).contains(&b) => Ok(Precision::Bits(b)),
+                _ => Err(refuse(other)),
+            },
         }
     }
 }
@@ -231,7 +260,8 @@ impl Expansion {
                             start,
                         )?;
                         if let Some(x) = &solution.coefficients {
-                            let assessed = assess(&exact, self.state, self.scheme, a, x, false)?;
+                            let assessed =
+                                assess::<fx128>(&exact, self.state, self.scheme, a, x, 106, false)?;
                             solution.digits = Some(assessed.digits);
                             solution.errors = Some(assessed.errors);
                             if let Some(unresolved) = unresolved(&solution, a) {
@@ -489,37 +519,6 @@ pub fn solve_linear(
         digits: Some(F64_DIGITS),
         bits: None,
     })
-}
-
-/// Solve `A x = b` by Gaussian elimination with partial pivoting (largest magnitude) in any
-/// [`Scalar`]: exactly in rationals, or in double-double (faer's LU panics in its SIMD matmul
-/// kernel for non-native types beyond small sizes). `None` if `A` is singular.
-pub fn solve_dense<T: Scalar>(mut a: Vec<Vec<T>>, mut b: Vec<T>) -> Option<Vec<T>> {
-    let n = b.len();
-    for col in 0..n {
-        let pivot = (col..n)
-            .filter(|&r| a[r][col] != T::zero())
-            .max_by(|&r, &s| a[r][col].magnitude().total_cmp(&a[s][col].magnitude()))?;
-        a.swap(col, pivot);
-        b.swap(col, pivot);
-        for r in col + 1..n {
-            if a[r][col] == T::zero() {
-                continue;
-            }
-            let factor = a[r][col].clone() / a[col][col].clone();
-            let pivot_row = a[col].clone();
-            for (x, p) in a[r].iter_mut().zip(&pivot_row).skip(col) {
-                *x = x.clone() - factor.clone() * p.clone();
-            }
-            b[r] = b[r].clone() - factor * b[col].clone();
-        }
-    }
-    let mut x = vec![T::zero(); n];
-    for r in (0..n).rev() {
-        let s = (r + 1..n).fold(b[r].clone(), |acc, c| acc - a[r][c].clone() * x[c].clone());
-        x[r] = s / a[r][r].clone();
-    }
-    Some(x)
 }
 
 fn max_norm(v: &[f64]) -> f64 {
@@ -824,18 +823,10 @@ impl Continuation {
         x: &[f64],
         iterations: u64,
     ) -> Result<Solution> {
-        let refine = |on: bool| assess(tensor, state, Scheme::Nonlinear, alpha, x, on);
-        let (assessed, bits) = match self.precision {
-            Precision::Double => (refine(false)?, 53),
-            Precision::DoubleDouble => (refine(true)?, 106),
-            Precision::Adaptive => {
-                let plain = refine(false)?;
-                if plain.digits >= ADAPTIVE_DIGITS {
-                    (plain, 53)
-                } else {
-                    (refine(true)?, 106)
-                }
-            }
+        let at = |bits: usize| assess_at(tensor, state, alpha, x, bits);
+        let (assessed, bits) = match self.precision.bits() {
+            Some(bits) => (at(bits)?, bits),
+            None => adaptive(at)?,
         };
         let equations = MomentEquations::<f64>::exact(tensor, state, Scheme::Nonlinear, alpha)?;
         let solution = Solution {
@@ -923,15 +914,23 @@ impl Continuation {
                 let gap = &current.alpha - target.value();
                 let h = if gap < step { gap } else { step.clone() };
                 let next_alpha = &current.alpha - &h;
-                let equations = MomentEquations::<f64>::exact(
-                    tensor,
-                    state,
-                    Scheme::Nonlinear,
-                    &Restitution::new(next_alpha.clone())?,
-                )?;
+                let next = Restitution::new(next_alpha.clone())?;
+                let equations =
+                    MomentEquations::<f64>::exact(tensor, state, Scheme::Nonlinear, &next)?;
                 let guess = predict(&current, previous.as_ref(), &next_alpha);
-                let outcome =
-                    newton_to_floor(&equations, guess, self.tolerance, 1e-11, self.max_iters);
+                let mut outcome = newton_to_floor(
+                    &equations,
+                    guess.clone(),
+                    self.tolerance,
+                    1e-11,
+                    self.max_iters,
+                );
+                if !outcome.converged && outcome.residual < STALL_RESIDUAL {
+                    // the f64 residual's rounding floor can lie above the tolerance at high
+                    // order: Newton in double-double from where f64 stalled, accepted only as
+                    // a polish of that point (never a jump to another root)
+                    outcome = double_double_newton(tensor, state, &next, outcome.x);
+                }
                 let sign = determinant_sign(&equations, &outcome.x);
                 if outcome.converged && sign == current.det_sign {
                     iterations = outcome.iterations;
@@ -1059,63 +1058,139 @@ fn fewest_digits(errors: &[f64], x: &[f64]) -> f64 {
         .fold(F64_DIGITS, f64::min)
 }
 
-/// Check `x` against the exact equations of `scheme` at `alpha` evaluated in double-double:
-/// with `refine` first refine it by Newton in double-double ([`solve_dense`] for the steps);
-/// then take the Newton correction `δ = -J^{-1} R` in double-double at the final point as the
-/// error of each coefficient: `errors_k = 2 |δ_k|` plus the rounding of the printed `f64`.
-fn assess(
+/// [`assess`] of a nonlinear row at `bits`: checked in double-double at 53 (an `f64` row),
+/// refined and checked in double-double at 106, in [`Wide`] floats of that width above.
+fn assess_at(
+    tensor: &CollisionTensor,
+    state: State,
+    alpha: &Restitution,
+    x: &[f64],
+    bits: usize,
+) -> Result<Assessed> {
+    let scheme = Scheme::Nonlinear;
+    match bits {
+        53 => assess::<fx128>(tensor, state, scheme, alpha, x, 106, false),
+        106 => assess::<fx128>(tensor, state, scheme, alpha, x, 106, true),
+        _ => wide::at_width(bits, || {
+            assess::<Wide>(tensor, state, scheme, alpha, x, bits, true)
+        }),
+    }
+}
+
+/// [`Precision::Adaptive`]: the `f64` row if it has [`ADAPTIVE_DIGITS`] correct digits, else
+/// the double-double row if it has, else rows at the width that the double-double row's
+/// shortfall calls for, doubled up to [`MAX_BITS`]. Returns the row and the bits used.
+fn adaptive(at: impl Fn(usize) -> Result<Assessed>) -> Result<(Assessed, usize)> {
+    let plain = at(53)?;
+    if plain.digits >= ADAPTIVE_DIGITS {
+        return Ok((plain, 53));
+    }
+    // double-double carries ~32 digits; a row with `g` of them lost `32 - g` to the condition,
+    // and the full f64 (16 digits) then needs `32 - g + 16` plus a margin of 4
+    let lost = match at(106) {
+        Ok(dd) if dd.digits >= ADAPTIVE_DIGITS => return Ok((dd, 106)),
+        Ok(dd) => DOUBLE_DOUBLE_DIGITS - dd.digits,
+        Err(_) => DOUBLE_DOUBLE_DIGITS,
+    };
+    let wanted = ((lost + F64_DIGITS + 4.0) * std::f64::consts::LOG2_10).ceil() as usize;
+    let mut bits = wanted.next_multiple_of(64).clamp(128, MAX_BITS);
+    loop {
+        let row = at(bits);
+        match row {
+            Ok(row) if row.digits >= ADAPTIVE_DIGITS || bits == MAX_BITS => {
+                return Ok((row, bits));
+            }
+            Err(e) if bits == MAX_BITS => return Err(e),
+            _ => bits = (2 * bits).min(MAX_BITS),
+        }
+    }
+}
+
+/// Decimal digits of double-double.
+const DOUBLE_DOUBLE_DIGITS: f64 = 32.0;
+
+/// Check `x` against the exact equations of `scheme` at `alpha` evaluated in `T`, a
+/// `bits`-bit arithmetic: with `refine` first refine it by Newton in `T`; then bound the error
+/// of each coefficient by the Newton correction `δ = -J^{-1} R` at the final point and the
+/// rounding of the residual it is computed from: `errors_k = 2 |δ_k| + sum_j |J^{-1}|_{kj}
+/// ρ_j` with `ρ_j = 2^{5-bits}` times the size of the terms summed into `R_j`
+/// ([`MomentEquations::residual_terms`]), plus the rounding of the printed `f64`. At the
+/// rounding floor (condition times `2^-bits` near one) the correction is itself mostly rounding,
+/// and the second term is what keeps the bar honest.
+fn assess<T: Scalar>(
     tensor: &CollisionTensor,
     state: State,
     scheme: Scheme,
     alpha: &Restitution,
     x: &[f64],
+    bits: usize,
     refine: bool,
 ) -> Result<Assessed> {
-    use crate::real::Real;
-    use faer::fx128;
-    let eq = MomentEquations::<fx128>::exact(tensor, state, scheme, alpha)?;
-    let mut xd: Vec<fx128> = x.iter().map(|v| fx128::from_f64(*v)).collect();
-    let step = |xd: &[fx128]| -> Result<Vec<fx128>> {
-        let r = eq.residual(xd);
-        let rhs: Vec<fx128> = r.into_iter().map(|v| -v).collect();
-        solve_dense(eq.jacobian(xd), rhs).ok_or_else(|| {
-            SonineError::Newton(format!(
-                "singular Jacobian in double-double at alpha = {alpha}"
-            ))
-        })
+    let eq = MomentEquations::<T>::exact(tensor, state, scheme, alpha)?;
+    let from_f64 = |v: f64| T::from_rational(&RBig::try_from(v).unwrap_or(RBig::ZERO));
+    let mut xd: Vec<T> = x.iter().map(|v| from_f64(*v)).collect();
+    let singular = || {
+        SonineError::Newton(format!(
+            "singular Jacobian in extended precision at alpha = {alpha}"
+        ))
     };
+    let step = |xd: &[T]| -> Result<(Vec<T>, Lu<T>)> {
+        let lu = Lu::factor(eq.jacobian(xd)).ok_or_else(singular)?;
+        let rhs: Vec<T> = eq.residual(xd).into_iter().map(|v| -v).collect();
+        Ok((lu.solve(&rhs), lu))
+    };
+    let epsilon = 2f64.powi(-(bits.min(1000) as i32));
     let mut iterations = 0;
     if refine {
         let mut previous = f64::INFINITY;
-        for _ in 0..10 {
-            let delta = step(&xd)?;
+        for _ in 0..20 {
+            let (delta, _) = step(&xd)?;
             let mut largest = 0.0f64;
             for (xk, sk) in xd.iter_mut().zip(&delta) {
-                *xk += *sk;
-                largest = largest.max(sk.to_f64().abs());
+                *xk = xk.clone() + sk.clone();
+                largest = largest.max(sk.magnitude());
             }
             iterations += 1;
             if !largest.is_finite() {
                 return Err(SonineError::Newton(format!(
-                    "double-double Newton diverged at alpha = {alpha}"
+                    "Newton in extended precision diverged at alpha = {alpha}"
                 )));
             }
-            let scale = xd.iter().map(|v| v.to_f64().abs()).fold(0.0, f64::max);
-            // converged, or at the double-double rounding floor (steps no longer shrink)
-            if largest <= 1e-30 * scale.max(1e-300) || largest > 0.5 * previous {
+            let scale = xd.iter().map(Scalar::magnitude).fold(0.0, f64::max);
+            // converged, or at the rounding floor (steps no longer shrink)
+            if largest <= 64.0 * epsilon * scale.max(1e-300) || largest > 0.5 * previous {
                 break;
             }
             previous = largest;
         }
     }
-    let out: Vec<f64> = xd.iter().map(|v| v.to_f64()).collect();
-    let delta = step(&xd)?;
+    let out: Vec<f64> = xd.iter().map(Scalar::to_f64).collect();
+    let (delta, lu) = step(&xd)?;
+    // the rounding of the residual, carried through |J^{-1}|
+    let rounding: Vec<f64> = eq
+        .residual_terms(&xd)
+        .iter()
+        .map(|t| 32.0 * epsilon * t)
+        .collect();
+    let n = xd.len();
+    let mut floor = vec![0.0f64; n];
+    for (j, rho) in rounding.iter().enumerate() {
+        let mut unit = vec![T::zero(); n];
+        unit[j] = T::from_rational(&RBig::ONE);
+        for (f, column) in floor.iter_mut().zip(lu.solve(&unit)) {
+            *f += column.magnitude() * rho;
+        }
+    }
     // the printed f64 differs from xd by its rounding; xd from the root by about δ
-    let newton: Vec<f64> = delta.iter().map(|d| 2.0 * d.to_f64().abs()).collect();
+    let newton: Vec<f64> = delta
+        .iter()
+        .zip(&floor)
+        .map(|(d, f)| 2.0 * d.magnitude() + f)
+        .collect();
     let errors: Vec<f64> = newton
         .iter()
         .zip(xd.iter().zip(&out))
-        .map(|(n, (full, printed))| n + (*full - fx128::from_f64(*printed)).to_f64().abs())
+        .map(|(n, (full, printed))| n + (full.clone() - from_f64(*printed)).magnitude())
         .collect();
     Ok(Assessed {
         // the rounding to f64 is the floor `fewest_digits` adds itself
@@ -1125,6 +1200,43 @@ fn assess(
         iterations,
     })
 }
+
+/// Newton in double-double on the exact equations at `alpha` from `guess`: converged when the
+/// last correction has left at least [`DOUBLE_DOUBLE_NEWTON_DIGITS`] digits in every
+/// coefficient and the root is within `1e-6` (relative) of `guess`.
+fn double_double_newton(
+    tensor: &CollisionTensor,
+    state: State,
+    alpha: &Restitution,
+    guess: Vec<f64>,
+) -> NewtonOutcome {
+    match assess::<fx128>(tensor, state, Scheme::Nonlinear, alpha, &guess, 106, true) {
+        Ok(row)
+            if row.digits >= DOUBLE_DOUBLE_NEWTON_DIGITS
+                && relative_difference(&row.x, &guess) < 1e-6 =>
+        {
+            NewtonOutcome {
+                converged: true,
+                iterations: row.iterations,
+                residual: 0.0,
+                x: row.x,
+            }
+        }
+        _ => NewtonOutcome {
+            x: guess,
+            converged: false,
+            iterations: 0,
+            residual: f64::INFINITY,
+        },
+    }
+}
+
+/// The largest scaled residual at which a stalled f64 Newton step is polished in
+/// double-double.
+const STALL_RESIDUAL: f64 = 1e-8;
+
+/// Correct digits at which [`double_double_newton`] counts as converged.
+const DOUBLE_DOUBLE_NEWTON_DIGITS: f64 = 8.0;
 
 /// Secant predictor from the last two branch points (the last point alone at the start).
 fn predict(current: &BranchPoint, previous: Option<&BranchPoint>, alpha: &RBig) -> Vec<f64> {

@@ -1,6 +1,6 @@
 //! Every printed coefficient is right to the digits its row claims: the error bar of each
-//! coefficient bounds its true error (against the double-double solution, itself checked to
-//! full `f64` digits), `digits` is never optimistic for any single coefficient, and a
+//! coefficient bounds its true error (against the 256-bit solution, itself checked to full
+//! `f64` digits), `digits` is never optimistic for any single coefficient, and a
 //! coefficient crossing zero is printed, not refused.
 
 use sonine::equations::{Scheme, State};
@@ -23,7 +23,7 @@ fn solve(d: u32, state: State, order: usize, alpha: &str, precision: Precision) 
 }
 
 /// The f64 rows the issue found over-claimed (norm-wise `digits` hid bad small coefficients):
-/// now each coefficient's error bar covers its distance to the double-double solution, and
+/// now each coefficient's error bar covers its distance to the 256-bit solution, and
 /// `digits` is at most the worst coefficient's true digits.
 #[test]
 fn per_coefficient_error_bars_bound_the_true_errors() {
@@ -34,7 +34,7 @@ fn per_coefficient_error_bars_bound_the_true_errors() {
         (2, State::Heated, 16, "0.3"),
     ] {
         let plain = solve(d, state, order, alpha, Precision::Double);
-        let reference = solve(d, state, order, alpha, Precision::DoubleDouble);
+        let reference = solve(d, state, order, alpha, Precision::Bits(256));
         assert!(
             reference.digits.unwrap() > 15.0,
             "the reference is exact to f64"
@@ -105,5 +105,63 @@ fn the_zero_crossing_prints_a_value_at_every_order() {
                 errors[0]
             );
         }
+    }
+}
+
+/// Beyond double-double: at N = 30 (heated, alpha = 0.8) the double-double row has fewer than
+/// 12 correct digits in some coefficient (the Jacobian's condition is ~1e30). The default
+/// widens the arithmetic from that shortfall, and its row has 12 or more digits in every
+/// coefficient, each error bar bounding the distance to a 1024-bit solution; the double-double
+/// row's own error bars are honest too.
+#[test]
+fn the_default_widens_beyond_double_double_where_the_condition_asks() {
+    let (d, state, order, alpha) = (3, State::Heated, 30, "0.8");
+    let reference = solve(d, state, order, alpha, Precision::Bits(1024));
+    assert_eq!(reference.bits, Some(1024));
+    let y = reference.coefficients.unwrap();
+    let double_double = solve(d, state, order, alpha, Precision::DoubleDouble);
+    assert!(
+        double_double.digits.unwrap() < 12.0,
+        "{:?}",
+        double_double.digits
+    );
+    let default = solve(d, state, order, alpha, Precision::Adaptive);
+    assert!(default.bits.unwrap() > 106, "{:?}", default.bits);
+    assert!(default.digits.unwrap() >= 12.0, "{:?}", default.digits);
+    for row in [&double_double, &default] {
+        let (x, errors) = (
+            row.coefficients.as_ref().unwrap(),
+            row.errors.as_ref().unwrap(),
+        );
+        for k in 0..x.len() {
+            let err = (x[k] - y[k]).abs();
+            assert!(
+                err <= errors[k],
+                "{:?} bits: a{} off by {err:e}, claimed {:e}",
+                row.bits,
+                k + 2,
+                errors[k]
+            );
+            if row.bits == default.bits {
+                assert!(
+                    err <= 1e-12 * y[k].abs(),
+                    "a{}: {err:e} of {:e}",
+                    k + 2,
+                    y[k]
+                );
+            }
+        }
+    }
+}
+
+/// A width is any number of bits from 54 to 4096; others are refused naming the range.
+#[test]
+fn widths_parse_and_are_bounded() {
+    assert_eq!("53".parse::<Precision>().unwrap(), Precision::Double);
+    assert_eq!("106".parse::<Precision>().unwrap(), Precision::DoubleDouble);
+    assert_eq!("300".parse::<Precision>().unwrap(), Precision::Bits(300));
+    for bad in ["52", "4097", "-1", "1e3", "wide"] {
+        let e = bad.parse::<Precision>().unwrap_err().to_string();
+        assert!(e.contains("54 to 4096"), "{bad}: {e}");
     }
 }
