@@ -905,7 +905,21 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             }
             let comparison = sonine::compare::Comparison::run(&dim, state, &alphas, &size)?;
             comparison.write(std::io::stdout().lock())?;
-            Ok(ExitCode::SUCCESS)
+            let without: Vec<String> = alphas
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| {
+                    let verdict = comparison.study.verdict(Scheme::Nonlinear, *i);
+                    verdict.estimate.is_none()
+                })
+                .map(|(_, a)| format!("alpha={a}"))
+                .collect();
+            Ok(rows_exit(
+                without,
+                alphas.len(),
+                "have no Sonine estimate of a_2 at any order",
+                "The nonlinear branch is lost there at every order: use --basis tail (README, \"Beyond the Sonine series\").",
+            ))
         }
         Command::Stability { out } => {
             let file = OutputFile::prepare(&out)?;

@@ -239,6 +239,15 @@ fn fold_table_is_current() {
         1 + 2 * FOLD_ORDERS.count(),
         "{FOLD_FILE}: one row per (d, N); regenerate with `sonine folds`"
     );
+    // every loss of the branch is a located fold (none newton-failed, none merely confirmed)
+    for line in old.lines().skip(1) {
+        let cells: Vec<&str> = line.split(',').collect();
+        match cells[4] {
+            "fold" => assert!(cells[3].parse::<f64>().is_ok(), "{line}"),
+            "branch-kept-to-alpha=0" => assert!(cells[3].is_empty(), "{line}"),
+            other => panic!("{FOLD_FILE}: {other} in {line}"),
+        }
+    }
     let rows = sonine::folds::fold_table(&fold_dims(), 4..=9).unwrap();
     let fresh = render(|out| sonine::folds::write_fold_table(&rows, out).unwrap());
     for line in fresh.lines().skip(1) {
