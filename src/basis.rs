@@ -106,13 +106,19 @@ impl SonineBasis {
     /// entry `k` multiplies `a_k` (entry 0 is the Maxwellian part, entry 1 multiplies `a_1 = 0`),
     /// `<c^{2n}> = (d/2)_n + sum_k a_k sum_i s_{k,i} (d/2)_{n+i}` (`eq:mom`; `eq:c4app` at n = 2).
     pub fn moment_form(&self, n: usize) -> Vec<RBig> {
+        // (d/2)_{n+i}, i = 0..N, by one product each
+        let half_d = self.half_d();
+        let mut moments = vec![self.gaussian_moment(n)];
+        for i in 1..=self.order() {
+            let next = &moments[i - 1] * (&half_d + RBig::from(n + i - 1));
+            moments.push(next);
+        }
         (0..=self.order())
             .map(|k| {
                 self.coefficients[k]
                     .iter()
-                    .enumerate()
-                    .map(|(i, s)| s * self.gaussian_moment(n + i))
-                    .fold(RBig::ZERO, |acc, t| acc + t)
+                    .zip(&moments)
+                    .fold(RBig::ZERO, |acc, (s, m)| acc + s * m)
             })
             .collect()
     }

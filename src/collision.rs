@@ -46,7 +46,7 @@ use crate::poly::{AlphaPoly, AlphaPowers, Scalar};
 use crate::scaled::{Ring, Scaled, ScaledPoly};
 use dashu::integer::{IBig, UBig};
 use dashu::rational::RBig;
-use std::collections::HashMap;
+use faer::fx128;
 
 /// Which entries of the tensor a scheme needs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -72,6 +72,33 @@ pub struct CollisionTensor {
     /// `F[k][l] = E[S_k(A) S_l(B)]`: the collision frequency `omega / omega_0` of the truncated
     /// distribution is `sum_{k,l} a_k a_l F[k][l]` (`eq:omega2` at first order, N = 2).
     frequency: Vec<Option<AlphaPoly>>,
+    /// The entries' coefficients in double-double, converted on first use by
+    /// [`CollisionTensor::at_rounded`].
+    rounded: std::sync::OnceLock<RoundedEntries>,
+}
+
+/// Every entry's coefficients in double-double, `entries[q-1][i]` as in [`CollisionTensor`].
+#[derive(Clone, Debug)]
+struct RoundedEntries {
+    entries: Vec<Vec<Option<Vec<fx128>>>>,
+    cooling: Vec<Option<Vec<fx128>>>,
+    frequency: Vec<Option<Vec<fx128>>>,
+}
+
+/// The symmetric `n × n` matrices of `entries` (upper triangle stored, row-major), evaluated
+/// by `value` (zero where not built).
+fn matrix<P, T: Scalar>(n: usize, entries: &[Option<P>], value: impl Fn(&P) -> T) -> Vec<Vec<T>> {
+    let mut m = vec![vec![T::zero(); n]; n];
+    for i in 0..n {
+        for j in i..n {
+            if let Some(p) = &entries[i * n + j] {
+                let v = value(p);
+                m[j][i] = v.clone();
+                m[i][j] = v;
+            }
+        }
+    }
+    m
 }
 
 /// Which Sonine rows and columns a scope needs, and the scaled Sonine coefficients.
@@ -97,7 +124,9 @@ impl Layout {
         monomial: &mut dyn FnMut(&mut GaussianMoments, usize, usize) -> ScaledPoly,
     ) -> Vec<Option<AlphaPoly>> {
         let n = self.n;
-        let mut w: HashMap<(usize, usize), ScaledPoly> = HashMap::new();
+        // the symmetric monomial matrix, at `i.min(j) * n_monomials + i.max(j)`
+        let monomials = self.sonine.len();
+        let mut w: Vec<Option<ScaledPoly>> = vec![None; monomials * monomials];
         let mut row = vec![None; n * n];
         for (&k, ls) in self.rows.iter().zip(&self.columns) {
             let Some(&l_max) = ls.last() else { continue };
@@ -105,9 +134,8 @@ impl Layout {
             for j in 0..=l_max {
                 let mut acc = ScaledPoly::default();
                 for (i, sk) in self.sonine[k].iter().enumerate() {
-                    let wij = w
-                        .entry((i.min(j), i.max(j)))
-                        .or_insert_with(|| monomial(moments, i, j));
+                    let wij = w[i.min(j) * monomials + i.max(j)]
+                        .get_or_insert_with(|| monomial(moments, i, j));
                     moments.ring.add_scaled(&mut acc, sk, wij);
                 }
                 x.push(acc);
@@ -207,8 +235,9 @@ impl CollisionTensor {
         // collision frequency: F = S E[A^i B^j] S^T (E[A^i B^j] is symmetric under u -> -u)
         let frequency = layout.transform(&mut moments, IBig::ONE, &mut |m, i, j| {
             let d = m.d(i, j, 0, 0);
+            let d = m.d.values[d].as_ref().expect("computed");
             ScaledPoly {
-                nums: vec![d.num],
+                nums: vec![d.num.clone()],
                 exp: d.exp,
             }
         });
@@ -228,6 +257,7 @@ impl CollisionTensor {
             entries,
             cooling,
             frequency,
+            rounded: std::sync::OnceLock::new(),
         }
     }
 
@@ -276,18 +306,8 @@ impl CollisionTensor {
     pub fn at<T: Scalar>(&self, alpha: &Restitution) -> CollisionMoments<T> {
         let powers = AlphaPowers::new(alpha.value(), self.max_degree());
         let n = self.truncation.unknowns() + 1;
-        let evaluate = |entries: &[Option<AlphaPoly>]| -> Vec<Vec<T>> {
-            let mut m = vec![vec![T::zero(); n]; n];
-            for i in 0..n {
-                for j in i..n {
-                    if let Some(p) = &entries[i * n + j] {
-                        let v = T::from_rational(&p.eval(&powers));
-                        m[j][i] = v.clone();
-                        m[i][j] = v;
-                    }
-                }
-            }
-            m
+        let evaluate = |entries: &[Option<AlphaPoly>]| {
+            matrix(n, entries, |p| T::from_rational(&p.eval(&powers)))
         };
         CollisionMoments {
             truncation: self.truncation,
@@ -295,6 +315,52 @@ impl CollisionTensor {
             mu: self.entries.iter().map(|row| evaluate(row)).collect(),
             cooling: evaluate(&self.cooling),
             frequency: evaluate(&self.frequency),
+        }
+    }
+
+    /// The tensor at one alpha in `f64`, by Horner's rule in double-double on coefficients
+    /// converted once: for the many intermediate alphas of a continuation, where the exact
+    /// evaluation of [`CollisionTensor::at`] (big-integer dot products and a gcd per entry)
+    /// would dominate. Horner's error, about `2 deg 2^-104 sum_k |c_k| alpha^k`, is far below
+    /// an `f64` ulp of every entry (`tests/collision_tensor.rs` finds it equal to `at::<f64>`
+    /// entry by entry), and the printed rows are evaluated exactly in any case.
+    pub fn at_rounded(&self, alpha: &Restitution) -> CollisionMoments<f64> {
+        let rounded = self.rounded.get_or_init(|| {
+            let convert = |entries: &[Option<AlphaPoly>]| -> Vec<Option<Vec<fx128>>> {
+                entries
+                    .iter()
+                    .map(|e| {
+                        e.as_ref().map(|p| {
+                            p.coefficients()
+                                .iter()
+                                .map(crate::real::from_rational)
+                                .collect()
+                        })
+                    })
+                    .collect()
+            };
+            RoundedEntries {
+                entries: self.entries.iter().map(|row| convert(row)).collect(),
+                cooling: convert(&self.cooling),
+                frequency: convert(&self.frequency),
+            }
+        });
+        let x: fx128 = crate::real::from_rational(alpha.value());
+        let horner = |c: &Vec<fx128>| -> f64 {
+            let v = c.iter().rev().fold(fx128::ZERO, |acc, ck| acc * x + *ck);
+            v.0 + v.1
+        };
+        let n = self.truncation.unknowns() + 1;
+        CollisionMoments {
+            truncation: self.truncation,
+            scope: self.scope,
+            mu: rounded
+                .entries
+                .iter()
+                .map(|row| matrix(n, row, horner))
+                .collect(),
+            cooling: matrix(n, &rounded.cooling, horner),
+            frequency: matrix(n, &rounded.frequency, horner),
         }
     }
 
@@ -308,6 +374,31 @@ fn factorial_int(n: usize) -> IBig {
     (1..=n).fold(IBig::ONE, |acc, j| acc * IBig::from(j))
 }
 
+/// A memo over keys `(x, y, e, f)` with `f <= e <= e_max`, stored densely (the keys are the
+/// recursion's small integers: an index, not a hash).
+struct Memo<T> {
+    values: Vec<Option<T>>,
+    ny: usize,
+    nef: usize,
+}
+
+impl<T> Memo<T> {
+    fn new(nx: usize, ny: usize, e_max: usize) -> Self {
+        let nef = (e_max + 1) * (e_max + 2) / 2;
+        Memo {
+            values: std::iter::repeat_with(|| None)
+                .take(nx * ny * nef)
+                .collect(),
+            ny,
+            nef,
+        }
+    }
+
+    fn index(&self, x: usize, y: usize, e: usize, f: usize) -> usize {
+        (x * self.ny + y) * self.nef + e * (e + 1) / 2 + f
+    }
+}
+
 /// The Gaussian averages of the reduction, in `Z[1/b]`, memoized.
 struct GaussianMoments {
     ring: Ring,
@@ -319,14 +410,17 @@ struct GaussianMoments {
     nu: Vec<Scaled>,
     /// `ρ_a[r] = C(a, r) π_{a-r}`.
     rho: Vec<Vec<Scaled>>,
-    /// `(1 + alpha)^e (1 - alpha)^f` in powers of alpha.
-    alpha_basis: HashMap<(usize, usize), ScaledPoly>,
-    /// Coefficient of `u^κ v^{2r+2s-κ}` in `(v+u)^{2r} (v-u)^{2s}`.
-    uv: HashMap<(usize, usize), Vec<IBig>>,
-    e_hat: HashMap<(usize, usize, usize, usize), Scaled>,
-    d1: HashMap<(usize, usize, usize, usize), Scaled>,
-    d: HashMap<(usize, usize, usize, usize), Scaled>,
-    f: HashMap<(usize, usize, usize), ScaledPoly>,
+    /// `2^-n`.
+    half: Vec<Scaled>,
+    /// `(1 + alpha)^e (1 - alpha)^f` in powers of alpha, at `e * (e + 1) / 2 + f`.
+    alpha_basis: Vec<ScaledPoly>,
+    /// Coefficient of `u^κ v^{2r+2s-κ}` in `(v+u)^{2r} (v-u)^{2s}`, at `[r][s]`.
+    uv: Vec<Vec<Option<Vec<IBig>>>>,
+    e_hat: Memo<Scaled>,
+    d1: Memo<Scaled>,
+    d: Memo<Scaled>,
+    /// `F(a, b, e)` at `(a, b, e, 0)`.
+    f: Memo<ScaledPoly>,
 }
 
 impl GaussianMoments {
@@ -380,18 +474,32 @@ impl GaussianMoments {
                     .collect()
             })
             .collect();
+        // keys: a = i + q - e < 2N, b, s <= N, f <= e <= N; r + s < 3N
+        let (na, nb) = (2 * order + 1, order + 1);
+        let half_powers = (0..=3 * order + 1)
+            .map(|n| ring.element(&half_power_rational(n)))
+            .collect();
+        let alpha_basis = (0..=order)
+            .flat_map(|e| {
+                (0..=e).map(move |f| ScaledPoly {
+                    nums: plus_minus_product(e, f),
+                    exp: 0,
+                })
+            })
+            .collect();
         GaussianMoments {
             ring,
             binomial,
             omega,
             nu,
             rho,
-            alpha_basis: HashMap::new(),
-            uv: HashMap::new(),
-            e_hat: HashMap::new(),
-            d1: HashMap::new(),
-            d: HashMap::new(),
-            f: HashMap::new(),
+            half: half_powers,
+            alpha_basis,
+            uv: vec![vec![None; nb]; na],
+            e_hat: Memo::new(na, nb, order),
+            d1: Memo::new(na, nb, order),
+            d: Memo::new(na, nb, order),
+            f: Memo::new(na, nb, order),
         }
     }
 
@@ -399,100 +507,103 @@ impl GaussianMoments {
     fn gain_minus_loss(&mut self, i: usize, j: usize, q: usize) -> ScaledPoly {
         let mut total = ScaledPoly::default();
         for e in 1..=q {
-            self.f(i + q - e, j, e);
+            let k = self.f(i + q - e, j, e);
             let c = Ring::integer(self.binomial[q][e].clone());
-            self.ring
-                .add_scaled(&mut total, &c, &self.f[&(i + q - e, j, e)]);
+            let f = self.f.values[k].as_ref().expect("just computed");
+            self.ring.add_scaled(&mut total, &c, f);
         }
         total
     }
 
     /// `F(a,b,e) = E[A^a B^b δ^e]
-    ///  = (-1)^e sum_f C(e,f) 2^-f D(a,b,e+f,e-f) (1+alpha)^e (1-alpha)^f`.
-    fn f(&mut self, a: usize, b: usize, e: usize) {
-        if self.f.contains_key(&(a, b, e)) {
-            return;
+    ///  = (-1)^e sum_f C(e,f) 2^-f D(a,b,e+f,e-f) (1+alpha)^e (1-alpha)^f`; returns its index.
+    fn f(&mut self, a: usize, b: usize, e: usize) -> usize {
+        let k = self.f.index(a, b, e, 0);
+        if self.f.values[k].is_some() {
+            return k;
         }
         let mut total = ScaledPoly::default();
         for f in 0..=e {
             let d = self.d(a, b, e, f);
-            let mut c = Ring::mul(&Ring::integer(self.binomial[e][f].clone()), &d);
+            let d = self.d.values[d].as_ref().expect("computed");
+            let mut c = Ring::mul(&Ring::integer(self.binomial[e][f].clone()), d);
             if e % 2 == 1 {
                 c.num = -c.num;
             }
-            let c = Ring::mul(&c, &self.ring.element(&half_power_rational(f)));
-            let basis = self
-                .alpha_basis
-                .entry((e, f))
-                .or_insert_with(|| ScaledPoly {
-                    nums: plus_minus_product(e, f),
-                    exp: 0,
-                });
+            let c = Ring::mul(&c, &self.half[f]);
+            let basis = &self.alpha_basis[e * (e + 1) / 2 + f];
             self.ring.add_scaled(&mut total, &c, basis);
         }
-        self.f.insert((a, b, e), total);
+        self.f.values[k] = Some(total);
+        k
     }
 
-    /// `D(a,b,e+f,e-f) = E[A^a B^b u^{e+f} v^{e-f}] = sum_s ρ_b[s] D1(a,s,e,f)`.
-    fn d(&mut self, a: usize, b: usize, e: usize, f: usize) -> Scaled {
-        if let Some(x) = self.d.get(&(a, b, e, f)) {
-            return x.clone();
+    /// `D(a,b,e+f,e-f) = E[A^a B^b u^{e+f} v^{e-f}] = sum_s ρ_b[s] D1(a,s,e,f)`; returns its
+    /// index.
+    fn d(&mut self, a: usize, b: usize, e: usize, f: usize) -> usize {
+        let k = self.d.index(a, b, e, f);
+        if self.d.values[k].is_none() {
+            for s in 0..=b {
+                self.d1(a, s, e, f);
+            }
+            let d1 = &self.d1;
+            let value = self.ring.dot((0..=b).map(|s| {
+                (
+                    &self.rho[b][s],
+                    d1.values[d1.index(a, s, e, f)].as_ref().expect("computed"),
+                )
+            }));
+            self.d.values[k] = Some(value);
         }
-        let terms: Vec<Scaled> = (0..=b)
-            .map(|s| {
-                let d1 = self.d1(a, s, e, f);
-                Ring::mul(&self.rho[b][s], &d1)
-            })
-            .collect();
-        let value = self.ring.sum(&terms);
-        self.d.insert((a, b, e, f), value.clone());
-        value
+        k
     }
 
     /// `D1(a,s,e,f) = E[A^a w2^s u^{e+f} v^{e-f}] = sum_r ρ_a[r] Ê(r,s,e,f)`.
-    fn d1(&mut self, a: usize, s: usize, e: usize, f: usize) -> Scaled {
-        if let Some(x) = self.d1.get(&(a, s, e, f)) {
-            return x.clone();
+    fn d1(&mut self, a: usize, s: usize, e: usize, f: usize) {
+        let k = self.d1.index(a, s, e, f);
+        if self.d1.values[k].is_some() {
+            return;
         }
-        let terms: Vec<Scaled> = (0..=a)
-            .map(|r| {
-                let e_hat = self.e_hat(r, s, e, f);
-                Ring::mul(&self.rho[a][r], &e_hat)
-            })
-            .collect();
-        let value = self.ring.sum(&terms);
-        self.d1.insert((a, s, e, f), value.clone());
-        value
+        for r in 0..=a {
+            self.e_hat(r, s, e, f);
+        }
+        let e_hat = &self.e_hat;
+        let value = self.ring.dot((0..=a).map(|r| {
+            (
+                &self.rho[a][r],
+                e_hat.values[e_hat.index(r, s, e, f)]
+                    .as_ref()
+                    .expect("computed"),
+            )
+        }));
+        self.d1.values[k] = Some(value);
     }
 
     /// `Ê(r,s,e,f) = E[w1^r w2^s u^{e+f} v^{e-f}]
     ///  = 2^-(r+s) sum_κ c_{rs}[κ] ω(κ + e + f) ν(2r + 2s - κ + e - f)`.
-    fn e_hat(&mut self, r: usize, s: usize, e: usize, f: usize) -> Scaled {
-        if let Some(x) = self.e_hat.get(&(r, s, e, f)) {
-            return x.clone();
+    fn e_hat(&mut self, r: usize, s: usize, e: usize, f: usize) {
+        let k = self.e_hat.index(r, s, e, f);
+        if self.e_hat.values[k].is_some() {
+            return;
         }
-        let uv = self
-            .uv
-            .entry((r, s))
-            .or_insert_with(|| plus_minus_product(2 * r, 2 * s));
+        let uv = self.uv[r][s].get_or_insert_with(|| plus_minus_product(2 * r, 2 * s));
         let total_degree = 2 * (r + s);
-        let terms: Vec<Scaled> = uv
-            .iter()
-            .enumerate()
-            .filter_map(|(kappa, c)| {
-                let (nu_power, nv_power) = (kappa + e + f, total_degree - kappa + e - f);
-                (nu_power % 2 == 0 && nv_power % 2 == 0 && *c != IBig::ZERO).then(|| {
-                    Ring::mul(
-                        &Ring::integer(c.clone()),
-                        &Ring::mul(&self.omega[nu_power], &self.nu[nv_power]),
-                    )
-                })
-            })
-            .collect();
-        let sum = self.ring.sum(&terms);
-        let value = Ring::mul(&sum, &self.ring.element(&half_power_rational(r + s)));
-        self.e_hat.insert((r, s, e, f), value.clone());
-        value
+        let (omega, nu, ring) = (&self.omega, &self.nu, &self.ring);
+        let terms = uv.iter().enumerate().filter_map(|(kappa, c)| {
+            let (nu_power, nv_power) = (kappa + e + f, total_degree - kappa + e - f);
+            (nu_power % 2 == 0 && nv_power % 2 == 0 && *c != IBig::ZERO)
+                .then(|| (c, &omega[nu_power], &nu[nv_power]))
+        });
+        let exp = terms
+            .clone()
+            .map(|(_, o, n)| o.exp + n.exp)
+            .max()
+            .unwrap_or(0);
+        let num = terms.fold(IBig::ZERO, |acc, (c, o, n)| {
+            acc + c * &o.num * &n.num * ring.power(exp - o.exp - n.exp)
+        });
+        let value = Ring::mul(&Scaled { num, exp }, &self.half[r + s]);
+        self.e_hat.values[k] = Some(value);
     }
 }
 

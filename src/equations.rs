@@ -129,6 +129,46 @@ pub struct MomentEquations<T> {
     scale: Vec<T>,
 }
 
+/// The alpha-independent parts of the moment equations of one state: the right-hand sides
+/// `L_q` and the scales `s_q`, exact. Built once per (dimension, order, state) and shared by the
+/// equations at every alpha.
+#[derive(Clone, Debug)]
+pub struct RightHandSides {
+    state: State,
+    /// `rhs[q-2][i]`, `q = 2..N`.
+    rhs: Vec<Vec<RBig>>,
+    /// `s_q`, `q = 2..N`.
+    scale: Vec<RBig>,
+}
+
+impl RightHandSides {
+    /// `L_q` and `s_q` of `state` for `d` and `truncation`.
+    pub fn new(dim: &Dimension, truncation: crate::params::Truncation, state: State) -> Self {
+        let order = truncation.order;
+        let n = truncation.unknowns() + 1;
+        let basis = SonineBasis::new(dim, truncation);
+        let d = dim.value();
+        let half_d = d / RBig::from(2);
+        let mut rhs = Vec::with_capacity(order - 1);
+        let mut scale = Vec::with_capacity(order - 1);
+        for q in 2..=order {
+            let qq = RBig::from(q);
+            let (factor, form) = match state {
+                // (mu_2 / d) p <c^p>,  p = 2q
+                State::Cooling => (RBig::from(2) * &qq / d, basis.moment_form(q)),
+                // (mu_2 / 2d) p (p + d - 2) <c^(p-2)>
+                State::Heated => (
+                    &qq * (RBig::from(2) * &qq + d - RBig::from(2)) / d,
+                    basis.moment_form(q - 1),
+                ),
+            };
+            rhs.push((0..n).map(|i| &factor * &form[sonine_index(i)]).collect());
+            scale.push(RBig::ONE / (&qq * pochhammer(&half_d, q)));
+        }
+        RightHandSides { state, rhs, scale }
+    }
+}
+
 impl<T: Scalar> MomentEquations<T> {
     /// The equations of `state` in `scheme` from the exact tensor evaluated at `alpha`.
     pub fn exact(
@@ -148,51 +188,32 @@ impl<T: Scalar> MomentEquations<T> {
         state: State,
         scheme: Scheme,
     ) -> Result<Self> {
+        let sides = RightHandSides::new(dim, moments.truncation, state);
+        Self::assemble(moments, &sides, scheme)
+    }
+
+    /// The equations from collision moments at one alpha and the right-hand sides of their
+    /// state (of the same truncation).
+    pub fn assemble(
+        moments: &CollisionMoments<T>,
+        sides: &RightHandSides,
+        scheme: Scheme,
+    ) -> Result<Self> {
         if scheme == Scheme::Nonlinear && moments.scope == Scope::Linear {
             return Err(SonineError::invalid(
                 "scheme",
                 "the nonlinear scheme needs a tensor built with Scope::Quadratic",
             ));
         }
-        let truncation = moments.truncation;
-        let order = truncation.order;
-        let n = truncation.unknowns() + 1;
-        let mu = moments.mu.clone();
-        let cooling = moments.cooling.clone();
-        let frequency = moments.frequency.clone();
-        let basis = SonineBasis::new(dim, truncation);
-        let d = dim.value();
-        let half_d = d / RBig::from(2);
-        let mut rhs = Vec::with_capacity(order - 1);
-        let mut scale = Vec::with_capacity(order - 1);
-        for q in 2..=order {
-            let qq = RBig::from(q);
-            let (factor, form) = match state {
-                // (mu_2 / d) p <c^p>,  p = 2q
-                State::Cooling => (RBig::from(2) * &qq / d, basis.moment_form(q)),
-                // (mu_2 / 2d) p (p + d - 2) <c^(p-2)>
-                State::Heated => (
-                    &qq * (RBig::from(2) * &qq + d - RBig::from(2)) / d,
-                    basis.moment_form(q - 1),
-                ),
-            };
-            rhs.push(
-                (0..n)
-                    .map(|i| T::from_rational(&(&factor * &form[sonine_index(i)])))
-                    .collect(),
-            );
-            scale.push(T::from_rational(
-                &(RBig::ONE / (&qq * pochhammer(&half_d, q))),
-            ));
-        }
+        let convert = |v: &[RBig]| -> Vec<T> { v.iter().map(T::from_rational).collect() };
         Ok(MomentEquations {
-            state,
+            state: sides.state,
             scheme,
-            mu,
-            cooling,
-            frequency,
-            rhs,
-            scale,
+            mu: moments.mu.clone(),
+            cooling: moments.cooling.clone(),
+            frequency: moments.frequency.clone(),
+            rhs: sides.rhs.iter().map(|r| convert(r)).collect(),
+            scale: convert(&sides.scale),
         })
     }
 

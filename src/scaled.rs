@@ -41,7 +41,7 @@ impl Ring {
         Ring { base, powers }
     }
 
-    fn power(&self, n: usize) -> &IBig {
+    pub fn power(&self, n: usize) -> &IBig {
         &self.powers[n]
     }
 
@@ -70,13 +70,16 @@ impl Ring {
         }
     }
 
-    /// Sum of terms.
-    pub fn sum(&self, terms: &[Scaled]) -> Scaled {
-        let exp = terms.iter().map(|t| t.exp).max().unwrap_or(0);
-        let num = terms
-            .iter()
-            .filter(|t| t.num != IBig::ZERO)
-            .fold(IBig::ZERO, |acc, t| acc + &t.num * self.power(exp - t.exp));
+    /// `sum_t x_t y_t`, exponents aligned once to the largest.
+    pub fn dot<'a>(&self, pairs: impl Iterator<Item = (&'a Scaled, &'a Scaled)> + Clone) -> Scaled {
+        let exp = pairs.clone().map(|(x, y)| x.exp + y.exp).max().unwrap_or(0);
+        let num = pairs.fold(IBig::ZERO, |acc, (x, y)| {
+            if x.num == IBig::ZERO || y.num == IBig::ZERO {
+                acc
+            } else {
+                acc + &x.num * &y.num * self.power(exp - x.exp - y.exp)
+            }
+        });
         Scaled { num, exp }
     }
 
@@ -123,7 +126,8 @@ mod tests {
         let x = RBig::from_parts(5.into(), 36u8.into());
         let y = RBig::from_parts((-7).into(), 12u8.into());
         let (sx, sy) = (ring.element(&x), ring.element(&y));
-        let s = ring.sum(&[sx.clone(), Ring::mul(&sx, &sy)]);
+        let one = Ring::integer(IBig::ONE);
+        let s = ring.dot([(&sx, &one), (&sx, &sy)].into_iter());
         let back = ring.to_rationals(
             &ScaledPoly {
                 nums: vec![s.num],

@@ -17,7 +17,7 @@
 use crate::collision::{CollisionMoments, CollisionTensor};
 use crate::dense::{Lu, solve_dense};
 use crate::derived::Derived;
-use crate::equations::{MomentEquations, Scheme, State};
+use crate::equations::{MomentEquations, RightHandSides, Scheme, State};
 use crate::error::{Result, SonineError};
 use crate::method::Method;
 use crate::params::{Dimension, Restitution, Truncation, to_f64};
@@ -260,8 +260,13 @@ impl Expansion {
                             start,
                         )?;
                         if let Some(x) = &solution.coefficients {
-                            let assessed =
-                                assess::<fx128>(&exact, self.state, self.scheme, a, x, 106, false)?;
+                            let checked = MomentEquations::<fx128>::exact(
+                                &exact,
+                                self.state,
+                                self.scheme,
+                                a,
+                            )?;
+                            let assessed = assess(&checked, a, x, 106, false)?;
                             solution.digits = Some(assessed.digits);
                             solution.errors = Some(assessed.errors);
                             if let Some(unresolved) = unresolved(&solution, a) {
@@ -817,22 +822,42 @@ impl Continuation {
     /// of the solution, so that a coefficient crossing zero (`a_2` near `1/sqrt 2`) is printed.
     fn finish(
         &self,
-        tensor: &CollisionTensor,
-        state: State,
+        branch: &Branch,
         alpha: &Restitution,
         x: &[f64],
         iterations: u64,
     ) -> Result<Solution> {
-        let at = |bits: usize| assess_at(tensor, state, alpha, x, bits);
+        // one exact evaluation: in double-double for the check, its leading parts the f64
+        // equations (each the correctly rounded entry)
+        let exact = branch.tensor.at::<fx128>(alpha);
+        let checked = MomentEquations::assemble(&exact, &branch.sides, Scheme::Nonlinear)?;
+        let at = |bits: usize| match bits {
+            53 => assess(&checked, alpha, x, 106, false),
+            106 => assess(&checked, alpha, x, 106, true),
+            _ => wide::at_width(bits, || {
+                let wide = MomentEquations::<Wide>::assemble(
+                    &branch.tensor.at(alpha),
+                    &branch.sides,
+                    Scheme::Nonlinear,
+                )?;
+                assess(&wide, alpha, x, bits, true)
+            }),
+        };
         let (assessed, bits) = match self.precision.bits() {
             Some(bits) => (at(bits)?, bits),
             None => adaptive(at)?,
         };
-        let equations = MomentEquations::<f64>::exact(tensor, state, Scheme::Nonlinear, alpha)?;
+        let equations =
+            MomentEquations::assemble(&leading_parts(&exact), &branch.sides, Scheme::Nonlinear)?;
         let solution = Solution {
             alpha: alpha.clone(),
             status: Status::Converged,
-            derived: Some(Derived::of(&equations, &assessed.x, tensor.dim(), alpha)),
+            derived: Some(Derived::of(
+                &equations,
+                &assessed.x,
+                branch.tensor.dim(),
+                alpha,
+            )),
             residual: Some(max_norm(&equations.residual(&assessed.x))),
             coefficients: Some(assessed.x),
             exact: None,
@@ -842,6 +867,45 @@ impl Continuation {
             bits: Some(bits),
         };
         Ok(unresolved(&solution, alpha).unwrap_or(solution))
+    }
+}
+
+/// The tensor and the right-hand sides of one continuation, shared by all its steps.
+struct Branch<'a> {
+    tensor: &'a CollisionTensor,
+    sides: RightHandSides,
+}
+
+impl Branch<'_> {
+    /// The `f64` equations at an intermediate alpha ([`CollisionTensor::at_rounded`]).
+    fn equations(&self, alpha: &Restitution) -> Result<MomentEquations<f64>> {
+        MomentEquations::assemble(
+            &self.tensor.at_rounded(alpha),
+            &self.sides,
+            Scheme::Nonlinear,
+        )
+    }
+
+    /// The double-double equations at `alpha`, exact to double-double.
+    fn double_double(&self, alpha: &Restitution) -> Result<MomentEquations<fx128>> {
+        MomentEquations::assemble(&self.tensor.at(alpha), &self.sides, Scheme::Nonlinear)
+    }
+}
+
+/// The `f64` moments whose entries are the leading parts of double-double moments converted
+/// from exact rationals (the correctly rounded entries).
+fn leading_parts(moments: &CollisionMoments<fx128>) -> CollisionMoments<f64> {
+    let lead = |m: &Vec<Vec<fx128>>| -> Vec<Vec<f64>> {
+        m.iter()
+            .map(|row| row.iter().map(|v| v.0).collect())
+            .collect()
+    };
+    CollisionMoments {
+        truncation: moments.truncation,
+        scope: moments.scope,
+        mu: moments.mu.iter().map(lead).collect(),
+        cooling: lead(&moments.cooling),
+        frequency: lead(&moments.frequency),
     }
 }
 
@@ -865,13 +929,12 @@ impl Continuation {
         order.sort_by(|&i, &j| alphas[j].cmp(&alphas[i]));
         let mut out: Vec<Option<Solution>> = vec![None; alphas.len()];
 
-        let unknowns = tensor.truncation().unknowns();
-        let elastic = MomentEquations::<f64>::exact(
+        let branch = Branch {
             tensor,
-            state,
-            Scheme::Nonlinear,
-            &Restitution::elastic(),
-        )?;
+            sides: RightHandSides::new(tensor.dim(), tensor.truncation(), state),
+        };
+        let unknowns = tensor.truncation().unknowns();
+        let elastic = branch.equations(&Restitution::elastic())?;
         let origin = vec![0.0; unknowns];
         let det_sign = determinant_sign(&elastic, &origin);
         if det_sign == 0.0 || det_sign.is_nan() {
@@ -884,7 +947,7 @@ impl Continuation {
                     let moments = tensor.at::<f64>(a);
                     let s = solve_moments(&moments, tensor.dim(), state, Scheme::Nonlinear, a)?;
                     match &s.coefficients {
-                        Some(x) => self.finish(tensor, state, a, x, s.iterations),
+                        Some(x) => self.finish(&branch, a, x, s.iterations),
                         None => Ok(s),
                     }
                 })
@@ -896,12 +959,9 @@ impl Continuation {
             x: origin,
         };
         let mut previous: Option<BranchPoint> = None;
-        // where the branch ends, and whether it ends in a confirmed fold
+        // where the branch ends, and whether it ends in a located fold
         let mut lost: Option<Status> = None;
         let mut step = self.max_step.clone();
-        let elastic_sigma = smallest_singular_value(&elastic, &current.x);
-        // a sign change of the Jacobian's determinant since the last accepted point
-        let mut sign_changed = false;
 
         for &index in &order {
             let target = &alphas[index];
@@ -915,8 +975,7 @@ impl Continuation {
                 let h = if gap < step { gap } else { step.clone() };
                 let next_alpha = &current.alpha - &h;
                 let next = Restitution::new(next_alpha.clone())?;
-                let equations =
-                    MomentEquations::<f64>::exact(tensor, state, Scheme::Nonlinear, &next)?;
+                let equations = branch.equations(&next)?;
                 let guess = predict(&current, previous.as_ref(), &next_alpha);
                 let mut outcome = newton_to_floor(
                     &equations,
@@ -929,7 +988,7 @@ impl Continuation {
                     // the f64 residual's rounding floor can lie above the tolerance at high
                     // order: Newton in double-double from where f64 stalled, accepted only as
                     // a polish of that point (never a jump to another root)
-                    outcome = double_double_newton(tensor, state, &next, outcome.x);
+                    outcome = double_double_newton(&branch.double_double(&next)?, &next, outcome.x);
                 }
                 let sign = determinant_sign(&equations, &outcome.x);
                 if outcome.converged && sign == current.det_sign {
@@ -945,35 +1004,21 @@ impl Continuation {
                     if h == step && step < self.max_step {
                         step = &step * RBig::from(2);
                     }
-                    sign_changed = false;
                 } else {
-                    sign_changed |= outcome.converged && sign != current.det_sign;
                     step = &h / RBig::from(2);
                     if step < self.min_step {
-                        // a fold is claimed only where it is confirmed: located by Newton on
-                        // the extended system within 0.05 below, or, if that fails, the
-                        // Jacobian's determinant changes sign across the step or its smallest
-                        // singular value has fallen tenfold from alpha = 1 (f64 Newton gives up
-                        // some way before the fold itself, where that value is still falling
-                        // as the square root of the distance)
-                        let here = MomentEquations::<f64>::exact(
-                            tensor,
-                            state,
-                            Scheme::Nonlinear,
-                            &Restitution::new(current.alpha.clone())?,
-                        )?;
-                        let sigma = smallest_singular_value(&here, &current.x);
+                        // a fold is claimed only where it is located: by Newton on the
+                        // extended system (in double-double), within 0.05 below the last
+                        // point followed — the same fold for every alpha grid; otherwise the
+                        // continuation failed (a sign change of an f64 determinant or a small
+                        // f64 singular value is no evidence at high order, where the
+                        // Jacobian's condition passes 1e16)
                         let last = to_f64(&current.alpha);
-                        // where exactly: Newton on the extended system from the last point
-                        // followed (the same fold for every alpha grid)
                         let located = crate::fold::moore_spence(tensor, state, last, &current.x)?
                             .map(|f| f.alpha)
                             .filter(|a| *a <= last + 1e-9 && *a >= last - 0.05);
                         lost = Some(match located {
                             Some(at) => Status::BranchLost { at },
-                            None if sign_changed || sigma < 1e-1 * elastic_sigma => {
-                                Status::BranchLost { at: last }
-                            }
                             None => Status::NotConverged,
                         });
                         break;
@@ -982,7 +1027,7 @@ impl Continuation {
             }
             out[index] = Some(match &lost {
                 Some(status) => Solution::failed(target, beyond_reach(status, target), iterations),
-                None => self.finish(tensor, state, target, &current.x, iterations)?,
+                None => self.finish(&branch, target, &current.x, iterations)?,
             });
         }
         out.into_iter()
@@ -1058,25 +1103,6 @@ fn fewest_digits(errors: &[f64], x: &[f64]) -> f64 {
         .fold(F64_DIGITS, f64::min)
 }
 
-/// [`assess`] of a nonlinear row at `bits`: checked in double-double at 53 (an `f64` row),
-/// refined and checked in double-double at 106, in [`Wide`] floats of that width above.
-fn assess_at(
-    tensor: &CollisionTensor,
-    state: State,
-    alpha: &Restitution,
-    x: &[f64],
-    bits: usize,
-) -> Result<Assessed> {
-    let scheme = Scheme::Nonlinear;
-    match bits {
-        53 => assess::<fx128>(tensor, state, scheme, alpha, x, 106, false),
-        106 => assess::<fx128>(tensor, state, scheme, alpha, x, 106, true),
-        _ => wide::at_width(bits, || {
-            assess::<Wide>(tensor, state, scheme, alpha, x, bits, true)
-        }),
-    }
-}
-
 /// [`Precision::Adaptive`]: the `f64` row if it has [`ADAPTIVE_DIGITS`] correct digits, else
 /// the double-double row if it has, else rows at the width that the double-double row's
 /// shortfall calls for, doubled up to [`MAX_BITS`]. Returns the row and the bits used.
@@ -1109,8 +1135,8 @@ fn adaptive(at: impl Fn(usize) -> Result<Assessed>) -> Result<(Assessed, usize)>
 /// Decimal digits of double-double.
 const DOUBLE_DOUBLE_DIGITS: f64 = 32.0;
 
-/// Check `x` against the exact equations of `scheme` at `alpha` evaluated in `T`, a
-/// `bits`-bit arithmetic: with `refine` first refine it by Newton in `T`; then bound the error
+/// Check `x` against the equations `eq` at `alpha` (the exact tensor evaluated in `T`, a
+/// `bits`-bit arithmetic): with `refine` first refine it by Newton in `T`; then bound the error
 /// of each coefficient by the Newton correction `δ = -J^{-1} R` at the final point and the
 /// rounding of the residual it is computed from: `errors_k = 2 |δ_k| + sum_j |J^{-1}|_{kj}
 /// ρ_j` with `ρ_j = 2^{5-bits}` times the size of the terms summed into `R_j`
@@ -1118,15 +1144,12 @@ const DOUBLE_DOUBLE_DIGITS: f64 = 32.0;
 /// rounding floor (condition times `2^-bits` near one) the correction is itself mostly rounding,
 /// and the second term is what keeps the bar honest.
 fn assess<T: Scalar>(
-    tensor: &CollisionTensor,
-    state: State,
-    scheme: Scheme,
+    eq: &MomentEquations<T>,
     alpha: &Restitution,
     x: &[f64],
     bits: usize,
     refine: bool,
 ) -> Result<Assessed> {
-    let eq = MomentEquations::<T>::exact(tensor, state, scheme, alpha)?;
     let from_f64 = |v: f64| T::from_rational(&RBig::try_from(v).unwrap_or(RBig::ZERO));
     let mut xd: Vec<T> = x.iter().map(|v| from_f64(*v)).collect();
     let singular = || {
@@ -1205,12 +1228,11 @@ fn assess<T: Scalar>(
 /// last correction has left at least [`DOUBLE_DOUBLE_NEWTON_DIGITS`] digits in every
 /// coefficient and the root is within `1e-6` (relative) of `guess`.
 fn double_double_newton(
-    tensor: &CollisionTensor,
-    state: State,
+    equations: &MomentEquations<fx128>,
     alpha: &Restitution,
     guess: Vec<f64>,
 ) -> NewtonOutcome {
-    match assess::<fx128>(tensor, state, Scheme::Nonlinear, alpha, &guess, 106, true) {
+    match assess(equations, alpha, &guess, 106, true) {
         Ok(row)
             if row.digits >= DOUBLE_DOUBLE_NEWTON_DIGITS
                 && relative_difference(&row.x, &guess) < 1e-6 =>
@@ -1261,14 +1283,6 @@ fn beyond_reach(status: &Status, target: &Restitution) -> Status {
     match status {
         Status::BranchLost { at } if target.to_f64() >= *at => Status::NotConverged,
         other => other.clone(),
-    }
-}
-
-/// The smallest singular value of the Jacobian at `x` (0 if the SVD fails).
-fn smallest_singular_value(equations: &MomentEquations<f64>, x: &[f64]) -> f64 {
-    match to_mat(&equations.jacobian(x)).singular_values() {
-        Ok(sv) => sv.iter().fold(f64::INFINITY, |l, v| l.min(*v)),
-        Err(_) => 0.0,
     }
 }
 

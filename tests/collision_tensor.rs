@@ -305,3 +305,25 @@ fn tensor_entries_match_nested_quadrature() {
         }
     }
 }
+
+/// The continuation's fast evaluation (Horner in double-double on coefficients converted once)
+/// gives the correctly rounded `f64` of every entry: equal, entry by entry, to the exact
+/// evaluation rounded once, at N = 20 (d = 2, 3) on a grid of alphas including the ends.
+#[test]
+fn rounded_evaluation_is_the_exact_one_rounded() {
+    for d in [2u32, 3] {
+        let tensor = CollisionTensor::build(
+            &Dimension::integer(d).unwrap(),
+            Truncation::new(20).unwrap(),
+            Scope::Quadratic,
+        );
+        let mut alphas = sonine::Restitution::parse_list("0:0.0625:1").unwrap();
+        alphas.extend(sonine::Restitution::parse_list("0.3,0.7071067811865476,0.99").unwrap());
+        for alpha in alphas {
+            assert!(
+                tensor.at_rounded(&alpha) == tensor.at::<f64>(&alpha),
+                "d = {d}, alpha = {alpha}"
+            );
+        }
+    }
+}
