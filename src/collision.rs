@@ -47,6 +47,7 @@ use crate::scaled::{Ring, Scaled, ScaledPoly};
 use dashu::integer::{IBig, UBig};
 use dashu::rational::RBig;
 use faer::fx128;
+use rayon::prelude::*;
 
 /// Which entries of the tensor a scheme needs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -119,9 +120,9 @@ impl Layout {
     /// matrix `W[i][j] = monomial(i, j)` (symmetric, computed once per pair).
     fn transform(
         &self,
-        moments: &mut GaussianMoments,
+        moments: &GaussianMoments,
         scale: IBig,
-        monomial: &mut dyn FnMut(&mut GaussianMoments, usize, usize) -> ScaledPoly,
+        monomial: &(dyn Fn(&GaussianMoments, usize, usize) -> ScaledPoly + Sync),
     ) -> Vec<Option<AlphaPoly>> {
         let n = self.n;
         // the symmetric monomial matrix, at `i.min(j) * n_monomials + i.max(j)`
@@ -153,6 +154,25 @@ impl Layout {
             }
         }
         row
+    }
+
+    /// The monomial pairs `(i, j)` the transform reads (each once, `i <= j`).
+    fn pairs(&self) -> Vec<(usize, usize)> {
+        let monomials = self.sonine.len();
+        let mut seen = vec![false; monomials * monomials];
+        let mut pairs = Vec::new();
+        for (&k, ls) in self.rows.iter().zip(&self.columns) {
+            let Some(&l_max) = ls.last() else { continue };
+            for j in 0..=l_max {
+                for i in 0..=k {
+                    let (a, b) = (i.min(j), i.max(j));
+                    if !std::mem::replace(&mut seen[a * monomials + b], true) {
+                        pairs.push((a, b));
+                    }
+                }
+            }
+        }
+        pairs
     }
 }
 
@@ -220,10 +240,24 @@ impl CollisionTensor {
             columns,
             n,
         };
+        // every Gaussian average the transforms read, computed once (the memo is recursive
+        // and sequential); then the transforms of the N moments in parallel, reading it
+        let pairs = layout.pairs();
+        for q in 1..=order {
+            for &(i, j) in &pairs {
+                moments.prepare_gain_minus_loss(i, j, q);
+                moments.prepare_gain_minus_loss(j, i, q);
+            }
+        }
+        for &(i, j) in &pairs {
+            moments.d(i, j, 0, 0);
+        }
+        let moments = moments;
         let entries: Vec<Vec<Option<AlphaPoly>>> = (1..=order)
+            .into_par_iter()
             .map(|q| {
                 // W_q[i][j] = V_q[i][j] + V_q[j][i]; M = -(1/2) S W S^T
-                layout.transform(&mut moments, IBig::from(-2), &mut |m, i, j| {
+                layout.transform(&moments, IBig::from(-2), &|m, i, j| {
                     let mut sum = m.gain_minus_loss(i, j, q);
                     let other = m.gain_minus_loss(j, i, q);
                     m.ring
@@ -233,9 +267,10 @@ impl CollisionTensor {
             })
             .collect();
         // collision frequency: F = S E[A^i B^j] S^T (E[A^i B^j] is symmetric under u -> -u)
-        let frequency = layout.transform(&mut moments, IBig::ONE, &mut |m, i, j| {
-            let d = m.d(i, j, 0, 0);
-            let d = m.d.values[d].as_ref().expect("computed");
+        let frequency = layout.transform(&moments, IBig::ONE, &|m, i, j| {
+            let d = m.d.values[m.d.index(i.min(j), i.max(j), 0)]
+                .as_ref()
+                .expect("prepared");
             ScaledPoly {
                 nums: vec![d.num.clone()],
                 exp: d.exp,
@@ -374,29 +409,31 @@ fn factorial_int(n: usize) -> IBig {
     (1..=n).fold(IBig::ONE, |acc, j| acc * IBig::from(j))
 }
 
-/// A memo over keys `(x, y, e, f)` with `f <= e <= e_max`, stored densely (the keys are the
-/// recursion's small integers: an index, not a hash).
+/// A memo over keys `(x, y, z)` of the recursion's small integers, stored densely (an index,
+/// not a hash).
 struct Memo<T> {
     values: Vec<Option<T>>,
     ny: usize,
-    nef: usize,
+    nz: usize,
 }
 
 impl<T> Memo<T> {
-    fn new(nx: usize, ny: usize, e_max: usize) -> Self {
-        let nef = (e_max + 1) * (e_max + 2) / 2;
+    fn new(nx: usize, ny: usize, nz: usize) -> Self {
         Memo {
-            values: std::iter::repeat_with(|| None)
-                .take(nx * ny * nef)
-                .collect(),
+            values: std::iter::repeat_with(|| None).take(nx * ny * nz).collect(),
             ny,
-            nef,
+            nz,
         }
     }
 
-    fn index(&self, x: usize, y: usize, e: usize, f: usize) -> usize {
-        (x * self.ny + y) * self.nef + e * (e + 1) / 2 + f
+    fn index(&self, x: usize, y: usize, z: usize) -> usize {
+        (x * self.ny + y) * self.nz + z
     }
+}
+
+/// The index of `(e, f)`, `f <= e`, among such pairs.
+fn pair(e: usize, f: usize) -> usize {
+    e * (e + 1) / 2 + f
 }
 
 /// The Gaussian averages of the reduction, in `Z[1/b]`, memoized.
@@ -419,7 +456,7 @@ struct GaussianMoments {
     e_hat: Memo<Scaled>,
     d1: Memo<Scaled>,
     d: Memo<Scaled>,
-    /// `F(a, b, e)` at `(a, b, e, 0)`.
+    /// `F(a, b, e)`.
     f: Memo<ScaledPoly>,
 }
 
@@ -496,20 +533,29 @@ impl GaussianMoments {
             half: half_powers,
             alpha_basis,
             uv: vec![vec![None; nb]; na],
-            e_hat: Memo::new(na, nb, order),
-            d1: Memo::new(na, nb, order),
-            d: Memo::new(na, nb, order),
-            f: Memo::new(na, nb, order),
+            e_hat: Memo::new(na, nb, pair(order + 1, 0)),
+            d1: Memo::new(na, nb, pair(order + 1, 0)),
+            d: Memo::new(na, nb, pair(order + 1, 0)),
+            f: Memo::new(na, nb, order + 1),
         }
     }
 
-    /// `V_q[i][j] = E[A^i B^j (A*^q - A^q)] = sum_{e=1..q} C(q,e) F(i+q-e, j, e)`.
-    fn gain_minus_loss(&mut self, i: usize, j: usize, q: usize) -> ScaledPoly {
+    /// Compute every `F` that [`GaussianMoments::gain_minus_loss`] reads for `(i, j, q)`.
+    fn prepare_gain_minus_loss(&mut self, i: usize, j: usize, q: usize) {
+        for e in 1..=q {
+            self.f(i + q - e, j, e);
+        }
+    }
+
+    /// `V_q[i][j] = E[A^i B^j (A*^q - A^q)] = sum_{e=1..q} C(q,e) F(i+q-e, j, e)`, from the
+    /// `F`s computed by [`GaussianMoments::prepare_gain_minus_loss`].
+    fn gain_minus_loss(&self, i: usize, j: usize, q: usize) -> ScaledPoly {
         let mut total = ScaledPoly::default();
         for e in 1..=q {
-            let k = self.f(i + q - e, j, e);
             let c = Ring::integer(self.binomial[q][e].clone());
-            let f = self.f.values[k].as_ref().expect("just computed");
+            let f = self.f.values[self.f.index(i + q - e, j, e)]
+                .as_ref()
+                .expect("prepared");
             self.ring.add_scaled(&mut total, &c, f);
         }
         total
@@ -518,7 +564,7 @@ impl GaussianMoments {
     /// `F(a,b,e) = E[A^a B^b δ^e]
     ///  = (-1)^e sum_f C(e,f) 2^-f D(a,b,e+f,e-f) (1+alpha)^e (1-alpha)^f`; returns its index.
     fn f(&mut self, a: usize, b: usize, e: usize) -> usize {
-        let k = self.f.index(a, b, e, 0);
+        let k = self.f.index(a, b, e);
         if self.f.values[k].is_some() {
             return k;
         }
@@ -531,7 +577,7 @@ impl GaussianMoments {
                 c.num = -c.num;
             }
             let c = Ring::mul(&c, &self.half[f]);
-            let basis = &self.alpha_basis[e * (e + 1) / 2 + f];
+            let basis = &self.alpha_basis[pair(e, f)];
             self.ring.add_scaled(&mut total, &c, basis);
         }
         self.f.values[k] = Some(total);
@@ -541,7 +587,7 @@ impl GaussianMoments {
     /// `D(a,b,e+f,e-f) = E[A^a B^b u^{e+f} v^{e-f}] = sum_s ρ_b[s] D1(a,s,e,f)`; returns its
     /// index.
     fn d(&mut self, a: usize, b: usize, e: usize, f: usize) -> usize {
-        let k = self.d.index(a, b, e, f);
+        let k = self.d.index(a, b, pair(e, f));
         if self.d.values[k].is_none() {
             for s in 0..=b {
                 self.d1(a, s, e, f);
@@ -550,7 +596,9 @@ impl GaussianMoments {
             let value = self.ring.dot((0..=b).map(|s| {
                 (
                     &self.rho[b][s],
-                    d1.values[d1.index(a, s, e, f)].as_ref().expect("computed"),
+                    d1.values[d1.index(a, s, pair(e, f))]
+                        .as_ref()
+                        .expect("computed"),
                 )
             }));
             self.d.values[k] = Some(value);
@@ -560,7 +608,7 @@ impl GaussianMoments {
 
     /// `D1(a,s,e,f) = E[A^a w2^s u^{e+f} v^{e-f}] = sum_r ρ_a[r] Ê(r,s,e,f)`.
     fn d1(&mut self, a: usize, s: usize, e: usize, f: usize) {
-        let k = self.d1.index(a, s, e, f);
+        let k = self.d1.index(a, s, pair(e, f));
         if self.d1.values[k].is_some() {
             return;
         }
@@ -571,7 +619,7 @@ impl GaussianMoments {
         let value = self.ring.dot((0..=a).map(|r| {
             (
                 &self.rho[a][r],
-                e_hat.values[e_hat.index(r, s, e, f)]
+                e_hat.values[e_hat.index(r, s, pair(e, f))]
                     .as_ref()
                     .expect("computed"),
             )
@@ -582,7 +630,7 @@ impl GaussianMoments {
     /// `Ê(r,s,e,f) = E[w1^r w2^s u^{e+f} v^{e-f}]
     ///  = 2^-(r+s) sum_κ c_{rs}[κ] ω(κ + e + f) ν(2r + 2s - κ + e - f)`.
     fn e_hat(&mut self, r: usize, s: usize, e: usize, f: usize) {
-        let k = self.e_hat.index(r, s, e, f);
+        let k = self.e_hat.index(r, s, pair(e, f));
         if self.e_hat.values[k].is_some() {
             return;
         }
