@@ -74,7 +74,7 @@ pub struct CollisionTensor {
     /// distribution is `sum_{k,l} a_k a_l F[k][l]` (`eq:omega2` at first order, N = 2).
     frequency: Vec<Option<AlphaPoly>>,
     /// The entries' coefficients in double-double, converted on first use by
-    /// [`CollisionTensor::at_rounded`].
+    /// [`CollisionTensor::at_double_double`].
     rounded: std::sync::OnceLock<RoundedEntries>,
 }
 
@@ -353,13 +353,27 @@ impl CollisionTensor {
         }
     }
 
-    /// The tensor at one alpha in `f64`, by Horner's rule in double-double on coefficients
-    /// converted once: for the many intermediate alphas of a continuation, where the exact
-    /// evaluation of [`CollisionTensor::at`] (big-integer dot products and a gcd per entry)
-    /// would dominate. Horner's error, about `2 deg 2^-104 sum_k |c_k| alpha^k`, is far below
-    /// an `f64` ulp of every entry (`tests/collision_tensor.rs` finds it equal to `at::<f64>`
-    /// entry by entry), and the printed rows are evaluated exactly in any case.
+    /// The tensor at one alpha in double-double, by Horner's rule on coefficients converted
+    /// once: for the many intermediate alphas of a continuation, where the exact evaluation of
+    /// [`CollisionTensor::at`] (big-integer dot products and a gcd per entry) would dominate.
+    /// Horner's error is about `2 deg 2^-104 sum_k |c_k| alpha^k` per entry: far below an `f64`
+    /// ulp (see [`CollisionTensor::at_rounded`]), and the printed rows are evaluated exactly in
+    /// any case.
+    pub fn at_double_double(&self, alpha: &Restitution) -> CollisionMoments<fx128> {
+        self.horner(alpha, |v| v)
+    }
+
+    /// [`CollisionTensor::at_double_double`] rounded to `f64`: equal to `at::<f64>`, the exact
+    /// value rounded once, entry by entry (`tests/collision_tensor.rs`).
     pub fn at_rounded(&self, alpha: &Restitution) -> CollisionMoments<f64> {
+        self.horner(alpha, |v| v.0 + v.1)
+    }
+
+    fn horner<T: Scalar>(
+        &self,
+        alpha: &Restitution,
+        out: impl Fn(fx128) -> T,
+    ) -> CollisionMoments<T> {
         let rounded = self.rounded.get_or_init(|| {
             let convert = |entries: &[Option<AlphaPoly>]| -> Vec<Option<Vec<fx128>>> {
                 entries
@@ -381,9 +395,8 @@ impl CollisionTensor {
             }
         });
         let x: fx128 = crate::real::from_rational(alpha.value());
-        let horner = |c: &Vec<fx128>| -> f64 {
-            let v = c.iter().rev().fold(fx128::ZERO, |acc, ck| acc * x + *ck);
-            v.0 + v.1
+        let horner = |c: &Vec<fx128>| -> T {
+            out(c.iter().rev().fold(fx128::ZERO, |acc, ck| acc * x + *ck))
         };
         let n = self.truncation.unknowns() + 1;
         CollisionMoments {

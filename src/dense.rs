@@ -11,6 +11,8 @@ pub(crate) struct Lu<T> {
     lu: Vec<Vec<T>>,
     /// Row `i` of `P A` is row `permutation[i]` of `A`.
     permutation: Vec<usize>,
+    /// `det P`: `+1` or `-1`.
+    parity: f64,
 }
 
 impl<T: Scalar> Lu<T> {
@@ -18,12 +20,16 @@ impl<T: Scalar> Lu<T> {
     pub(crate) fn factor(mut a: Vec<Vec<T>>) -> Option<Self> {
         let n = a.len();
         let mut permutation: Vec<usize> = (0..n).collect();
+        let mut parity = 1.0;
         for col in 0..n {
             let pivot = (col..n)
                 .filter(|&r| a[r][col] != T::zero())
                 .max_by(|&r, &s| a[r][col].magnitude().total_cmp(&a[s][col].magnitude()))?;
             a.swap(col, pivot);
             permutation.swap(col, pivot);
+            if pivot != col {
+                parity = -parity;
+            }
             let pivot_row = a[col].clone();
             for row in a.iter_mut().skip(col + 1) {
                 if row[col] == T::zero() {
@@ -36,7 +42,35 @@ impl<T: Scalar> Lu<T> {
                 row[col] = factor;
             }
         }
-        Some(Lu { lu: a, permutation })
+        Some(Lu {
+            lu: a,
+            permutation,
+            parity,
+        })
+    }
+
+    /// `min |u_ii| / max |u_ii|`: a cheap lower estimate of how near `A` is to singular (a
+    /// value near the arithmetic's precision means its determinant's sign is not to be trusted).
+    pub(crate) fn pivot_ratio(&self) -> f64 {
+        let pivots = self
+            .lu
+            .iter()
+            .enumerate()
+            .map(|(i, row)| row[i].magnitude());
+        let (lo, hi) = pivots.fold((f64::INFINITY, 0.0f64), |(lo, hi), p| {
+            (lo.min(p), hi.max(p))
+        });
+        lo / hi
+    }
+
+    /// The sign of `det A` (`+1` or `-1`; the factorization exists only for a regular `A`).
+    pub(crate) fn determinant_sign(&self) -> f64 {
+        self.lu
+            .iter()
+            .enumerate()
+            .fold(self.parity, |sign, (i, row)| {
+                sign * row[i].to_f64().signum()
+            })
     }
 
     /// `A^{-1} b`.
@@ -72,17 +106,22 @@ mod tests {
     fn exact_solution_with_pivoting() {
         // the first pivot is zero: a row exchange is needed
         let r = |v: i64| RBig::from(v);
-        let a = vec![
-            vec![r(0), r(2), r(1)],
-            vec![r(1), r(1), r(0)],
-            vec![r(3), r(0), r(5)],
-        ];
+        let a_copy = || {
+            vec![
+                vec![r(0), r(2), r(1)],
+                vec![r(1), r(1), r(0)],
+                vec![r(3), r(0), r(5)],
+            ]
+        };
+        let a = a_copy();
         let x = vec![r(1), r(-2), r(3)];
         let b: Vec<RBig> = a
             .iter()
             .map(|row| row.iter().zip(&x).fold(r(0), |acc, (p, q)| acc + p * q))
             .collect();
         assert_eq!(solve_dense(a, b), Some(x));
+        // det = 0 (2 5 - 1 0) - 2 (1 5 - 0 3) + 1 (1 0 - 1 3) = -13
+        assert_eq!(Lu::factor(a_copy()).unwrap().determinant_sign(), -1.0);
         let singular = vec![vec![r(1), r(2)], vec![r(2), r(4)]];
         assert!(Lu::factor(singular).is_none());
     }

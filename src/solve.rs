@@ -886,11 +886,34 @@ impl Branch<'_> {
         )
     }
 
-    /// The double-double equations at `alpha`, exact to double-double.
+    /// The double-double equations at an intermediate alpha
+    /// ([`CollisionTensor::at_double_double`]).
     fn double_double(&self, alpha: &Restitution) -> Result<MomentEquations<fx128>> {
-        MomentEquations::assemble(&self.tensor.at(alpha), &self.sides, Scheme::Nonlinear)
+        MomentEquations::assemble(
+            &self.tensor.at_double_double(alpha),
+            &self.sides,
+            Scheme::Nonlinear,
+        )
+    }
+
+    /// The sign of the Jacobian's determinant at `x` (0 if singular): from the `f64` LU, or,
+    /// where its pivots span more than [`F64_SIGN_PIVOTS`] (the sign is then rounding), from
+    /// the double-double one.
+    fn determinant_sign(
+        &self,
+        equations: &MomentEquations<f64>,
+        alpha: &Restitution,
+        x: &[f64],
+    ) -> Result<f64> {
+        match Lu::factor(equations.jacobian(x)) {
+            Some(lu) if lu.pivot_ratio() > F64_SIGN_PIVOTS => Ok(lu.determinant_sign()),
+            _ => Ok(double_double_sign(&self.double_double(alpha)?, x).unwrap_or(0.0)),
+        }
     }
 }
+
+/// The smallest ratio of `f64` LU pivots at which the determinant's sign is taken from them.
+const F64_SIGN_PIVOTS: f64 = 1e-8;
 
 /// The `f64` moments whose entries are the leading parts of double-double moments converted
 /// from exact rationals (the correctly rounded entries).
@@ -936,7 +959,7 @@ impl Continuation {
         let unknowns = tensor.truncation().unknowns();
         let elastic = branch.equations(&Restitution::elastic())?;
         let origin = vec![0.0; unknowns];
-        let det_sign = determinant_sign(&elastic, &origin);
+        let det_sign = branch.determinant_sign(&elastic, &Restitution::elastic(), &origin)?;
         if det_sign == 0.0 || det_sign.is_nan() {
             // d = 1: elastic rods only exchange velocities, every distribution is stationary and
             // the Jacobian at (alpha = 1, a = 0) is singular — there is no branch to start from.
@@ -984,13 +1007,28 @@ impl Continuation {
                     1e-11,
                     self.max_iters,
                 );
-                if !outcome.converged && outcome.residual < STALL_RESIDUAL {
+                let mut sign = None;
+                if !outcome.converged {
                     // the f64 residual's rounding floor can lie above the tolerance at high
-                    // order: Newton in double-double from where f64 stalled, accepted only as
-                    // a polish of that point (never a jump to another root)
-                    outcome = double_double_newton(&branch.double_double(&next)?, &next, outcome.x);
+                    // order, or f64 Newton fail altogether (N >= 35): Newton in double-double
+                    // from where f64 stalled (or from the prediction), accepted only near its
+                    // start (never a jump to another root), its determinant's sign taken in
+                    // double-double too
+                    let start = if outcome.residual < STALL_RESIDUAL {
+                        outcome.x
+                    } else {
+                        guess.clone()
+                    };
+                    let dd = branch.double_double(&next)?;
+                    outcome = double_double_newton(&dd, &next, start);
+                    if outcome.converged {
+                        sign = double_double_sign(&dd, &outcome.x);
+                    }
                 }
-                let sign = determinant_sign(&equations, &outcome.x);
+                let sign = match sign {
+                    Some(sign) => sign,
+                    None => branch.determinant_sign(&equations, &next, &outcome.x)?,
+                };
                 if outcome.converged && sign == current.det_sign {
                     iterations = outcome.iterations;
                     previous = Some(std::mem::replace(
@@ -1226,7 +1264,7 @@ fn assess<T: Scalar>(
 
 /// Newton in double-double on the exact equations at `alpha` from `guess`: converged when the
 /// last correction has left at least [`DOUBLE_DOUBLE_NEWTON_DIGITS`] digits in every
-/// coefficient and the root is within `1e-6` (relative) of `guess`.
+/// coefficient and the root is within [`DOUBLE_DOUBLE_NEWTON_REACH`] (relative) of `guess`.
 fn double_double_newton(
     equations: &MomentEquations<fx128>,
     alpha: &Restitution,
@@ -1235,7 +1273,7 @@ fn double_double_newton(
     match assess(equations, alpha, &guess, 106, true) {
         Ok(row)
             if row.digits >= DOUBLE_DOUBLE_NEWTON_DIGITS
-                && relative_difference(&row.x, &guess) < 1e-6 =>
+                && relative_difference(&row.x, &guess) < DOUBLE_DOUBLE_NEWTON_REACH =>
         {
             NewtonOutcome {
                 converged: true,
@@ -1256,6 +1294,16 @@ fn double_double_newton(
 /// The largest scaled residual at which a stalled f64 Newton step is polished in
 /// double-double.
 const STALL_RESIDUAL: f64 = 1e-8;
+
+/// How far (relative) [`double_double_newton`] may move from its start: about the secant
+/// predictor's error at the largest step, far below the distance to any other root.
+const DOUBLE_DOUBLE_NEWTON_REACH: f64 = 1e-3;
+
+/// The sign of the Jacobian's determinant at `x` in double-double (`None` if singular).
+fn double_double_sign(equations: &MomentEquations<fx128>, x: &[f64]) -> Option<f64> {
+    let x: Vec<fx128> = x.iter().map(|v| fx128::from_f64(*v)).collect();
+    Lu::factor(equations.jacobian(&x)).map(|lu| lu.determinant_sign())
+}
 
 /// Correct digits at which [`double_double_newton`] counts as converged.
 const DOUBLE_DOUBLE_NEWTON_DIGITS: f64 = 8.0;
@@ -1284,8 +1332,4 @@ fn beyond_reach(status: &Status, target: &Restitution) -> Status {
         Status::BranchLost { at } if target.to_f64() >= *at => Status::NotConverged,
         other => other.clone(),
     }
-}
-
-fn determinant_sign(equations: &MomentEquations<f64>, x: &[f64]) -> f64 {
-    to_mat(&equations.jacobian(x)).determinant().signum()
 }
