@@ -73,6 +73,7 @@ pub mod poly;
 pub mod quadrature;
 pub mod real;
 pub mod report;
+pub mod request;
 pub mod roots;
 mod scaled;
 pub mod solve;

@@ -8,7 +8,7 @@ use sonine::method::Method;
 use sonine::report::OutputFile;
 use sonine::solve::{Expansion, Precision};
 use sonine::tail::TailExpansion;
-use sonine::{Dimension, Restitution, SonineError, Truncation};
+use sonine::{Dimension, Restitution, SonineError};
 use sonine::{convergence, report};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -360,37 +360,7 @@ impl BasisArgs {
         state: State,
         order: &str,
     ) -> sonine::Result<Option<TailExpansion>> {
-        match self.basis.as_str() {
-            "sonine" => {
-                if self.tail_scale.is_some() {
-                    return Err(SonineError::invalid(
-                        "tail-scale",
-                        "applies to --basis tail only",
-                    ));
-                }
-                Ok(None)
-            }
-            "tail" => {
-                let k = parse_count("order", order, 2)? as usize;
-                let expansion = TailExpansion::new(dim, state, k)?;
-                Ok(Some(match &self.tail_scale {
-                    None => expansion,
-                    Some(text) => {
-                        let scale = text.trim().parse::<f64>().map_err(|_| {
-                            SonineError::invalid(
-                                "tail-scale",
-                                format!("'{text}' is not a number in (0, 1000]"),
-                            )
-                        })?;
-                        expansion.with_tail_scale(scale)?
-                    }
-                }))
-            }
-            other => Err(SonineError::invalid(
-                "basis",
-                format!("unknown basis '{other}' (expected sonine or tail)"),
-            )),
-        }
+        sonine::request::tail_basis(&self.basis, self.tail_scale.as_deref(), dim, state, order)
     }
 }
 
@@ -422,90 +392,6 @@ fn tail_exit(solutions: &[sonine::tail::TailSolution]) -> ExitCode {
     )
 }
 
-/// A whole number in `[min, max]`, or an error naming the flag and the range.
-fn parse_range(flag: &'static str, text: &str, min: u64, max: u64) -> sonine::Result<u64> {
-    match text.trim().parse::<u64>() {
-        Ok(n) if (min..=max).contains(&n) => Ok(n),
-        _ => Err(SonineError::invalid(
-            flag,
-            format!("'{text}' is not a whole number in {min}..={max}"),
-        )),
-    }
-}
-
-fn parse_count(flag: &'static str, text: &str, min: u64) -> sonine::Result<u64> {
-    match text.trim().parse::<u64>() {
-        Ok(n) if n >= min => Ok(n),
-        _ => Err(SonineError::invalid(
-            flag,
-            format!("'{text}' is not a whole number >= {min}"),
-        )),
-    }
-}
-
-impl MethodArgs {
-    fn method(&self, truncation: Truncation) -> sonine::Result<Method> {
-        // a flag of another method is an error, not silently ignored
-        let not_for = |flag: &'static str, given: bool, method: &str| {
-            if given {
-                Err(SonineError::invalid(
-                    flag,
-                    format!("applies to --method {method} only"),
-                ))
-            } else {
-                Ok(())
-            }
-        };
-        let is = |name: &str| self.method == name;
-        not_for(
-            "nodes",
-            self.nodes.is_some() && !is("quadrature"),
-            "quadrature",
-        )?;
-        not_for(
-            "samples",
-            self.samples.is_some() && !is("montecarlo"),
-            "montecarlo",
-        )?;
-        not_for(
-            "seed",
-            self.seed.is_some() && !is("montecarlo"),
-            "montecarlo",
-        )?;
-        match self.method.as_str() {
-            "exact" => Ok(Method::Exact),
-            "quadrature" => Ok(Method::Quadrature {
-                nodes: match &self.nodes {
-                    Some(k) => {
-                        parse_range("nodes", k, 1, sonine::method::MAX_NODES as u64)? as usize
-                    }
-                    None => Method::exact_nodes(truncation),
-                },
-            }),
-            "montecarlo" => Ok(Method::MonteCarlo {
-                samples: parse_range(
-                    "samples",
-                    self.samples.as_deref().unwrap_or("100000"),
-                    sonine::montecarlo::MIN_SAMPLES,
-                    sonine::montecarlo::MAX_SAMPLES,
-                )?,
-                seed: parse_count("seed", self.seed.as_deref().unwrap_or("1"), 0)?,
-            }),
-            other => Err(SonineError::invalid(
-                "method",
-                format!("unknown method '{other}' (expected exact, quadrature or montecarlo)"),
-            )),
-        }
-    }
-}
-
-fn parse_order(text: &str) -> sonine::Result<Truncation> {
-    let order: usize = text.trim().parse().map_err(|_| {
-        SonineError::invalid("order", format!("'{text}' is not a whole number >= 2"))
-    })?;
-    Truncation::new(order)
-}
-
 fn run(cli: Cli) -> sonine::Result<ExitCode> {
     match cli.command {
         Command::Solve {
@@ -518,54 +404,28 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             basis,
             precision,
         } => {
-            let (dim, state) = (Dimension::parse(&dim)?, state.parse::<State>()?);
-            if let Some(tail) = basis.tail(&dim, state, &order)? {
-                if scheme.parse::<Scheme>()? != Scheme::Nonlinear {
-                    return Err(SonineError::invalid(
-                        "scheme",
-                        "the tail basis solves the full moment equations: use --scheme nonlinear",
-                    ));
-                }
-                if method.method != "exact" || method.nodes.is_some() {
-                    return Err(SonineError::invalid(
-                        "method",
-                        "the tail basis builds its own collision moments (quadrature in the collision frame): leave --method and --nodes out",
-                    ));
-                }
-                if precision
-                    .as_deref()
-                    .is_some_and(|p| p.trim() != "53" && p.trim() != "auto")
-                {
-                    return Err(SonineError::invalid(
-                        "precision",
-                        "the tail basis is solved in f64 only (its error bars come from the convergence in K)",
-                    ));
-                }
-                let solutions = tail.solve(&Restitution::parse_list(&alpha)?)?;
-                sonine::tail::table::write_solutions(std::io::stdout().lock(), &tail, &solutions)?;
-                return Ok(tail_exit(&solutions));
-            }
-            let truncation = parse_order(&order)?;
-            let expansion = Expansion {
+            let request = sonine::request::SolveRequest {
                 dim,
                 state,
-                scheme: scheme.parse::<Scheme>()?,
-                truncation,
-                method: method.method(truncation)?,
-                precision: precision
-                    .as_deref()
-                    .unwrap_or("auto")
-                    .parse::<Precision>()?,
+                scheme,
+                order,
+                alpha,
+                method: method.method,
+                nodes: method.nodes,
+                samples: method.samples,
+                seed: method.seed,
+                precision,
+                basis: basis.basis,
+                tail_scale: basis.tail_scale,
             };
-            if precision.is_some() && expansion.method != Method::Exact {
-                return Err(SonineError::invalid(
-                    "precision",
-                    "applies to --method exact only (the approximate methods are solved in f64 and assessed on the exact equations)",
-                ));
-            }
-            let alphas = Restitution::parse_list(&alpha)?;
-            let solutions = expansion.solve(&alphas)?;
-            report::write_solutions(std::io::stdout().lock(), &expansion, &solutions)?;
+            let rows = request.run()?;
+            rows.write(std::io::stdout().lock())?;
+            let solutions = match rows {
+                sonine::request::SolveRows::Tail(_, solutions) => {
+                    return Ok(tail_exit(&solutions));
+                }
+                sonine::request::SolveRows::Sonine(_, solutions) => solutions,
+            };
             let failed: Vec<&sonine::solve::Solution> =
                 solutions.iter().filter(|s| !s.converged()).collect();
             let mut remedies = Vec::new();
@@ -661,7 +521,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                 finish(csv_file, svg_file)?;
                 return Ok(tail_exit(&solutions));
             }
-            let truncation = parse_order(&order)?;
+            let truncation = sonine::request::order(&order)?;
             match over.as_str() {
                 "method" => {
                     let [alpha] = alphas.as_slice() else {
@@ -682,8 +542,10 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                         method: Method::Exact,
                         precision: Precision::Double,
                     };
-                    let settings =
-                        convergence::default_settings(truncation, parse_count("seed", &seed, 0)?);
+                    let settings = convergence::default_settings(
+                        truncation,
+                        sonine::request::count("seed", &seed, 0)?,
+                    );
                     let study = convergence::MethodStudy::run(&expansion, alpha, &settings)?;
                     csv_out(&|w| study.write(w))?;
                     match &summary_file {
@@ -739,10 +601,10 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             let search = sonine::roots::RootSearch::run(
                 &Dimension::parse(&dim)?,
                 state.parse::<State>()?,
-                parse_order(&order)?,
+                sonine::request::order(&order)?,
                 &Restitution::parse(&alpha)?,
-                parse_count("starts", &starts, 0)? as usize,
-                parse_count("seed", &seed, 0)?,
+                sonine::request::count("starts", &starts, 0)? as usize,
+                sonine::request::count("seed", &seed, 0)?,
             )?;
             search.write(std::io::stdout().lock())?;
             if let sonine::solve::Status::BranchLost { at } = search.branch.status {
@@ -794,7 +656,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                     sonine::distribution::Profile::tail(&tail, &solution, cmax, step)?
                 }
                 None => {
-                    let truncation = parse_order(&order)?;
+                    let truncation = sonine::request::order(&order)?;
                     let expansion = Expansion {
                         dim: dim.clone(),
                         state,
@@ -840,15 +702,15 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                 dim: Dimension::parse(&dim)?,
                 state: state.parse::<State>()?,
                 alpha: Restitution::parse(&alpha)?,
-                particles: parse_count("particles", &particles, 16)? as usize,
-                collisions_per_particle: parse_count(
+                particles: sonine::request::count("particles", &particles, 16)? as usize,
+                collisions_per_particle: sonine::request::count(
                     "collisions-per-particle",
                     &collisions_per_particle,
                     1,
                 )? as usize,
-                relaxation: parse_count("relaxation", &relaxation, 0)? as usize,
-                replicas: parse_count("replicas", &replicas, 1)? as usize,
-                seed: parse_count("seed", &seed, 0)?,
+                relaxation: sonine::request::count("relaxation", &relaxation, 0)? as usize,
+                replicas: sonine::request::count("replicas", &replicas, 1)? as usize,
+                seed: sonine::request::count("seed", &seed, 0)?,
             };
             let histogram_file = histogram.as_deref().map(OutputFile::prepare).transpose()?;
             let bar = indicatif::ProgressBar::new(setup.replicas as u64);
@@ -879,15 +741,15 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             order,
         } => {
             let size = sonine::compare::DsmcSize {
-                particles: parse_count("particles", &particles, 16)? as usize,
-                collisions_per_particle: parse_count(
+                particles: sonine::request::count("particles", &particles, 16)? as usize,
+                collisions_per_particle: sonine::request::count(
                     "collisions-per-particle",
                     &collisions_per_particle,
                     1,
                 )? as usize,
                 relaxation: 50,
-                replicas: parse_count("replicas", &replicas, 1)? as usize,
-                seed: parse_count("seed", &seed, 0)?,
+                replicas: sonine::request::count("replicas", &replicas, 1)? as usize,
+                seed: sonine::request::count("seed", &seed, 0)?,
             };
             let (dim, state) = (Dimension::parse(&dim)?, state.parse::<State>()?);
             let alphas = Restitution::parse_list(&alpha)?;
