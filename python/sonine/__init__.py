@@ -1,0 +1,241 @@
+"""sonine: the Sonine-polynomial expansion of the homogeneous Enskog-Boltzmann equation for
+granular gases (inelastic hard spheres and disks; van Noije & Ernst, Granular Matter 1, 1998),
+to any order, in any dimension, with a DSMC of the same equation as ground truth.
+
+The scaled distribution is expanded as ``f = phi [1 + sum_p a_p S_p(c^2)]`` (eq:expansion); the
+moment equations of the homogeneous cooling state (eq:mu2) and of the white-noise heated state
+(eq:rec1) are built exactly and solved to first order in the ``a``'s (the paper's ``linear``
+scheme) or with every term (``nonlinear``, Newton with continuation from alpha = 1).
+
+    >>> import sonine
+    >>> r = sonine.solve(dim=3, state="hcs", scheme="linear", order=2, alpha=[0])
+    >>> r.a                      # eq:a2 at alpha = 0: 16/81
+    array([[0.19753086]])
+
+Every function takes its settings like the command line (same names, same ranges, same
+messages: a bad value raises ``ValueError`` with the CLI's message) and returns what the CLI
+prints, as numpy arrays: NaN exactly where the CLI prints an empty cell.
+"""
+
+from __future__ import annotations
+
+import csv as _csv
+import io as _io
+from fractions import Fraction as _Fraction
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
+
+import numpy as _np
+
+from . import _core
+
+__all__ = ["Table", "Solution", "solve", "convergence", "dsmc", "paper"]
+
+Number = Union[int, float, str, _Fraction]
+
+
+def _text(x: Number) -> str:
+    """A setting as the CLI reads it: floats by their shortest repr (``0.1`` is the decimal
+    one tenth, as on the command line), fractions as ``p/q``."""
+    if isinstance(x, bool):
+        raise ValueError(f"{x!r} is not a number")
+    if isinstance(x, float):
+        return repr(x)
+    if isinstance(x, _Fraction):
+        return f"{x.numerator}/{x.denominator}" if x.denominator != 1 else str(x.numerator)
+    return str(x)
+
+
+def _alphas(alpha: Union[Number, Iterable[Number]]) -> str:
+    if isinstance(alpha, str):
+        return alpha
+    if isinstance(alpha, (int, float, _Fraction)) and not isinstance(alpha, bool):
+        return _text(alpha)
+    values = [_text(float(a)) if isinstance(a, _np.floating) else _text(a) for a in alpha]
+    if not values:
+        raise ValueError("--alpha: give at least one alpha")
+    return ",".join(values)
+
+
+def _cell(text: str) -> Any:
+    if text == "":
+        return _np.nan
+    if text in ("true", "false"):
+        return text == "true"
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+class Table:
+    """A table as the CLI prints it: ``columns`` maps each CSV header to a numpy array (floats
+    with NaN for empty cells, or strings/booleans for the text columns)."""
+
+    def __init__(self, text: str):
+        rows = list(_csv.reader(_io.StringIO(text)))
+        self.header: List[str] = rows[0] if rows else []
+        body = rows[1:]
+        self.columns: Dict[str, _np.ndarray] = {}
+        for j, name in enumerate(self.header):
+            cells = [_cell(r[j]) for r in body]
+            if all(isinstance(c, float) for c in cells):
+                self.columns[name] = _np.array(cells, dtype=float)
+            else:
+                self.columns[name] = _np.array(
+                    [("" if isinstance(c, float) and _np.isnan(c) else c) for c in cells],
+                    dtype=object,
+                )
+        self.csv = text
+
+    def __getitem__(self, name: str) -> _np.ndarray:
+        return self.columns[name]
+
+    def __len__(self) -> int:
+        return len(next(iter(self.columns.values()))) if self.columns else 0
+
+    def to_dict(self) -> Dict[str, list]:
+        """Plain lists per column."""
+        return {k: v.tolist() for k, v in self.columns.items()}
+
+    def to_pandas(self):
+        """A ``pandas.DataFrame`` (pandas is optional: imported only here)."""
+        import pandas
+
+        return pandas.DataFrame(self.columns)
+
+    def __repr__(self) -> str:
+        return f"<sonine.{type(self).__name__}: {len(self)} rows × {len(self.header)} columns>"
+
+
+def _stack(table: Table, prefix: str, suffix: str = "") -> _np.ndarray:
+    names = [
+        h
+        for h in table.header
+        if h.startswith(prefix) and h[len(prefix):len(h) - len(suffix)].isdigit()
+        and h.endswith(suffix)
+        and (suffix or "_" not in h)
+    ]
+    if not names:
+        return _np.empty((len(table), 0))
+    return _np.column_stack([table.columns[n].astype(float) for n in names])
+
+
+class Solution(Table):
+    """Rows of a solve, one per alpha (in the order given).
+
+    Attributes: ``alpha``, ``a`` (rows × (a_2 .. a_N), NaN where no solution), ``a_err`` (the
+    error bar of each coefficient), ``converged``, ``status``, ``digits`` (the fewest correct
+    digits over a row's coefficients), ``precision``, ``gamma_ratio`` (eq:gamma2),
+    ``omega_ratio`` (eq:omega2), ``temperature_ratio``, ``tail_A``, and ``exact`` (the exact
+    rational coefficients as ``fractions.Fraction`` for the exact linear scheme, else ``None``
+    per row).
+    """
+
+    def __init__(self, text: str, exact: Sequence[Optional[Sequence[tuple]]]):
+        super().__init__(text)
+        self.alpha = self.columns["alpha"].astype(float)
+        self.a = _stack(self, "a")
+        self.a_err = _stack(self, "a", "_err")
+        self.converged = _np.array([bool(c) for c in self.columns["converged"]])
+        self.status = self.columns["status"]
+        self.digits = self.columns["digits"].astype(float)
+        self.precision = self.columns.get("precision")
+        for name in ("gamma_ratio", "omega_ratio", "temperature_ratio", "tail_A"):
+            if name in self.columns:
+                setattr(self, name, self.columns[name].astype(float))
+        self.exact = [
+            None if row is None else [_Fraction(int(n), int(d)) for n, d in row]
+            for row in exact
+        ]
+
+
+def solve(
+    dim: Number = 3,
+    state: str = "hcs",
+    scheme: str = "linear",
+    order: int = 2,
+    alpha: Union[Number, Iterable[Number]] = 0.5,
+    method: str = "exact",
+    precision: Optional[Union[int, str]] = None,
+    basis: Optional[str] = None,
+    nodes: Optional[int] = None,
+    samples: Optional[int] = None,
+    seed: Optional[int] = None,
+    tail_scale: Optional[float] = None,
+) -> Solution:
+    """Solve the truncated moment equations at every alpha (the ``solve`` command).
+
+    ``dim`` any dimension (``3``, ``2``, ``"5/2"``); ``state`` ``"hcs"`` (eq:mu2) or
+    ``"heated"`` (eq:rec1); ``scheme`` ``"linear"`` (the paper's, exact rationals) or
+    ``"nonlinear"``; ``order`` N (the degree K with ``basis="tail"``); ``alpha`` a number, a
+    sequence or numpy array, or a CLI range ``"0:0.01:1"``; ``method`` ``"exact"``,
+    ``"quadrature"`` (``nodes``) or ``"montecarlo"`` (``samples``, ``seed``); ``precision``
+    ``"auto"``, 53, 106 or any width in bits; ``basis`` ``"sonine"`` or ``"tail"``.
+    """
+    opt = lambda x: None if x is None else _text(x)  # noqa: E731
+    text, exact = _core.solve(
+        _text(dim),
+        state,
+        scheme,
+        _text(order),
+        _alphas(alpha),
+        method,
+        nodes=opt(nodes),
+        samples=opt(samples),
+        seed=opt(seed),
+        precision=opt(precision),
+        basis=basis or "sonine",
+        tail_scale=opt(tail_scale),
+    )
+    return Solution(text, exact)
+
+
+def convergence(
+    dim: Number = 3,
+    state: str = "hcs",
+    order: int = 12,
+    alpha: Union[Number, Iterable[Number]] = 0.5,
+) -> Table:
+    """How ``a_p`` and ``gamma_ratio`` change with the truncation order 2..N in both schemes,
+    with the verdict, the best order and the estimate per alpha (``convergence --over
+    order``)."""
+    return Table(_core.convergence(_text(dim), state, _text(order), _alphas(alpha)))
+
+
+class DsmcResult(Table):
+    """A DSMC run: the measured ``a_2 .. a_4`` with errors and the speed histogram
+    (``histogram``: a :class:`Table` of ``c`` bins and ``f/phi``)."""
+
+    def __init__(self, text: str, histogram: str):
+        super().__init__(text)
+        self.histogram = Table(histogram)
+
+
+def dsmc(
+    dim: int = 3,
+    state: str = "hcs",
+    alpha: Number = 0.5,
+    particles: int = 10_000,
+    collisions_per_particle: int = 200,
+    relaxation: int = 50,
+    replicas: int = 2,
+    seed: int = 1,
+) -> DsmcResult:
+    """Direct Simulation Monte Carlo of the same homogeneous equation (the ``dsmc`` command;
+    the same defaults)."""
+    text, histogram = _core.dsmc(
+        _text(dim),
+        state,
+        _text(alpha),
+        _text(particles),
+        _text(collisions_per_particle),
+        _text(relaxation),
+        _text(replicas),
+        _text(seed),
+    )
+    return DsmcResult(text, histogram)
+
+
+def paper() -> Table:
+    """The paper's closed forms and stated numbers beside sonine's (the ``paper`` command)."""
+    return Table(_core.paper())

@@ -1,0 +1,37 @@
+"""Type stubs of the Rust extension (settings as text, exactly as on the command line)."""
+
+from typing import List, Optional, Tuple
+
+def solve(
+    dim: str,
+    state: str,
+    scheme: str,
+    order: str,
+    alpha: str,
+    method: str,
+    nodes: Optional[str] = None,
+    samples: Optional[str] = None,
+    seed: Optional[str] = None,
+    precision: Optional[str] = None,
+    basis: str = "sonine",
+    tail_scale: Optional[str] = None,
+) -> Tuple[str, List[Optional[List[Tuple[str, str]]]]]:
+    """The `solve` table (CSV) and, per row, the exact a_2..a_N as (numerator, denominator)."""
+
+def convergence(dim: str, state: str, order: str, alpha: str) -> str:
+    """The `convergence --over order` table (CSV)."""
+
+def dsmc(
+    dim: str,
+    state: str,
+    alpha: str,
+    particles: str,
+    collisions_per_particle: str,
+    relaxation: str,
+    replicas: str,
+    seed: str,
+) -> Tuple[str, str]:
+    """The `dsmc` table and its speed histogram (both CSV)."""
+
+def paper() -> str:
+    """The `paper --format csv` table."""

@@ -1,0 +1,147 @@
+//! `sonine._core`: the Rust side of the Python module. Each function takes the settings as
+//! text, exactly as the command line does ([`sonine::request`] validates them, with the same
+//! messages), releases the GIL for the computation, and returns the CSV table the CLI prints
+//! (plus exact rationals where the library has them); `sonine/__init__.py` turns that into
+//! numpy arrays. One writer for both, so a notebook and `sonine solve` agree cell by cell.
+
+use pyo3::exceptions::{PyIOError, PyValueError};
+use pyo3::prelude::*;
+use sonine::request::{SolveRequest, SolveRows};
+use sonine::{Dimension, Restitution, SonineError};
+
+fn to_py(error: SonineError) -> PyErr {
+    match error {
+        SonineError::Io { .. } => PyIOError::new_err(error.to_string()),
+        other => PyValueError::new_err(other.to_string()),
+    }
+}
+
+fn csv(write: impl FnOnce(&mut Vec<u8>) -> sonine::Result<()>) -> sonine::Result<String> {
+    let mut out = Vec::new();
+    write(&mut out)?;
+    Ok(String::from_utf8_lossy(&out).into_owned())
+}
+
+/// Solve the moment equations (the `solve` command). Returns `(csv, exact)`: the table, and for
+/// the exact linear scheme the rationals `a_2 .. a_N` per row as `(numerator, denominator)`
+/// strings (`None` for rows without them).
+#[pyfunction]
+#[pyo3(signature = (dim, state, scheme, order, alpha, method, nodes=None, samples=None, seed=None, precision=None, basis="sonine".to_string(), tail_scale=None))]
+#[allow(clippy::too_many_arguments)]
+fn solve(
+    py: Python<'_>,
+    dim: String,
+    state: String,
+    scheme: String,
+    order: String,
+    alpha: String,
+    method: String,
+    nodes: Option<String>,
+    samples: Option<String>,
+    seed: Option<String>,
+    precision: Option<String>,
+    basis: String,
+    tail_scale: Option<String>,
+) -> PyResult<(String, Vec<Option<Vec<(String, String)>>>)> {
+    let request = SolveRequest {
+        dim,
+        state,
+        scheme,
+        order,
+        alpha,
+        method,
+        nodes,
+        samples,
+        seed,
+        precision,
+        basis,
+        tail_scale,
+    };
+    py.allow_threads(|| {
+        let rows = request.run()?;
+        let table = csv(|out| rows.write(out))?;
+        let exact = match &rows {
+            SolveRows::Sonine(_, solutions) => solutions
+                .iter()
+                .map(|s| {
+                    s.exact.as_ref().map(|a| {
+                        a.iter()
+                            .map(|r| (r.numerator().to_string(), r.denominator().to_string()))
+                            .collect()
+                    })
+                })
+                .collect(),
+            SolveRows::Tail(_, solutions) => vec![None; solutions.len()],
+        };
+        Ok((table, exact))
+    })
+    .map_err(to_py)
+}
+
+/// The change of `a_p` and `gamma_ratio` with truncation order 2..N, both schemes, and the
+/// verdict per alpha (the `convergence --over order` command): the CSV table.
+#[pyfunction]
+fn convergence(py: Python<'_>, dim: String, state: String, order: String, alpha: String) -> PyResult<String> {
+    py.allow_threads(|| {
+        let dim = Dimension::parse(&dim)?;
+        let state = state.parse::<sonine::equations::State>()?;
+        let alphas = Restitution::parse_list(&alpha)?;
+        let truncation = sonine::request::order(&order)?;
+        let study = sonine::convergence::OrderStudy::run(&dim, state, &alphas, truncation.order)?;
+        csv(|out| study.write(out))
+    })
+    .map_err(to_py)
+}
+
+/// A DSMC run of the same equation (the `dsmc` command): `(csv, histogram_csv)`.
+#[pyfunction]
+#[pyo3(signature = (dim, state, alpha, particles, collisions_per_particle, relaxation, replicas, seed))]
+#[allow(clippy::too_many_arguments)]
+fn dsmc(
+    py: Python<'_>,
+    dim: String,
+    state: String,
+    alpha: String,
+    particles: String,
+    collisions_per_particle: String,
+    relaxation: String,
+    replicas: String,
+    seed: String,
+) -> PyResult<(String, String)> {
+    use sonine::request::count;
+    py.allow_threads(|| {
+        let setup = sonine::dsmc::DsmcSetup {
+            dim: Dimension::parse(&dim)?,
+            state: state.parse::<sonine::equations::State>()?,
+            alpha: Restitution::parse(&alpha)?,
+            particles: count("particles", &particles, 16)? as usize,
+            collisions_per_particle: count("collisions-per-particle", &collisions_per_particle, 1)?
+                as usize,
+            relaxation: count("relaxation", &relaxation, 0)? as usize,
+            replicas: count("replicas", &replicas, 1)? as usize,
+            seed: count("seed", &seed, 0)?,
+        };
+        let result = setup.run(None)?;
+        Ok((csv(|out| result.write(out))?, csv(|out| result.write_histogram(out))?))
+    })
+    .map_err(to_py)
+}
+
+/// The paper's closed forms and stated numbers (the `paper` command), as CSV.
+#[pyfunction]
+fn paper(py: Python<'_>) -> PyResult<String> {
+    py.allow_threads(|| {
+        let lines = sonine::paper::report()?;
+        csv(|out| sonine::paper::write_report(&lines, true, out))
+    })
+    .map_err(to_py)
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(solve, m)?)?;
+    m.add_function(wrap_pyfunction!(convergence, m)?)?;
+    m.add_function(wrap_pyfunction!(dsmc, m)?)?;
+    m.add_function(wrap_pyfunction!(paper, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The Python module's tests: build it with maturin into a virtual environment (created here,
+# with maturin, numpy and pytest installed into it if missing) and run pytest.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+venv="${SONINE_VENV:-$here/../target/python-venv}"
+if [ ! -x "$venv/bin/python" ]; then
+    python3 -m venv "$venv"
+fi
+"$venv/bin/python" -m pip install --quiet --disable-pip-version-check maturin numpy pytest
+# the same target directory as the Rust crate: sonine and its dependencies are built once
+export CARGO_TARGET_DIR="$here/../target"
+(cd "$here" && VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH" maturin develop --release --quiet)
+"$venv/bin/python" -m pytest -q "$here/tests"

@@ -1,0 +1,119 @@
+"""The Python module against independent references: the paper's N = 2 closed forms in
+fractions.Fraction arithmetic done here, the CLI's own CSV, and its refusals."""
+
+import csv
+import io
+import os
+import subprocess
+from fractions import Fraction
+
+import numpy as np
+import pytest
+
+import sonine
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def a2_closed_form(state, d, alpha):
+    """eq:a2 / eq:a2h (MATH.md), exactly."""
+    a, d = Fraction(alpha), Fraction(d)
+    tail = 30 * (1 - a) * a * a
+    if state == "hcs":
+        den = 9 + 24 * d + 8 * a * d - 41 * a + tail
+    else:
+        den = 73 + 56 * d - 24 * a * d - 105 * a + tail
+    return 16 * (1 - a) * (1 - 2 * a * a) / den
+
+
+@pytest.mark.parametrize("state", ["hcs", "heated"])
+@pytest.mark.parametrize("d", [2, 3, Fraction(5, 2)])
+def test_n2_linear_is_the_closed_form_exactly(state, d):
+    alphas = ["0", "1/3", "0.5", "0.9", "1"]
+    r = sonine.solve(dim=d, state=state, scheme="linear", order=2, alpha=",".join(alphas))
+    for alpha, exact, a in zip(alphas, r.exact, r.a[:, 0]):
+        expected = a2_closed_form(state, d, Fraction(alpha))
+        assert exact == [expected]
+        assert a == float(expected)
+
+
+def test_the_issue_example():
+    r = sonine.solve(dim=3, state="hcs", scheme="linear", order=2, alpha=[0])
+    assert r.a.shape == (1, 1)
+    assert r.a[0, 0] == pytest.approx(16 / 81, rel=1e-15)
+    assert r.exact == [[Fraction(16, 81)]]
+
+
+def cli(*args):
+    """The CLI's stdout (built by cargo from the repository root)."""
+    exe = os.path.join(ROOT, "target", "release", "sonine")
+    if not os.path.exists(exe):
+        subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
+    run = subprocess.run([exe, *args], capture_output=True, text=True, cwd=ROOT)
+    return run.stdout, run.returncode
+
+
+def test_agrees_with_the_cli_cell_by_cell_and_nan_where_it_is_empty():
+    args = dict(dim=3, state="hcs", scheme="nonlinear", order=8, alpha="0:0.1:1")
+    text, code = cli(
+        "solve", "--dim", "3", "--state", "hcs", "--scheme", "nonlinear", "--order", "8",
+        "--alpha", "0:0.1:1",
+    )
+    assert code == 3, "rows below the fold have no solution"
+    r = sonine.solve(**args)
+    assert r.csv == text
+    rows = list(csv.DictReader(io.StringIO(text)))
+    for i, row in enumerate(rows):
+        for k in range(2, 9):
+            cell, value = row[f"a{k}"], r.a[i, k - 2]
+            if cell == "":
+                assert np.isnan(value)
+            else:
+                assert value == float(cell)
+        assert r.converged[i] == (row["converged"] == "true")
+        assert r.status[i] == row["status"]
+    # the branch is lost below the fold: NaN there, numbers above
+    assert np.isnan(r.a[0]).all() and not np.isnan(r.a[-1]).any()
+
+
+def test_numpy_alphas_read_like_the_command_line():
+    # a float is read by its shortest repr, as typed on the command line: 0.3 is the decimal
+    # 3/10 (np.linspace gives 0.30000000000000004 there, which is read as that decimal)
+    a = sonine.solve(order=4, alpha=np.arange(11) / 10)
+    b = sonine.solve(order=4, alpha="0:0.1:1")
+    assert a.csv == b.csv
+
+
+@pytest.mark.parametrize(
+    "kwargs, flag",
+    [
+        (dict(alpha=1.5), "--alpha"),
+        (dict(order=1), "--order"),
+        (dict(dim=-1), "--dim"),
+        (dict(state="hot"), "--state"),
+        (dict(method="quadrature", samples=10), "--samples"),
+        (dict(precision=40, scheme="nonlinear"), "--precision"),
+        (dict(alpha=[]), "--alpha"),
+    ],
+)
+def test_bad_input_raises_value_error_naming_the_setting(kwargs, flag):
+    with pytest.raises(ValueError) as e:
+        sonine.solve(**kwargs)
+    assert flag in str(e.value)
+
+
+def test_tail_basis_and_dsmc_and_paper():
+    t = sonine.solve(dim=3, state="hcs", scheme="nonlinear", order=12, alpha=0, basis="tail")
+    assert abs(t.a[0, 0] - 0.1627) < 5e-4  # DSMC: 0.16292 +- 0.00027
+    d = sonine.dsmc(dim=3, state="hcs", alpha=0.5, particles=4000, collisions_per_particle=100)
+    a2, err = d["a2"][0], d["a2_err"][0]
+    linear = float(a2_closed_form("hcs", 3, Fraction(1, 2)))
+    assert err > 0 and abs(a2 - linear) < 5 * err + 0.01
+    assert len(d.histogram) > 0
+    p = sonine.paper()
+    assert "quantity" in p.header and len(p) > 5
+
+
+def test_convergence_verdicts():
+    c = sonine.convergence(dim=3, state="heated", order=8, alpha=[0.5])
+    assert "verdict" in c.header or any("verdict" in h for h in c.header)
