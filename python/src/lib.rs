@@ -81,7 +81,13 @@ fn solve(
 /// The change of `a_p` and `gamma_ratio` with truncation order 2..N, both schemes, and the
 /// verdict per alpha (the `convergence --over order` command): the CSV table.
 #[pyfunction]
-fn convergence(py: Python<'_>, dim: String, state: String, order: String, alpha: String) -> PyResult<String> {
+fn convergence(
+    py: Python<'_>,
+    dim: String,
+    state: String,
+    order: String,
+    alpha: String,
+) -> PyResult<String> {
     py.allow_threads(|| {
         let dim = Dimension::parse(&dim)?;
         let state = state.parse::<sonine::equations::State>()?;
@@ -122,7 +128,10 @@ fn dsmc(
             seed: count("seed", &seed, 0)?,
         };
         let result = setup.run(None)?;
-        Ok((csv(|out| result.write(out))?, csv(|out| result.write_histogram(out))?))
+        Ok((
+            csv(|out| result.write(out))?,
+            csv(|out| result.write_histogram(out))?,
+        ))
     })
     .map_err(to_py)
 }
