@@ -626,57 +626,35 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             basis,
             plot,
         } => {
-            let number = |flag: &'static str, text: &str| -> sonine::Result<f64> {
-                text.trim()
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|v| v.is_finite())
-                    .ok_or_else(|| SonineError::invalid(flag, format!("'{text}' is not a number")))
+            let request = sonine::request::DistributionRequest {
+                dim,
+                state,
+                scheme,
+                order,
+                alpha,
+                cmax,
+                step,
+                basis: basis.basis,
+                tail_scale: basis.tail_scale,
             };
-            let (dim, state) = (Dimension::parse(&dim)?, state.parse::<State>()?);
-            let alphas = Restitution::parse_list(&alpha)?;
-            let alpha = sonine::distribution::single_alpha(&alphas)?;
+            let (dim, state) = (
+                Dimension::parse(&request.dim)?,
+                request.state.parse::<State>()?,
+            );
+            let alpha = request.alpha()?;
             let svg_file = plot.as_deref().map(OutputFile::prepare).transpose()?;
-            let tail = basis.tail(&dim, state, &order)?;
-            let default_cmax = if tail.is_some() { "12" } else { "6" };
-            let cmax = number("cmax", cmax.as_deref().unwrap_or(default_cmax))?;
-            let step = number("step", &step)?;
-            let no_solution = |status: String| {
-                eprintln!(
-                    "sonine: no solution at alpha = {alpha} ({status}): no distribution to draw"
-                );
-                Ok(ExitCode::from(3))
-            };
-            let profile = match tail {
-                Some(tail) => {
-                    let solution = tail.solve_at(alpha)?;
-                    if solution.last().is_none() {
-                        return no_solution(solution.status.label());
-                    }
-                    sonine::distribution::Profile::tail(&tail, &solution, cmax, step)?
-                }
-                None => {
-                    let truncation = sonine::request::order(&order)?;
-                    let expansion = Expansion {
-                        dim: dim.clone(),
-                        state,
-                        scheme: scheme.parse::<Scheme>()?,
-                        truncation,
-                        method: Method::Exact,
-                        precision: Precision::Double,
-                    };
-                    let solution = expansion.solve(std::slice::from_ref(alpha))?.remove(0);
-                    if !solution.converged() {
-                        return no_solution(solution.status.label());
-                    }
-                    sonine::distribution::Profile::new(
-                        &solution, &dim, state, truncation, cmax, step,
-                    )?
+            let profile = match request.run()? {
+                Ok(profile) => profile,
+                Err(status) => {
+                    eprintln!(
+                        "sonine: no solution at alpha = {alpha} ({status}): no distribution to draw"
+                    );
+                    return Ok(ExitCode::from(3));
                 }
             };
             profile.write(std::io::stdout().lock())?;
             if let Some(svg) = svg_file {
-                let dsmc = sonine::distribution::histogram_run(&dim, state, alpha)?;
+                let dsmc = sonine::distribution::histogram_run(&dim, state, &alpha)?;
                 profile.plot(svg.temp_path(), Some(&dsmc))?;
                 svg.commit()?;
             }

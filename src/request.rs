@@ -252,3 +252,90 @@ impl SolveRequest {
         Ok(SolveRows::Sonine(Box::new(expansion), rows))
     }
 }
+
+/// The settings of one `distribution` (the truncated `f / phi` along `c`), as text.
+#[derive(Clone, Debug, Default)]
+pub struct DistributionRequest {
+    /// Dimension.
+    pub dim: String,
+    /// `hcs` or `heated`.
+    pub state: String,
+    /// `linear` or `nonlinear` (the Sonine basis).
+    pub scheme: String,
+    /// Order `N` (degree `K` for the tail basis).
+    pub order: String,
+    /// One alpha.
+    pub alpha: String,
+    /// Largest `c` (default 6, or 12 for the tail basis).
+    pub cmax: Option<String>,
+    /// Step in `c`.
+    pub step: String,
+    /// `sonine` or `tail`.
+    pub basis: String,
+    /// Tail basis: the scale of the weight's tail.
+    pub tail_scale: Option<String>,
+}
+
+/// A distribution, or the status of the row that has none.
+pub type DistributionOutcome = std::result::Result<crate::distribution::Profile, String>;
+
+impl DistributionRequest {
+    /// The alpha, validated (exactly one).
+    pub fn alpha(&self) -> Result<Restitution> {
+        let alphas = Restitution::parse_list(&self.alpha)?;
+        crate::distribution::single_alpha(&alphas).cloned()
+    }
+
+    /// Validate every setting, solve at the alpha and tabulate `f / phi`; `Ok(Err(status))`
+    /// when the row has no solution.
+    pub fn run(&self) -> Result<DistributionOutcome> {
+        let number = |setting: &'static str, text: &str| -> Result<f64> {
+            text.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| SonineError::invalid(setting, format!("'{text}' is not a number")))
+        };
+        let (dim, state) = (Dimension::parse(&self.dim)?, self.state.parse::<State>()?);
+        let alpha = self.alpha()?;
+        let tail = tail_basis(
+            &self.basis,
+            self.tail_scale.as_deref(),
+            &dim,
+            state,
+            &self.order,
+        )?;
+        let default_cmax = if tail.is_some() { "12" } else { "6" };
+        let cmax = number("cmax", self.cmax.as_deref().unwrap_or(default_cmax))?;
+        let step = number("step", &self.step)?;
+        match tail {
+            Some(tail) => {
+                let solution = tail.solve_at(&alpha)?;
+                if solution.last().is_none() {
+                    return Ok(Err(solution.status.label()));
+                }
+                Ok(Ok(crate::distribution::Profile::tail(
+                    &tail, &solution, cmax, step,
+                )?))
+            }
+            None => {
+                let truncation = order(&self.order)?;
+                let expansion = Expansion {
+                    dim: dim.clone(),
+                    state,
+                    scheme: self.scheme.parse::<Scheme>()?,
+                    truncation,
+                    method: Method::Exact,
+                    precision: Precision::Double,
+                };
+                let solution = expansion.solve(std::slice::from_ref(&alpha))?.remove(0);
+                if !solution.converged() {
+                    return Ok(Err(solution.status.label()));
+                }
+                Ok(Ok(crate::distribution::Profile::new(
+                    &solution, &dim, state, truncation, cmax, step,
+                )?))
+            }
+        }
+    }
+}

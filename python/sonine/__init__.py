@@ -28,7 +28,16 @@ import numpy as _np
 
 from . import _core
 
-__all__ = ["Table", "Solution", "solve", "convergence", "dsmc", "paper"]
+__all__ = [
+    "Table",
+    "Solution",
+    "solve",
+    "convergence",
+    "roots",
+    "distribution",
+    "dsmc",
+    "paper",
+]
 
 Number = Union[int, float, str, _Fraction]
 
@@ -200,6 +209,63 @@ def convergence(
     with the verdict, the best order and the estimate per alpha (``convergence --over
     order``)."""
     return Table(_core.convergence(_text(dim), state, _text(order), _alphas(alpha)))
+
+
+class Roots(Table):
+    """The real roots of the nonlinear equations at one alpha (one row each, marked physical or
+    spurious); ``branch_lost_below`` is the fold below which the physical branch does not exist
+    (then every root listed is spurious), else ``None``."""
+
+    def __init__(self, text: str, lost: Optional[float]):
+        super().__init__(text)
+        self.branch_lost_below = lost
+
+
+def roots(
+    dim: Number = 3,
+    state: str = "hcs",
+    order: int = 6,
+    alpha: Number = 0.5,
+    starts: int = 200,
+    seed: int = 1,
+) -> Roots:
+    """Every real root the search finds of the nonlinear equations at one alpha (the ``roots``
+    command: Newton from ``a = 0``, the linear solution, the continued branch and ``starts``
+    random points)."""
+    text, lost = _core.roots(
+        _text(dim), state, _text(order), _text(alpha), _text(starts), _text(seed)
+    )
+    return Roots(text, lost)
+
+
+def distribution(
+    dim: Number = 3,
+    state: str = "hcs",
+    scheme: str = "nonlinear",
+    order: int = 4,
+    alpha: Number = 0.5,
+    cmax: Optional[float] = None,
+    step: float = 0.05,
+    basis: Optional[str] = None,
+    tail_scale: Optional[float] = None,
+) -> Table:
+    """The truncated distribution ``f / phi`` along the speed ``c`` (eq:expansion; the
+    ``distribution`` command). Raises ``ValueError`` when the row has no solution (its status
+    says why)."""
+    text, status = _core.distribution(
+        _text(dim),
+        state,
+        scheme,
+        _text(order),
+        _alphas(alpha),
+        _text(step),
+        cmax=None if cmax is None else _text(cmax),
+        basis=basis or "sonine",
+        tail_scale=None if tail_scale is None else _text(tail_scale),
+    )
+    if text is None:
+        raise ValueError(f"no solution at alpha = {alpha} ({status}): no distribution to draw")
+    return Table(text)
 
 
 class DsmcResult(Table):

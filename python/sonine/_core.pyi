@@ -35,3 +35,21 @@ def dsmc(
 
 def paper() -> str:
     """The `paper --format csv` table."""
+
+def roots(
+    dim: str, state: str, order: str, alpha: str, starts: str, seed: str
+) -> Tuple[str, Optional[float]]:
+    """The `roots` table (CSV) and the fold below which the branch is lost, if it is."""
+
+def distribution(
+    dim: str,
+    state: str,
+    scheme: str,
+    order: str,
+    alpha: str,
+    step: str,
+    cmax: Optional[str] = None,
+    basis: str = "sonine",
+    tail_scale: Optional[str] = None,
+) -> Tuple[Optional[str], Optional[str]]:
+    """The `distribution` table (CSV), or None and the status of a row without solution."""

@@ -136,6 +136,72 @@ fn dsmc(
     .map_err(to_py)
 }
 
+/// Every real root the search finds of the nonlinear equations at one alpha, each marked
+/// physical or spurious (the `roots` command): `(csv, branch_lost_below)`.
+#[pyfunction]
+fn roots(
+    py: Python<'_>,
+    dim: String,
+    state: String,
+    order: String,
+    alpha: String,
+    starts: String,
+    seed: String,
+) -> PyResult<(String, Option<f64>)> {
+    use sonine::request::count;
+    py.allow_threads(|| {
+        let search = sonine::roots::RootSearch::run(
+            &Dimension::parse(&dim)?,
+            state.parse::<sonine::equations::State>()?,
+            sonine::request::order(&order)?,
+            &Restitution::parse(&alpha)?,
+            count("starts", &starts, 0)? as usize,
+            count("seed", &seed, 0)?,
+        )?;
+        let lost = match search.branch.status {
+            sonine::solve::Status::BranchLost { at } => Some(at),
+            _ => None,
+        };
+        Ok((csv(|out| search.write(out))?, lost))
+    })
+    .map_err(to_py)
+}
+
+/// The truncated distribution `f / phi` along `c` (the `distribution` command): `(csv, None)`,
+/// or `(None, status)` when the row has no solution.
+#[pyfunction]
+#[pyo3(signature = (dim, state, scheme, order, alpha, step, cmax=None, basis="sonine".to_string(), tail_scale=None))]
+#[allow(clippy::too_many_arguments)]
+fn distribution(
+    py: Python<'_>,
+    dim: String,
+    state: String,
+    scheme: String,
+    order: String,
+    alpha: String,
+    step: String,
+    cmax: Option<String>,
+    basis: String,
+    tail_scale: Option<String>,
+) -> PyResult<(Option<String>, Option<String>)> {
+    let request = sonine::request::DistributionRequest {
+        dim,
+        state,
+        scheme,
+        order,
+        alpha,
+        cmax,
+        step,
+        basis,
+        tail_scale,
+    };
+    py.allow_threads(|| match request.run()? {
+        Ok(profile) => Ok((Some(csv(|out| profile.write(out))?), None)),
+        Err(status) => Ok((None, Some(status))),
+    })
+    .map_err(to_py)
+}
+
 /// The paper's closed forms and stated numbers (the `paper` command), as CSV.
 #[pyfunction]
 fn paper(py: Python<'_>) -> PyResult<String> {
@@ -152,5 +218,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(convergence, m)?)?;
     m.add_function(wrap_pyfunction!(dsmc, m)?)?;
     m.add_function(wrap_pyfunction!(paper, m)?)?;
+    m.add_function(wrap_pyfunction!(roots, m)?)?;
+    m.add_function(wrap_pyfunction!(distribution, m)?)?;
     Ok(())
 }

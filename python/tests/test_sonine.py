@@ -117,3 +117,22 @@ def test_tail_basis_and_dsmc_and_paper():
 def test_convergence_verdicts():
     c = sonine.convergence(dim=3, state="heated", order=8, alpha=[0.5])
     assert "verdict" in c.header or any("verdict" in h for h in c.header)
+
+
+def test_roots_mark_the_physical_branch():
+    r = sonine.roots(dim=3, state="hcs", order=4, alpha=0.5, starts=20)
+    assert r.branch_lost_below is None
+    text, code = cli("roots", "--dim", "3", "--state", "hcs", "--order", "4", "--alpha", "0.5",
+                     "--starts", "20")
+    assert code == 0 and r.csv == text
+    lost = sonine.roots(dim=2, state="hcs", order=8, alpha=0.2, starts=20)
+    assert lost.branch_lost_below == pytest.approx(0.43719658, abs=1e-8)  # tables/folds.csv
+
+
+def test_distribution_is_the_cli_table_and_refuses_rows_without_solution():
+    t = sonine.distribution(dim=3, state="hcs", scheme="linear", order=2, alpha=0.5)
+    text, code = cli("distribution", "--dim", "3", "--state", "hcs", "--scheme", "linear",
+                     "--order", "2", "--alpha", "0.5")
+    assert code == 0 and t.csv == text
+    with pytest.raises(ValueError, match="branch-lost"):
+        sonine.distribution(dim=2, state="hcs", order=8, alpha=0.2)
