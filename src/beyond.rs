@@ -7,8 +7,8 @@ use crate::convergence::{OrderStudy, Verdict};
 use crate::dsmc::{DsmcResult, Estimate};
 use crate::equations::{Scheme, State};
 use crate::error::{Result, SonineError};
+use crate::format::{cell, format_float, plot_error};
 use crate::params::{Dimension, Restitution, to_f64};
-use crate::report::{format_float, plot_error};
 use crate::tail::{TailExpansion, TailSolution};
 use std::io::Write;
 
@@ -136,7 +136,6 @@ impl Beyond {
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         w.write_record(self.header())?;
-        let cell = |x: Option<f64>| x.map(format_float).unwrap_or_default();
         for (i, row) in self.rows.iter().enumerate() {
             let dsmc = self.dsmc.get(i);
             let est = |k: usize| dsmc.map(|d| d.a[k]);

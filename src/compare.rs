@@ -2,11 +2,12 @@
 //! nonlinear Sonine values at every order, and the convergence verdict with its best estimate.
 
 use crate::convergence::OrderStudy;
+use crate::cumulants::CumulantTable;
 use crate::dsmc::{DsmcResult, DsmcSetup};
 use crate::equations::{Scheme, State};
 use crate::error::{Result, SonineError};
+use crate::format::{cell, format_float};
 use crate::params::{Dimension, Restitution};
-use crate::report::{CumulantTable, format_float};
 use std::io::Write;
 
 /// Highest order of the verdict in the comparison.
@@ -82,7 +83,6 @@ impl Comparison {
         header.extend(self.table.header.iter().skip(1).cloned());
         header.extend(["verdict", "best_order", "a2_best", "a2_best_err"].map(String::from));
         w.write_record(&header)?;
-        let cell = |x: Option<f64>| x.map(format_float).unwrap_or_default();
         for (i, ((alpha, cells), d)) in self.table.rows.iter().zip(&self.dsmc).enumerate() {
             let v = self.study.verdict(Scheme::Nonlinear, i);
             let mut record = vec![

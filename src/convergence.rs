@@ -11,9 +11,9 @@
 use crate::collision::{CollisionMoments, CollisionTensor};
 use crate::equations::{Scheme, State};
 use crate::error::{Result, SonineError};
+use crate::format::{cell, format_float, plot_error};
 use crate::method::Method;
 use crate::params::{Dimension, Restitution, Truncation};
-use crate::report::{format_float, plot_error};
 use crate::solve::{Expansion, Precision, Solution, solve_moments};
 use crate::{montecarlo, quadrature};
 use std::io::Write;
@@ -660,7 +660,6 @@ impl OrderStudy {
         w.write_record(&header)?;
         let value =
             |s: &Solution, p: usize| s.coefficients.as_ref().and_then(|a| a.get(p - 2).copied());
-        let cell = |x: Option<f64>| x.map(format_float).unwrap_or_default();
         for scheme in [Scheme::Linear, Scheme::Nonlinear] {
             for (index, alpha) in self.alphas.iter().enumerate() {
                 let v = self.verdict(scheme, index);

@@ -1,8 +1,8 @@
 //! The paper's closed forms, exactly (van Noije & Ernst 1998; MATH.md).
 
 use crate::equations::State;
+use crate::format::format_float;
 use crate::params::{Dimension, Restitution};
-use crate::report::format_float;
 use dashu::rational::RBig;
 
 fn int(n: i64) -> RBig {

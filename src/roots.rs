@@ -12,8 +12,8 @@
 use crate::collision::{CollisionTensor, Scope};
 use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::Result;
+use crate::format::format_float;
 use crate::params::{Dimension, Restitution, Truncation};
-use crate::report::format_float;
 use crate::solve::{Continuation, Expansion, Solution, newton};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -5,8 +5,8 @@
 use crate::collision::CollisionTensor;
 use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::{Result, SonineError};
+use crate::format::cell;
 use crate::params::{Dimension, Restitution};
-use crate::report::format_float;
 use crate::solve::{Expansion, Precision, Solution, relative_difference};
 use faer::Mat;
 use std::io::Write;
@@ -176,7 +176,6 @@ pub fn write<W: Write>(rows: &[StabilityRow], out: W) -> Result<()> {
         "a2_dd",
         "seconds",
     ])?;
-    let cell = |x: Option<f64>| x.map(format_float).unwrap_or_default();
     let digits = |x: Option<f64>| x.map(|d| format!("{d:.1}")).unwrap_or_default();
     for r in rows {
         let e = &r.case.expansion;

@@ -4,12 +4,8 @@ use super::{TAIL_SONINE, TailExpansion, TailSolution};
 use crate::derived::temperature_ratio;
 use crate::equations::State;
 use crate::error::{Result, SonineError};
-use crate::report::{format_float, plot_error};
+use crate::format::{cell, format_float, plot_error};
 use std::io::Write;
-
-fn cell(x: Option<f64>) -> String {
-    x.map(format_float).unwrap_or_default()
-}
 
 fn sonine_names(suffix: &str) -> Vec<String> {
     (2..=TAIL_SONINE).map(|k| format!("a{k}{suffix}")).collect()
