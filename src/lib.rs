@@ -18,6 +18,17 @@
 //!   high-energy tail (converges at every alpha), and its comparison with DSMC;
 //! - [`report`]: CSV rows, tables and figures of `tables/`.
 //!
+//! In three lines (d = 3, cooling state, order 6, every nonlinear term, alpha = 0.5):
+//!
+//! ```
+//! use sonine::prelude::*;
+//! let s = Expansion::new(3, State::Cooling, 6)?.scheme(Scheme::Nonlinear).solve_at(0.5)?;
+//! let a = s.coefficients().unwrap(); // a_2 .. a_6
+//! assert_eq!(s.status(), &Status::Converged);
+//! assert!((a[0] - 0.048392767355633).abs() < 1e-14 && s.digits().unwrap() >= 12.0);
+//! # Ok::<(), sonine::SonineError>(())
+//! ```
+//!
 //! The tail-adapted basis in three lines (d = 3, cooling state, alpha = 0, degree 12):
 //!
 //! ```
@@ -84,4 +95,13 @@ pub mod tail;
 mod wide;
 
 pub use error::{Result, SonineError};
+
+/// The types a solve needs: `use sonine::prelude::*;`.
+pub mod prelude {
+    pub use crate::equations::{Scheme, State};
+    pub use crate::error::{Result, SonineError};
+    pub use crate::method::Method;
+    pub use crate::params::{Dimension, Restitution, Truncation};
+    pub use crate::solve::{Expansion, Precision, Solution, Status};
+}
 pub use params::{Dimension, Restitution, Truncation};

@@ -294,3 +294,50 @@ mod tests {
         assert!(Restitution::parse_list("0:0:1").is_err());
     }
 }
+
+impl TryFrom<u32> for Dimension {
+    type Error = SonineError;
+    /// A whole dimension ([`Dimension::integer`]).
+    fn try_from(d: u32) -> Result<Self> {
+        Dimension::integer(d)
+    }
+}
+
+impl std::str::FromStr for Dimension {
+    type Err = SonineError;
+    /// `3`, `2`, `5/2`, ... ([`Dimension::parse`]).
+    fn from_str(text: &str) -> Result<Self> {
+        Dimension::parse(text)
+    }
+}
+
+impl TryFrom<&str> for Dimension {
+    type Error = SonineError;
+    fn try_from(text: &str) -> Result<Self> {
+        Dimension::parse(text)
+    }
+}
+
+impl TryFrom<f64> for Restitution {
+    type Error = SonineError;
+    /// The exact binary value of the `f64` ([`Restitution::from_f64`]; `0.5` is 1/2, but `0.3`
+    /// is the double nearest 3/10 — pass `"0.3"` for the decimal).
+    fn try_from(alpha: f64) -> Result<Self> {
+        Restitution::from_f64(alpha)
+    }
+}
+
+impl std::str::FromStr for Restitution {
+    type Err = SonineError;
+    /// A decimal or a fraction in `[0, 1]` ([`Restitution::parse`]).
+    fn from_str(text: &str) -> Result<Self> {
+        Restitution::parse(text)
+    }
+}
+
+impl TryFrom<&str> for Restitution {
+    type Error = SonineError;
+    fn try_from(text: &str) -> Result<Self> {
+        Restitution::parse(text)
+    }
+}

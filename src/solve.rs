@@ -103,6 +103,21 @@ pub struct Solution {
 pub const F64_DIGITS: f64 = 15.95;
 
 impl Solution {
+    /// `a_2 .. a_N`, when converged.
+    pub fn coefficients(&self) -> Option<&[f64]> {
+        self.coefficients.as_deref()
+    }
+
+    /// The fewest correct significant digits over the coefficients, when converged.
+    pub fn digits(&self) -> Option<f64> {
+        self.digits
+    }
+
+    /// What happened at this alpha.
+    pub fn status(&self) -> &Status {
+        &self.status
+    }
+
     /// Whether coefficients are present.
     pub fn converged(&self) -> bool {
         self.status == Status::Converged
@@ -207,6 +222,70 @@ impl std::str::FromStr for Precision {
 }
 
 impl Expansion {
+    /// The expansion of `state` to order `order` in dimension `dim` (a `u32`, a `&str` such as
+    /// `"5/2"`, or a [`Dimension`]), with the CLI's defaults: the paper's linear scheme, the
+    /// exact tensor, adaptive precision. Change them with [`Expansion::scheme`],
+    /// [`Expansion::method`] and [`Expansion::precision`].
+    ///
+    /// # Errors
+    ///
+    /// [`SonineError::InvalidParameter`] for a dimension or an order out of range.
+    pub fn new<D>(dim: D, state: State, order: usize) -> Result<Self>
+    where
+        D: TryInto<Dimension, Error = SonineError>,
+    {
+        Ok(Expansion {
+            dim: dim.try_into()?,
+            state,
+            scheme: Scheme::Linear,
+            truncation: Truncation::new(order)?,
+            method: Method::Exact,
+            precision: Precision::Adaptive,
+        })
+    }
+
+    /// The same expansion in `scheme`.
+    pub fn scheme(self, scheme: Scheme) -> Self {
+        Expansion { scheme, ..self }
+    }
+
+    /// The same expansion with the collision moments built by `method`.
+    pub fn method(self, method: Method) -> Self {
+        Expansion { method, ..self }
+    }
+
+    /// The same expansion with the nonlinear solve in `precision` (exact method only).
+    ///
+    /// # Errors
+    ///
+    /// [`SonineError::InvalidParameter`] for a fixed precision with an approximate method
+    /// (they are solved in `f64` and assessed on the exact equations).
+    pub fn precision(self, precision: Precision) -> Result<Self> {
+        if precision != Precision::Adaptive && self.method != Method::Exact {
+            return Err(SonineError::invalid(
+                "precision",
+                "applies to the exact method only",
+            ));
+        }
+        Ok(Expansion { precision, ..self })
+    }
+
+    /// The solution at one alpha (an `f64` — its exact binary value —, a decimal `&str`, or a
+    /// [`Restitution`]).
+    ///
+    /// # Errors
+    ///
+    /// [`SonineError::InvalidParameter`] for an alpha outside `[0, 1]`; a row without solution
+    /// is not an error: its [`Solution::status`] says why.
+    pub fn solve_at<A>(&self, alpha: A) -> Result<Solution>
+    where
+        A: TryInto<Restitution, Error = SonineError>,
+    {
+        let mut rows = self.solve(&[alpha.try_into()?])?;
+        rows.pop()
+            .ok_or_else(|| SonineError::Newton("no row was produced".into()))
+    }
+
     /// The expansion of order `order` with the exact method in `f64` (the default setting).
     pub fn exact(dim: &Dimension, state: State, scheme: Scheme, order: usize) -> Result<Self> {
         Ok(Expansion {
