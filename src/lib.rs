@@ -18,6 +18,14 @@
 //!   high-energy tail (converges at every alpha), and its comparison with DSMC;
 //! - [`report`]: CSV rows, tables and figures of `tables/`.
 //!
+//! Layers, from the bottom (each imports only from its own layer and those below; no import
+//! cycle between modules — `tests/layers.rs` reads every `crate::` path and checks both):
+//! numbers (`error`, `real`, `scaled`, `poly`, `params`, `format`, `wide`, `dense`); the
+//! expansion (`basis`, `method`, `collision`, `integrand`, `quadrature`, `montecarlo`,
+//! `equations`, `derived`); solving (`solve`, `fold`, `folds`, `roots`, `stability`); studies
+//! (`convergence`, `paper`, `dsmc`, `tail`, `cumulants`, `compare`, `distribution`, `beyond`);
+//! output (`report`, `request`).
+//!
 //! In three lines (d = 3, cooling state, order 6, every nonlinear term, alpha = 0.5):
 //!
 //! ```
