@@ -598,14 +598,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             starts,
             seed,
         } => {
-            let search = sonine::roots::RootSearch::run(
-                &Dimension::parse(&dim)?,
-                state.parse::<State>()?,
-                sonine::request::order(&order)?,
-                &Restitution::parse(&alpha)?,
-                sonine::request::count("starts", &starts, 0)? as usize,
-                sonine::request::count("seed", &seed, 0)?,
-            )?;
+            let search = sonine::request::roots(&dim, &state, &order, &alpha, &starts, &seed)?;
             search.write(std::io::stdout().lock())?;
             if let sonine::solve::Status::BranchLost { at } = search.branch.status {
                 eprintln!(

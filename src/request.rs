@@ -339,3 +339,23 @@ impl DistributionRequest {
         }
     }
 }
+
+/// The root search of `roots` from its settings as text: every real root of the nonlinear
+/// equations at one alpha, from `starts` random points besides the branch.
+pub fn roots(
+    dim: &str,
+    state: &str,
+    order_text: &str,
+    alpha: &str,
+    starts: &str,
+    seed: &str,
+) -> Result<crate::roots::RootSearch> {
+    crate::roots::RootSearch::run(
+        &Dimension::parse(dim)?,
+        state.parse::<State>()?,
+        order(order_text)?,
+        &Restitution::parse(alpha)?,
+        count("starts", starts, 0)? as usize,
+        count("seed", seed, 0)?,
+    )
+}

@@ -148,16 +148,8 @@ fn roots(
     starts: String,
     seed: String,
 ) -> PyResult<(String, Option<f64>)> {
-    use sonine::request::count;
     py.allow_threads(|| {
-        let search = sonine::roots::RootSearch::run(
-            &Dimension::parse(&dim)?,
-            state.parse::<sonine::equations::State>()?,
-            sonine::request::order(&order)?,
-            &Restitution::parse(&alpha)?,
-            count("starts", &starts, 0)? as usize,
-            count("seed", &seed, 0)?,
-        )?;
+        let search = sonine::request::roots(&dim, &state, &order, &alpha, &starts, &seed)?;
         let lost = match search.branch.status {
             sonine::solve::Status::BranchLost { at } => Some(at),
             _ => None,
