@@ -1,0 +1,265 @@
+//! Newton's method as an argmin [`Solver`]: the square system, its residual and Jacobian as
+//! argmin operators, a backtracking line search on the residual's squared norm, and a stop on
+//! the residual's rounding floor.
+
+use super::*;
+use crate::equations::MomentEquations;
+use argmin::core::{
+    CostFunction, Error as ArgminError, Executor, Gradient, IterState, Jacobian, KV, Operator,
+    Problem, Solver, State as ArgminState, TerminationReason, TerminationStatus,
+};
+use argmin::solver::linesearch::condition::ArmijoCondition;
+use argmin::solver::linesearch::{BacktrackingLineSearch, LineSearch};
+use faer::Mat;
+use faer::linalg::solvers::Solve;
+
+/// A square system `R(x) = 0` with its Jacobian, in `f64`: what [`newton`] solves (the Sonine
+/// moment equations, and those of the tail-adapted basis, [`crate::tail`]).
+pub trait SquareSystem {
+    /// The residuals at `x`.
+    fn residual(&self, x: &[f64]) -> Vec<f64>;
+    /// The Jacobian `dR_i / dx_j` at `x` (rows `i`).
+    fn jacobian(&self, x: &[f64]) -> Vec<Vec<f64>>;
+}
+
+impl SquareSystem for MomentEquations<f64> {
+    fn residual(&self, x: &[f64]) -> Vec<f64> {
+        MomentEquations::residual(self, x)
+    }
+    fn jacobian(&self, x: &[f64]) -> Vec<Vec<f64>> {
+        MomentEquations::jacobian(self, x)
+    }
+}
+
+/// A square system as an argmin problem: residual and Jacobian for Newton, merit
+/// `|R|^2 / 2` and its gradient `J^T R` for the line search.
+pub struct NewtonProblem<'a, S: ?Sized> {
+    equations: &'a S,
+}
+
+impl<S: ?Sized> Clone for NewtonProblem<'_, S> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<S: ?Sized> Copy for NewtonProblem<'_, S> {}
+
+impl<'a, S: SquareSystem + ?Sized> NewtonProblem<'a, S> {
+    /// Wrap a system evaluated in `f64`.
+    pub fn new(equations: &'a S) -> Self {
+        NewtonProblem { equations }
+    }
+}
+
+impl<S: SquareSystem + ?Sized> Operator for NewtonProblem<'_, S> {
+    type Param = Vec<f64>;
+    type Output = Vec<f64>;
+    fn apply(&self, x: &Vec<f64>) -> std::result::Result<Vec<f64>, ArgminError> {
+        Ok(self.equations.residual(x))
+    }
+}
+
+impl<S: SquareSystem + ?Sized> Jacobian for NewtonProblem<'_, S> {
+    type Param = Vec<f64>;
+    type Jacobian = Mat<f64>;
+    fn jacobian(&self, x: &Vec<f64>) -> std::result::Result<Mat<f64>, ArgminError> {
+        Ok(to_mat(&self.equations.jacobian(x)))
+    }
+}
+
+impl<S: SquareSystem + ?Sized> CostFunction for NewtonProblem<'_, S> {
+    type Param = Vec<f64>;
+    type Output = f64;
+    fn cost(&self, x: &Vec<f64>) -> std::result::Result<f64, ArgminError> {
+        Ok(0.5
+            * self
+                .equations
+                .residual(x)
+                .iter()
+                .map(|r| r * r)
+                .sum::<f64>())
+    }
+}
+
+impl<S: SquareSystem + ?Sized> Gradient for NewtonProblem<'_, S> {
+    type Param = Vec<f64>;
+    type Gradient = Vec<f64>;
+    fn gradient(&self, x: &Vec<f64>) -> std::result::Result<Vec<f64>, ArgminError> {
+        let r = self.equations.residual(x);
+        let j = self.equations.jacobian(x);
+        Ok((0..x.len())
+            .map(|k| j.iter().zip(&r).map(|(row, ri)| row[k] * ri).sum())
+            .collect())
+    }
+}
+
+type NewtonState = IterState<Vec<f64>, Vec<f64>, (), (), Vec<f64>, f64>;
+type Backtracking = BacktrackingLineSearch<Vec<f64>, Vec<f64>, ArmijoCondition<f64>, f64>;
+
+/// Newton–Raphson for a square system `R(x) = 0`: step `J^{-1} R` by faer's partially
+/// pivoted LU, damped by a backtracking (Armijo) line search on `|R|^2 / 2`. The state's cost
+/// is `max_q |R_q|`; it terminates when that is below `tolerance`, or (with a `floor`) when it
+/// is below the floor and the last step no longer halved it: the rounding floor of the
+/// residual's evaluation.
+#[derive(Clone)]
+pub struct NewtonRaphson {
+    tolerance: f64,
+    floor: f64,
+    linesearch: Backtracking,
+}
+
+impl NewtonRaphson {
+    /// Newton with residual tolerance `tolerance` (max-norm of the scaled equations).
+    pub fn new(tolerance: f64) -> Self {
+        let condition = ArmijoCondition::new(1e-4).expect("1e-4 is a valid Armijo constant");
+        let linesearch = BacktrackingLineSearch::new(condition)
+            .rho(0.5)
+            .expect("0.5 is a valid contraction factor");
+        NewtonRaphson {
+            tolerance,
+            floor: 0.0,
+            linesearch,
+        }
+    }
+
+    /// Also accept a residual below `floor` on which the iteration stalls.
+    pub fn with_floor(mut self, floor: f64) -> Self {
+        self.floor = floor;
+        self
+    }
+}
+
+impl<O> Solver<O, NewtonState> for NewtonRaphson
+where
+    O: Operator<Param = Vec<f64>, Output = Vec<f64>>
+        + Jacobian<Param = Vec<f64>, Jacobian = Mat<f64>>
+        + CostFunction<Param = Vec<f64>, Output = f64>
+        + Gradient<Param = Vec<f64>, Gradient = Vec<f64>>
+        + Clone,
+{
+    fn name(&self) -> &str {
+        "Newton-Raphson (faer LU, backtracking line search)"
+    }
+
+    fn init(
+        &mut self,
+        problem: &mut Problem<O>,
+        state: NewtonState,
+    ) -> std::result::Result<(NewtonState, Option<KV>), ArgminError> {
+        let x = state
+            .get_param()
+            .ok_or_else(|| ArgminError::msg("Newton-Raphson needs an initial guess"))?;
+        let r = problem.apply(x)?;
+        Ok((state.cost(max_norm(&r)), None))
+    }
+
+    fn next_iter(
+        &mut self,
+        problem: &mut Problem<O>,
+        mut state: NewtonState,
+    ) -> std::result::Result<(NewtonState, Option<KV>), ArgminError> {
+        let x = state
+            .take_param()
+            .ok_or_else(|| ArgminError::msg("Newton-Raphson lost its iterate"))?;
+        let r = problem.apply(&x)?;
+        let j = problem.jacobian(&x)?;
+        let rhs = Mat::from_fn(r.len(), 1, |i, _| -r[i]);
+        let step = j.partial_piv_lu().solve(&rhs);
+        let direction: Vec<f64> = (0..r.len()).map(|i| step[(i, 0)]).collect();
+        if direction.iter().any(|s| !s.is_finite()) {
+            return Err(ArgminError::msg("singular Jacobian"));
+        }
+        let merit = problem
+            .problem
+            .as_ref()
+            .ok_or_else(|| ArgminError::msg("Newton-Raphson lost its problem"))?
+            .clone();
+        let gradient = problem.gradient(&x)?;
+        let cost = problem.cost(&x)?;
+        let mut linesearch = self.linesearch.clone();
+        linesearch.search_direction(direction);
+        let result = Executor::new(merit, linesearch)
+            .configure(|s| s.param(x).gradient(gradient).cost(cost).max_iters(40))
+            .run()?;
+        let next = result
+            .state
+            .get_param()
+            .ok_or_else(|| ArgminError::msg("line search returned no point"))?
+            .clone();
+        let residual = max_norm(&problem.apply(&next)?);
+        if !residual.is_finite() {
+            return Err(ArgminError::msg("residual is not finite"));
+        }
+        Ok((state.param(next).cost(residual), None))
+    }
+
+    fn terminate(&mut self, state: &NewtonState) -> TerminationStatus {
+        let cost = state.get_cost();
+        let stalled = cost <= self.floor && cost > 0.5 * state.get_prev_cost();
+        if cost <= self.tolerance || stalled {
+            TerminationStatus::Terminated(TerminationReason::SolverConverged)
+        } else {
+            TerminationStatus::NotTerminated
+        }
+    }
+}
+
+/// Outcome of one Newton solve.
+#[derive(Clone, Debug)]
+pub struct NewtonOutcome {
+    /// Final iterate.
+    pub x: Vec<f64>,
+    /// Whether the residual tolerance was reached.
+    pub converged: bool,
+    /// Iterations taken.
+    pub iterations: u64,
+    /// Final max-norm of the scaled residual.
+    pub residual: f64,
+}
+
+/// Run [`NewtonRaphson`] on `equations` from `start`.
+pub fn newton<S: SquareSystem + ?Sized>(
+    equations: &S,
+    start: Vec<f64>,
+    tolerance: f64,
+    max_iters: u64,
+) -> NewtonOutcome {
+    newton_to_floor(equations, start, tolerance, 0.0, max_iters)
+}
+
+/// [`newton`], also accepting a residual below `floor` on which the iteration stalls (the
+/// rounding floor of a residual evaluated with cancellation).
+pub fn newton_to_floor<S: SquareSystem + ?Sized>(
+    equations: &S,
+    start: Vec<f64>,
+    tolerance: f64,
+    floor: f64,
+    max_iters: u64,
+) -> NewtonOutcome {
+    let problem = NewtonProblem::new(equations);
+    let run = Executor::new(problem, NewtonRaphson::new(tolerance).with_floor(floor))
+        .configure(|s| s.param(start.clone()).max_iters(max_iters))
+        .run();
+    match run {
+        Ok(result) => {
+            let state = result.state;
+            let converged = matches!(
+                state.get_termination_reason(),
+                Some(TerminationReason::SolverConverged)
+            );
+            NewtonOutcome {
+                x: state.get_param().cloned().unwrap_or(start),
+                converged,
+                iterations: state.get_iter(),
+                residual: state.get_cost(),
+            }
+        }
+        Err(_) => NewtonOutcome {
+            x: start,
+            converged: false,
+            iterations: 0,
+            residual: f64::INFINITY,
+        },
+    }
+}
