@@ -7,8 +7,9 @@
 //! - [`collision`]: the exact collision-moment tensor `M_p[k][l]` (`eq:mu`, `eq:muapp`);
 //!   [`method`], [`quadrature`], [`montecarlo`]: the other two builders of it;
 //! - [`equations`]: the moment equations of the cooling (`eq:mu2`) and heated (`eq:rec1`) states;
-//! - [`solve`]: the linear scheme (exact) and the nonlinear scheme (Newton + continuation, `f64`
-//!   or double-double), with the digits each result carries; [`roots`]: all real roots;
+//! - [`solve`]: the linear scheme (exact) and the nonlinear scheme (Newton + continuation in
+//!   `f64`, refined in double-double or any wider binary width), with the digits each result
+//!   carries; [`roots`]: all real roots;
 //!   [`fold`], [`folds`]: where the cooling branch ends, located exactly;
 //! - [`paper`]: the paper's closed forms and stated numbers (`eq:a2`, `eq:a2h`, Goldshtein–Shapiro);
 //! - [`derived`], [`distribution`]: physical quantities, the truncated `f` and its tail;

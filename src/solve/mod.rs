@@ -91,14 +91,15 @@ pub struct Solution {
     pub residual: Option<f64>,
     /// Error bars of `a_2 .. a_N`, one per coefficient: exact rationals, their rounding to
     /// `f64`; Newton rows (exact tensor, and quadrature rows measured on it), twice the
-    /// double-double Newton correction on the exact equations plus the rounding; Monte Carlo,
-    /// the delete-one-group jackknife standard errors.
+    /// Newton correction on the exact equations in the checking arithmetic (double-double, or
+    /// the row's own width), plus the residual's rounding carried through `|J^{-1}|`, plus the
+    /// rounding to `f64`; Monte Carlo, the delete-one-group jackknife standard errors.
     pub errors: Option<Vec<f64>>,
     /// The fewest correct significant digits over the printed coefficients,
     /// `min_k -log10(errors_k / |a_k|)` in `[0, F64_DIGITS]`.
     pub digits: Option<f64>,
-    /// Bits of the arithmetic that produced the coefficients (53 or 106; `None` for exact
-    /// rationals).
+    /// Bits of the arithmetic that produced the coefficients (53 for `f64`, 106 for
+    /// double-double, or the width of [`Precision::Bits`]; `None` for exact rationals).
     pub bits: Option<usize>,
 }
 
