@@ -1,4 +1,4 @@
-//! Newton's method as an argmin [`Solver`]: the square system, its residual and Jacobian as
+//! Newton's method as an argmin `Solver`: the square system, its residual and Jacobian as
 //! argmin operators, a backtracking line search on the residual's squared norm, and a stop on
 //! the residual's rounding floor.
 
