@@ -174,9 +174,7 @@ impl SonineMoments {
 /// The particles of one replica in `D` dimensions (a const parameter: every loop over the
 /// components is unrolled).
 struct Gas<const D: usize> {
-    v: Vec<[f64; D]>,
-    /// `|v_i|`, the pair majorant's weights.
-    speed: Vec<f64>,
+    particles: Vec<Particle<D>>,
     alpha: f64,
     /// `>= max_i |v_i|`: the bound of the speed-proportional draw.
     max_speed: f64,
@@ -191,6 +189,17 @@ struct Gas<const D: usize> {
     rescales: usize,
 }
 
+/// One particle: its velocity and speed side by side, so that a collision partner's speed (the
+/// majorant's weight, read for every candidate) and velocity come in one cache line (32 bytes
+/// in 3D) — at 10^5..10^6 particles the candidate draws are random reads beyond L1.
+#[derive(Clone, Copy, Debug)]
+#[repr(C)]
+struct Particle<const D: usize> {
+    v: [f64; D],
+    /// `|v|`, the pair majorant's weight.
+    speed: f64,
+}
+
 /// `2^-32`: a 32-bit word as a uniform number in `[0, 1)`.
 const UNIT_32: f64 = 1.0 / 4_294_967_296.0;
 
@@ -202,14 +211,14 @@ impl<const D: usize> Gas<D> {
     /// `N` particles from a Maxwellian, centred, at `<v^2> = d/2`.
     fn maxwellian<R: Rng>(n: usize, alpha: f64, beta_1: f64, rng: &mut R) -> Self {
         let mut gas = Gas {
-            v: (0..n)
-                .map(|_| {
-                    std::array::from_fn(|_| {
+            particles: (0..n)
+                .map(|_| Particle {
+                    v: std::array::from_fn(|_| {
                         rng.sample::<f64, _>(StandardNormal) * std::f64::consts::FRAC_1_SQRT_2
-                    })
+                    }),
+                    speed: 0.0,
                 })
                 .collect(),
-            speed: vec![0.0; n],
             alpha,
             max_speed: 0.0,
             speed_sum: 0.0,
@@ -223,7 +232,7 @@ impl<const D: usize> Gas<D> {
     }
 
     fn n(&self) -> usize {
-        self.v.len()
+        self.particles.len()
     }
 
     fn mean_square(&self) -> f64 {
@@ -235,26 +244,26 @@ impl<const D: usize> Gas<D> {
     fn recenter(&mut self, target: Option<f64>) {
         let mut mean = [0.0f64; D];
         let mut sum2 = 0.0;
-        for v in &self.v {
-            for (m, x) in mean.iter_mut().zip(v) {
+        for p in &self.particles {
+            for (m, x) in mean.iter_mut().zip(&p.v) {
                 *m += x;
             }
-            sum2 += dot(v, v);
+            sum2 += dot(&p.v, &p.v);
         }
         let nf = self.n() as f64;
         mean.iter_mut().for_each(|m| *m /= nf);
         let centred = sum2 - nf * dot(&mean, &mean);
         let factor = target.map_or(1.0, |t| (t * nf / centred).sqrt());
         let (mut energy, mut max, mut sum) = (0.0f64, 0.0f64, 0.0f64);
-        for (v, speed) in self.v.iter_mut().zip(self.speed.iter_mut()) {
-            for (x, m) in v.iter_mut().zip(&mean) {
+        for p in self.particles.iter_mut() {
+            for (x, m) in p.v.iter_mut().zip(&mean) {
                 *x = (*x - m) * factor;
             }
-            let s2 = dot(v, v);
+            let s2 = dot(&p.v, &p.v);
             energy += s2;
-            *speed = s2.sqrt();
-            max = max.max(*speed);
-            sum += *speed;
+            p.speed = s2.sqrt();
+            max = max.max(p.speed);
+            sum += p.speed;
         }
         self.energy = energy;
         self.max_speed = max;
@@ -271,16 +280,15 @@ impl<const D: usize> Gas<D> {
             return self.recenter(Some(target));
         }
         let factor = (target * self.n() as f64 / self.energy).sqrt();
-        let mut energy = 0.0;
-        for x in self.v.as_flattened_mut() {
-            *x *= factor;
-            energy += *x * *x;
-        }
-        let (mut max, mut sum) = (0.0f64, 0.0f64);
-        for s in self.speed.iter_mut() {
-            *s *= factor;
-            max = max.max(*s);
-            sum += *s;
+        let (mut energy, mut max, mut sum) = (0.0f64, 0.0f64, 0.0f64);
+        for p in self.particles.iter_mut() {
+            for x in p.v.iter_mut() {
+                *x *= factor;
+                energy += *x * *x;
+            }
+            p.speed *= factor;
+            max = max.max(p.speed);
+            sum += p.speed;
         }
         self.energy = energy;
         self.max_speed = max;
@@ -288,11 +296,15 @@ impl<const D: usize> Gas<D> {
     }
 
     /// Heated state: a white-noise kick of variance `xi_0^2 dt = dt` per component to every
-    /// velocity (`eq:fp`), then the total momentum removed.
+    /// velocity (`eq:fp`), then the total momentum removed. (Fusing the kicks with
+    /// [`Gas::recenter`]'s first pass was measured 15 % slower: the normal generator's loop
+    /// runs best alone.)
     fn kick<R: Rng>(&mut self, rng: &mut R, dt: f64) {
         let sd = dt.sqrt();
-        for x in self.v.as_flattened_mut() {
-            *x += sd * rng.sample::<f64, _>(StandardNormal);
+        for p in self.particles.iter_mut() {
+            for x in p.v.iter_mut() {
+                *x += sd * rng.sample::<f64, _>(StandardNormal);
+            }
         }
         self.recenter(None);
     }
@@ -305,7 +317,7 @@ impl<const D: usize> Gas<D> {
         let scale = D as f64 / 2.0 / v2;
         let to_bin = scale.sqrt() / HISTOGRAM_MAX * HISTOGRAM_BINS as f64;
         let mut sums = [0.0; 4];
-        for &s in &self.speed {
+        for &Particle { speed: s, .. } in &self.particles {
             let y = s * s;
             let (y2, y3) = (y * y, y * y * y);
             sums[0] += y;
@@ -354,7 +366,7 @@ impl<const D: usize> Gas<D> {
             let a = loop {
                 let r: u64 = rng.random();
                 let a = (((r >> 32) * n) >> 32) as usize;
-                if (r & 0xffff_ffff) as f64 * bound < self.speed[a] {
+                if (r & 0xffff_ffff) as f64 * bound < self.particles[a].speed {
                     break a;
                 }
             };
@@ -364,10 +376,10 @@ impl<const D: usize> Gas<D> {
             if b >= a {
                 b += 1;
             }
-            let (va, vb) = (&self.v[a], &self.v[b]);
-            let g: [f64; D] = std::array::from_fn(|k| va[k] - vb[k]);
+            let (pa, pb) = (&self.particles[a], &self.particles[b]);
+            let g: [f64; D] = std::array::from_fn(|k| pa.v[k] - pb.v[k]);
             let g2 = dot(&g, &g);
-            let u = (r & 0xffff_ffff) as f64 * UNIT_32 * (self.speed[a] + self.speed[b]);
+            let u = (r & 0xffff_ffff) as f64 * UNIT_32 * (pa.speed + pb.speed);
             if u * u < g2 {
                 break (a, b, g, g2);
             }
@@ -404,18 +416,19 @@ impl<const D: usize> Gas<D> {
         let half = 0.5 * (1.0 + self.alpha);
         let delta: [f64; D] =
             std::array::from_fn(|k| half * (x2 * g[k] + c * (g2 * t[k] - tg * g[k])));
-        let va = &mut self.v[a];
-        va.iter_mut().zip(&delta).for_each(|(x, dx)| *x -= dx);
-        let sa = dot(va, va).sqrt();
-        let vb = &mut self.v[b];
-        vb.iter_mut().zip(&delta).for_each(|(x, dx)| *x += dx);
-        let sb = dot(vb, vb).sqrt();
+        let (old_a, old_b) = (self.particles[a].speed, self.particles[b].speed);
+        let pa = &mut self.particles[a];
+        pa.v.iter_mut().zip(&delta).for_each(|(x, dx)| *x -= dx);
+        let sa = dot(&pa.v, &pa.v).sqrt();
+        pa.speed = sa;
+        let pb = &mut self.particles[b];
+        pb.v.iter_mut().zip(&delta).for_each(|(x, dx)| *x += dx);
+        let sb = dot(&pb.v, &pb.v).sqrt();
+        pb.speed = sb;
         // (g.s)^2 = g^2 x^2
         let removed = 0.5 * (1.0 - self.alpha * self.alpha) * g2 * x2;
         self.energy -= removed;
-        self.speed_sum += sa + sb - self.speed[a] - self.speed[b];
-        self.speed[a] = sa;
-        self.speed[b] = sb;
+        self.speed_sum += sa + sb - old_a - old_b;
         self.max_speed = self.max_speed.max(sa).max(sb);
         let v0_2 = 2.0 * self.energy / (self.n() * D) as f64;
         removed / (v0_2 * v0_2.sqrt())
@@ -772,6 +785,17 @@ impl DsmcResult {
 mod tests {
     use super::*;
 
+    impl<const D: usize> Gas<D> {
+        fn velocities(&self) -> Vec<[f64; D]> {
+            self.particles.iter().map(|p| p.v).collect()
+        }
+
+        /// Replaces the velocities (speeds and sums are left to a [`Gas::recenter`]).
+        fn set_velocities(&mut self, v: Vec<[f64; D]>) {
+            self.particles = v.into_iter().map(|v| Particle { v, speed: 0.0 }).collect();
+        }
+    }
+
     /// Collide one pair from the same velocities many times; returns the collision directions
     /// `s` (from `Δv_a = -(1 + alpha)/2 (g.s) s`, `g.s > 0`) and checks momentum and energy on
     /// every collision.
@@ -780,12 +804,13 @@ mod tests {
         let mut gas = Gas::<D>::maxwellian(2, alpha, 1.0, &mut rng);
         (0..200_000)
             .map(|_| {
-                gas.v = vec![va, vb];
+                gas.set_velocities(vec![va, vb]);
                 gas.recenter(None);
                 let before = gas.energy;
-                let v_before = gas.v.clone();
+                let v_before = gas.velocities();
                 let removed = gas.collide(&mut rng);
-                let after: f64 = gas.v.iter().map(|v| dot(v, v)).sum();
+                let v_after = gas.velocities();
+                let after: f64 = v_after.iter().map(|v| dot(v, v)).sum();
                 let v0_2 = 2.0 * gas.energy / (2 * D) as f64;
                 // the loss it reports, in units of v_0^3, is the energy the velocities lost
                 approx::assert_relative_eq!(
@@ -796,15 +821,15 @@ mod tests {
                 approx::assert_relative_eq!(gas.energy, after, max_relative = 1e-9);
                 let momentum =
                     |v: &[[f64; D]]| -> [f64; D] { std::array::from_fn(|k| v[0][k] + v[1][k]) };
-                for (p, p_before) in momentum(&gas.v).iter().zip(momentum(&v_before)) {
+                for (p, p_before) in momentum(&v_after).iter().zip(momentum(&v_before)) {
                     approx::assert_abs_diff_eq!(*p, p_before, epsilon = 1e-12);
                 }
-                let dv: [f64; D] = std::array::from_fn(|k| v_before[0][k] - gas.v[0][k]);
+                let dv: [f64; D] = std::array::from_fn(|k| v_before[0][k] - v_after[0][k]);
                 let norm = dot(&dv, &dv).sqrt();
                 let s: [f64; D] = dv.map(|x| x / norm);
                 // restitution: the normal relative velocity is reversed and scaled by alpha
                 let g: [f64; D] = std::array::from_fn(|k| v_before[0][k] - v_before[1][k]);
-                let g_after: [f64; D] = std::array::from_fn(|k| gas.v[0][k] - gas.v[1][k]);
+                let g_after: [f64; D] = std::array::from_fn(|k| v_after[0][k] - v_after[1][k]);
                 approx::assert_relative_eq!(
                     dot(&g_after, &s),
                     -alpha * dot(&g, &s),
@@ -876,7 +901,7 @@ mod tests {
             gas.rescale(1.5);
         }
         let mean: [f64; 3] =
-            std::array::from_fn(|k| gas.v.iter().map(|v| v[k]).sum::<f64>() / 200.0);
+            std::array::from_fn(|k| gas.velocities().iter().map(|v| v[k]).sum::<f64>() / 200.0);
         assert!(dot(&mean, &mean).sqrt() < 1e-9, "mean velocity {mean:?}");
         approx::assert_relative_eq!(gas.mean_square(), 1.5, max_relative = 1e-12);
     }
@@ -886,9 +911,11 @@ mod tests {
     fn check_snapshot<const D: usize>() {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
         let mut gas = Gas::<D>::maxwellian(5000, 0.5, 1.0, &mut rng);
-        gas.v = (0..5000)
-            .map(|_| std::array::from_fn(|_| rng.random::<f64>() - 0.5))
-            .collect();
+        gas.set_velocities(
+            (0..5000)
+                .map(|_| std::array::from_fn(|_| rng.random::<f64>() - 0.5))
+                .collect(),
+        );
         gas.recenter(Some(0.8));
         let mut histogram = vec![0.0; HISTOGRAM_BINS];
         let sonine = SonineMoments::new(&Dimension::integer(D as u32).unwrap()).unwrap();
@@ -897,7 +924,7 @@ mod tests {
         assert_eq!(histogram.iter().sum::<f64>(), 5000.0);
         let half_d = D as f64 / 2.0;
         let moment = |k: i32| {
-            gas.v
+            gas.velocities()
                 .iter()
                 .map(|v| (dot(v, v) * half_d / v2).powi(k))
                 .sum::<f64>()
