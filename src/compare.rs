@@ -63,11 +63,22 @@ impl Comparison {
         alphas: &[Restitution],
         size: &DsmcSize,
     ) -> Result<Self> {
-        let table = CumulantTable::compute(dim, state, alphas)?;
-        let study = OrderStudy::run(dim, state, alphas, VERDICT_ORDER)?;
-        let dsmc = alphas
+        Self::from_study(OrderStudy::run(dim, state, alphas, VERDICT_ORDER)?, size)
+    }
+
+    /// The comparison at the study's alphas: the cumulant table and the verdicts are views of
+    /// `study` (solved at least to [`VERDICT_ORDER`]; nothing is solved again), the DSMC is
+    /// run.
+    ///
+    /// # Errors
+    /// A study solved to less than [`VERDICT_ORDER`]; a DSMC error.
+    pub fn from_study(study: OrderStudy, size: &DsmcSize) -> Result<Self> {
+        let study = study.restricted(&study.alphas, VERDICT_ORDER)?;
+        let table = CumulantTable::from_study(&study)?;
+        let dsmc = study
+            .alphas
             .iter()
-            .map(|alpha| size.setup(dim, state, alpha).run(None))
+            .map(|alpha| size.setup(&study.dim, study.state, alpha).run(None))
             .collect::<Result<Vec<_>>>()?;
         Ok(Comparison { table, study, dsmc })
     }

@@ -599,20 +599,88 @@ impl OrderStudy {
         alphas: &[Restitution],
         max_order: usize,
     ) -> Result<Self> {
+        OrderStudy {
+            dim: dim.clone(),
+            state,
+            alphas: alphas.to_vec(),
+            max_order: 1,
+            rows: Vec::new(),
+        }
+        .extended(max_order)
+    }
+
+    /// The study extended to `max_order` at its alphas: only the orders above its own are
+    /// solved (a study at or above `max_order` is returned as it is).
+    pub fn extended(self, max_order: usize) -> Result<Self> {
+        let mut old = self.rows.into_iter();
         let mut rows = Vec::new();
         for scheme in [Scheme::Linear, Scheme::Nonlinear] {
-            for order in 2..=max_order {
-                let expansion = Expansion::exact(dim, state, scheme, order)?;
-                rows.push((scheme, order, expansion.solve(alphas)?));
+            for order in 2..=max_order.max(self.max_order) {
+                if order <= self.max_order {
+                    rows.push(old.next().expect("a study holds every (scheme, order)"));
+                } else {
+                    let expansion = Expansion::exact(&self.dim, self.state, scheme, order)?;
+                    rows.push((scheme, order, expansion.solve(&self.alphas)?));
+                }
             }
         }
         Ok(OrderStudy {
-            dim: dim.clone(),
-            state,
+            max_order: max_order.max(self.max_order),
+            rows,
+            ..self
+        })
+    }
+
+    /// The same study at `alphas` (each one of this study's) and orders up to `max_order`: a
+    /// view, nothing is solved again.
+    ///
+    /// # Errors
+    /// An alpha that is not one of the study's, or `max_order` above the study's.
+    pub fn restricted(&self, alphas: &[Restitution], max_order: usize) -> Result<OrderStudy> {
+        if max_order > self.max_order {
+            return Err(SonineError::invalid(
+                "order",
+                format!(
+                    "the study was solved up to order {}, not {max_order}",
+                    self.max_order
+                ),
+            ));
+        }
+        let index = alphas
+            .iter()
+            .map(|a| {
+                self.alphas.iter().position(|b| b == a).ok_or_else(|| {
+                    SonineError::invalid("alpha", format!("{a} is not one of the study's alphas"))
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let rows = self
+            .rows
+            .iter()
+            .filter(|(_, order, _)| *order <= max_order)
+            .map(|(scheme, order, solutions)| {
+                (
+                    *scheme,
+                    *order,
+                    index.iter().map(|&i| solutions[i].clone()).collect(),
+                )
+            })
+            .collect();
+        Ok(OrderStudy {
+            dim: self.dim.clone(),
+            state: self.state,
             alphas: alphas.to_vec(),
             max_order,
             rows,
         })
+    }
+
+    /// The solutions of `scheme` at `order`, one per alpha (`None` above the study's order).
+    pub fn solutions(&self, scheme: Scheme, order: usize) -> Option<&[Solution]> {
+        self.rows
+            .iter()
+            .find(|(s, o, _)| *s == scheme && *o == order)
+            .map(|(_, _, solutions)| solutions.as_slice())
     }
 
     /// `(order, a_2)` of the converged rows of `scheme` at alpha number `index`.
@@ -786,6 +854,35 @@ impl OrderStudy {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn csv(study: &OrderStudy) -> String {
+        let mut out = Vec::new();
+        study.write(&mut out).unwrap();
+        String::from_utf8(out).unwrap()
+    }
+
+    /// A study restricted to some of its alphas and extended to higher orders is the study
+    /// solved directly there (d = 3 cooling: the nonlinear branch at 0.2 and 0.7 does not
+    /// depend on the other alphas solved with it); a view asks only for what the study holds.
+    #[test]
+    fn restricted_and_extended_studies_are_the_direct_ones() {
+        let dim = Dimension::integer(3).unwrap();
+        let alphas = Restitution::parse_list("0:0.1:1").unwrap();
+        let some = Restitution::parse_list("0.2,0.7").unwrap();
+        let fine = OrderStudy::run(&dim, State::Cooling, &alphas, 4).unwrap();
+        let view = fine.restricted(&some, 4).unwrap().extended(6).unwrap();
+        assert_eq!(
+            csv(&view),
+            csv(&OrderStudy::run(&dim, State::Cooling, &some, 6).unwrap())
+        );
+        assert_eq!(view.solutions(Scheme::Nonlinear, 6).unwrap().len(), 2);
+        assert!(view.solutions(Scheme::Nonlinear, 7).is_none());
+        assert!(fine.restricted(&some, 5).is_err());
+        assert!(
+            fine.restricted(&Restitution::parse_list("0.25").unwrap(), 4)
+                .is_err()
+        );
+    }
 
     #[test]
     fn verdict_on_synthetic_sequences() {

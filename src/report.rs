@@ -271,6 +271,21 @@ pub fn beyond_tail(dim: &Dimension, state: State) -> Result<TailExpansion> {
     TailExpansion::new(dim, state, crate::beyond::TAIL_ORDER)
 }
 
+/// The order studies of `tables/` for `d`, `state`, both schemes, each (scheme, order, alpha)
+/// solved once: orders 2..8 ([`TABLE_ORDERS`]) on [`table_alphas`] — the cumulant table — and
+/// the same study on [`order_alphas`] extended to [`ORDER_MAX`] — the truncation-order study,
+/// of which the comparison is a view.
+pub fn table_studies(
+    dim: &Dimension,
+    state: State,
+) -> Result<(convergence::OrderStudy, convergence::OrderStudy)> {
+    let fine = convergence::OrderStudy::run(dim, state, &table_alphas(), *TABLE_ORDERS.end())?;
+    let order = fine
+        .restricted(&order_alphas(), *TABLE_ORDERS.end())?
+        .extended(ORDER_MAX)?;
+    Ok((fine, order))
+}
+
 /// File stem of a truncation-order study in `tables/`: `convergence_d{d}_{state}`.
 pub fn order_stem(dim: &Dimension, state: State) -> String {
     format!("convergence_d{dim}_{}", state.name())
@@ -283,41 +298,26 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
         path: dir.display().to_string(),
         source,
     })?;
-    let alphas = table_alphas();
     let mut written = Vec::new();
-    for (dim, state) in table_cases() {
-        let table = CumulantTable::compute(&dim, state, &alphas)?;
-        let path = dir.join(CumulantTable::file_name(&dim, state));
-        write_file(&path, |f| table.write(f))?;
-        written.push(path);
-        if plots {
-            let figures = dir.join("figures");
-            std::fs::create_dir_all(&figures).map_err(|source| SonineError::Io {
-                path: figures.display().to_string(),
-                source,
-            })?;
-            let svg = figures.join(CumulantTable::figure_name(&dim, state));
-            plot_file(&svg, |p| table.plot(&dim, state, p))?;
-            written.push(svg);
-        }
-    }
-    let (expansion, alpha) = convergence_case();
-    let settings = convergence::default_settings(expansion.truncation, 1);
-    let study = convergence::MethodStudy::run(&expansion, &alpha, &settings)?;
-    let csv = dir.join(format!("{CONVERGENCE_STEM}.csv"));
-    let summary = dir.join(format!("{CONVERGENCE_STEM}_summary.csv"));
-    let svg = dir.join(format!("{CONVERGENCE_STEM}.svg"));
-    write_file(&csv, |f| study.write(f))?;
-    write_file(&summary, |f| study.write_summary(f))?;
-    plot_file(&svg, |p| study.plot(p))?;
-    written.extend([csv, summary, svg]);
     let figures = dir.join("figures");
     std::fs::create_dir_all(&figures).map_err(|source| SonineError::Io {
         path: figures.display().to_string(),
         source,
     })?;
+    // per (d, state) the cumulant table's study and the truncation-order study, the
+    // comparison a view of the latter: each (scheme, order, alpha) solved once
+    let mut comparisons = Vec::new();
     for (dim, state) in table_cases() {
-        let study = convergence::OrderStudy::run(&dim, state, &order_alphas(), ORDER_MAX)?;
+        let (fine, study) = table_studies(&dim, state)?;
+        let table = CumulantTable::from_study(&fine)?;
+        let path = dir.join(CumulantTable::file_name(&dim, state));
+        write_file(&path, |f| table.write(f))?;
+        written.push(path);
+        if plots {
+            let svg = figures.join(CumulantTable::figure_name(&dim, state));
+            plot_file(&svg, |p| table.plot(&dim, state, p))?;
+            written.push(svg);
+        }
         let stem = order_stem(&dim, state);
         let (csv, svg) = (
             dir.join(format!("{stem}.csv")),
@@ -336,14 +336,25 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
         write_file(&csv, |f| beyond.write(f))?;
         plot_file(&svg, |p| beyond.plot(p))?;
         written.extend([csv, svg]);
-    }
-    for (dim, state) in table_cases() {
-        let comparison = crate::compare::Comparison::run(
-            &dim,
+        comparisons.push((
+            dim,
             state,
-            &crate::compare::table_alphas(),
-            &crate::compare::table_size(),
-        )?;
+            study.restricted(&crate::compare::table_alphas(), ORDER_MAX)?,
+        ));
+    }
+    let (expansion, alpha) = convergence_case();
+    let settings = convergence::default_settings(expansion.truncation, 1);
+    let study = convergence::MethodStudy::run(&expansion, &alpha, &settings)?;
+    let csv = dir.join(format!("{CONVERGENCE_STEM}.csv"));
+    let summary = dir.join(format!("{CONVERGENCE_STEM}_summary.csv"));
+    let svg = dir.join(format!("{CONVERGENCE_STEM}.svg"));
+    write_file(&csv, |f| study.write(f))?;
+    write_file(&summary, |f| study.write_summary(f))?;
+    plot_file(&svg, |p| study.plot(p))?;
+    written.extend([csv, summary, svg]);
+    for (dim, state, study) in comparisons {
+        let comparison =
+            crate::compare::Comparison::from_study(study, &crate::compare::table_size())?;
         let path = dir.join(format!("compare_d{dim}_{}.csv", state.name()));
         write_file(&path, |f| comparison.write(f))?;
         written.push(path);

@@ -10,7 +10,7 @@ use sonine::beyond::Beyond;
 use sonine::convergence::{MethodStudy, OrderStudy, default_settings};
 use sonine::report::{
     CONVERGENCE_STEM, CumulantTable, ORDER_MAX, STABILITY_FILE, beyond_tail, convergence_case,
-    order_alphas, order_stem, table_alphas, table_cases,
+    order_stem, table_cases, table_studies,
 };
 use std::path::Path;
 
@@ -102,17 +102,22 @@ fn render(write: impl FnOnce(&mut Vec<u8>)) -> String {
     String::from_utf8(out).unwrap()
 }
 
+/// The cumulant tables and the truncation-order studies, as `sonine table` makes them: the
+/// order study is the cumulant table's study at its alphas, extended to order 12 (which also
+/// shows that a solution does not depend on the other alphas solved with it: the checked-in
+/// order studies were solved on `0:0.1:1` alone).
 #[test]
-fn cumulant_tables_are_current() {
-    let alphas = table_alphas();
+fn cumulant_and_truncation_order_tables_are_current() {
     for (dim, state) in table_cases() {
+        let (fine, study) = table_studies(&dim, state).unwrap();
         let name = CumulantTable::file_name(&dim, state);
-        let table = CumulantTable::compute(&dim, state, &alphas).unwrap();
+        let table = CumulantTable::from_study(&fine).unwrap();
         let fresh = render(|out| table.write(out).unwrap());
         assert_same_csv(&name, &checked_in(&name), &fresh, &[], None);
         // the figure drawn from this table is the checked-in one (no stale figures)
         let figure = format!("figures/{}", CumulantTable::figure_name(&dim, state));
         assert_figure_current(&figure, |path| table.plot(&dim, state, path).unwrap());
+        truncation_order_table_is_current(&study);
     }
 }
 
@@ -140,35 +145,32 @@ fn convergence_tables_are_current() {
     assert!(checked_in(&format!("{CONVERGENCE_STEM}.svg")).contains("<svg"));
 }
 
-#[test]
-fn truncation_order_tables_are_current() {
-    for (dim, state) in table_cases() {
-        let study = OrderStudy::run(&dim, state, &order_alphas(), ORDER_MAX).unwrap();
-        let name = format!("{}.csv", order_stem(&dim, state));
-        let fresh = render(|out| study.write(out).unwrap());
-        assert_same_csv(&name, &checked_in(&name), &fresh, &[], None);
-        beyond_table_is_current(&study);
-        let figure = format!("{}.svg", order_stem(&dim, state));
-        assert_figure_current(&figure, |path| study.plot(path).unwrap());
-        // the heated Sonine series converges at every alpha, in both schemes (d = 2, 3)
-        if state == sonine::equations::State::Heated {
-            for scheme in [
-                sonine::equations::Scheme::Linear,
-                sonine::equations::Scheme::Nonlinear,
-            ] {
-                for (i, alpha) in study.alphas.iter().enumerate() {
-                    let v = study.verdict(scheme, i);
-                    assert_eq!(
-                        v.kind,
-                        sonine::convergence::VerdictKind::Converged,
-                        "d={dim} {scheme} alpha={alpha}"
-                    );
-                    assert!(
-                        v.error.unwrap() < 1e-5,
-                        "d={dim} {scheme} alpha={alpha}: error bar {:?}",
-                        v.error
-                    );
-                }
+fn truncation_order_table_is_current(study: &OrderStudy) {
+    let (dim, state) = (&study.dim, study.state);
+    let name = format!("{}.csv", order_stem(dim, state));
+    let fresh = render(|out| study.write(out).unwrap());
+    assert_same_csv(&name, &checked_in(&name), &fresh, &[], None);
+    beyond_table_is_current(study);
+    let figure = format!("{}.svg", order_stem(dim, state));
+    assert_figure_current(&figure, |path| study.plot(path).unwrap());
+    // the heated Sonine series converges at every alpha, in both schemes (d = 2, 3)
+    if state == sonine::equations::State::Heated {
+        for scheme in [
+            sonine::equations::Scheme::Linear,
+            sonine::equations::Scheme::Nonlinear,
+        ] {
+            for (i, alpha) in study.alphas.iter().enumerate() {
+                let v = study.verdict(scheme, i);
+                assert_eq!(
+                    v.kind,
+                    sonine::convergence::VerdictKind::Converged,
+                    "d={dim} {scheme} alpha={alpha}"
+                );
+                assert!(
+                    v.error.unwrap() < 1e-5,
+                    "d={dim} {scheme} alpha={alpha}: error bar {:?}",
+                    v.error
+                );
             }
         }
     }
