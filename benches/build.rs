@@ -130,15 +130,12 @@ fn solves(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(5));
     for order in [2, 4, 8] {
         for scheme in [Scheme::Linear, Scheme::Nonlinear] {
-            let expansion = Expansion {
-                dim: dim.clone(),
-                state: State::Cooling,
-                scheme,
-                truncation: Truncation::new(order).unwrap(),
-                method: Method::Exact,
-                precision: Precision::Double,
-            };
-            let tensor = CollisionTensor::build(&dim, expansion.truncation, scheme.scope());
+            let expansion = Expansion::new(dim.clone(), State::Cooling, order)
+                .unwrap()
+                .with_scheme(scheme)
+                .with_precision(Precision::Double)
+                .unwrap();
+            let tensor = CollisionTensor::build(&dim, expansion.truncation(), scheme.scope());
             group.bench_with_input(BenchmarkId::new(scheme.name(), order), &order, |b, _| {
                 b.iter(|| expansion.solve_with(black_box(&tensor), &alphas).unwrap())
             });

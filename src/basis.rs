@@ -44,7 +44,7 @@ impl SonineBasis {
     /// polynomial `L_p^{(d/2-1)}`.
     pub fn new(dim: &Dimension, truncation: Truncation) -> Self {
         let half_d = dim.value() / RBig::from(2);
-        let coefficients = (0..=truncation.order)
+        let coefficients = (0..=truncation.order())
             .map(|p| {
                 (0..=p)
                     .map(|i| {

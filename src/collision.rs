@@ -206,7 +206,7 @@ pub fn sonine_index(pos: usize) -> usize {
 impl CollisionTensor {
     /// Build the tensor exactly for `d`, order `N` and the entries `scope` needs.
     pub fn build(dim: &Dimension, truncation: Truncation, scope: Scope) -> Self {
-        let order = truncation.order;
+        let order = truncation.order();
         let basis = SonineBasis::new(dim, truncation);
         let mut moments = GaussianMoments::new(dim, order);
         // Sonine coefficients scaled to p! s_{p,i}, which lie in Z[1/b].
@@ -314,7 +314,7 @@ impl CollisionTensor {
     /// `M_p[k][l] / K_d` as a polynomial in alpha, for even `p` in `2..=2N` and `k, l` in
     /// `{0, 2, .., N}`.
     pub fn entry(&self, p: usize, k: usize, l: usize) -> Result<&AlphaPoly> {
-        let order = self.truncation.order;
+        let order = self.truncation.order();
         let valid = |x: usize| x == 0 || (2..=order).contains(&x);
         if p % 2 == 1 || p < 2 || p > 2 * order || !valid(k) || !valid(l) {
             return Err(SonineError::invalid(
@@ -414,7 +414,7 @@ impl CollisionTensor {
 
     /// Highest alpha degree of any entry (`2N`).
     pub fn max_degree(&self) -> usize {
-        2 * self.truncation.order
+        2 * self.truncation.order()
     }
 }
 

@@ -132,27 +132,26 @@ impl MethodStudy {
     /// and compare tensor and solution with the exact ones.
     pub fn run(expansion: &Expansion, alpha: &Restitution, settings: &[Method]) -> Result<Self> {
         let (dim, truncation, scope) = (
-            &expansion.dim,
-            expansion.truncation,
-            expansion.scheme.scope(),
+            &expansion.dim(),
+            expansion.truncation(),
+            expansion.scheme().scope(),
         );
         let start = Instant::now();
         let tensor = CollisionTensor::build(dim, truncation, scope);
         let exact_moments = tensor.at::<f64>(alpha);
         let exact_seconds = start.elapsed().as_secs_f64();
-        let exact = Expansion {
-            method: Method::Exact,
-            precision: Precision::Double,
-            ..expansion.clone()
-        }
-        .solve_with(&tensor, std::slice::from_ref(alpha))?
-        .remove(0);
+        let exact = expansion
+            .clone()
+            .with_method(Method::Exact)
+            .with_precision(Precision::Double)?
+            .solve_with(&tensor, std::slice::from_ref(alpha))?
+            .remove(0);
         let exact_a = exact.coefficients.clone().ok_or_else(|| {
             SonineError::invalid(
                 "alpha",
                 format!(
                     "the exact {} equations have no solution at alpha = {alpha} ({}); pick another alpha or order",
-                    expansion.scheme,
+                    expansion.scheme(),
                     exact.status.label()
                 ),
             )
@@ -170,7 +169,7 @@ impl MethodStudy {
                 Method::Quadrature { nodes } => {
                     let (m, seconds) =
                         timed(|| quadrature::moments(dim, truncation, scope, alpha, nodes));
-                    let s = solve_moments(&m, dim, expansion.state, expansion.scheme, alpha)?;
+                    let s = solve_moments(&m, dim, expansion.state(), expansion.scheme(), alpha)?;
                     MethodPoint {
                         method: method.clone(),
                         seconds,
@@ -182,7 +181,8 @@ impl MethodStudy {
                 Method::MonteCarlo { samples, seed } => {
                     let (mc, seconds) =
                         timed(|| montecarlo::moments(dim, truncation, scope, alpha, samples, seed));
-                    let s = solve_moments(&mc.mean, dim, expansion.state, expansion.scheme, alpha)?;
+                    let s =
+                        solve_moments(&mc.mean, dim, expansion.state(), expansion.scheme(), alpha)?;
                     MethodPoint {
                         method: method.clone(),
                         seconds,
@@ -244,7 +244,7 @@ impl MethodStudy {
     /// The study as CSV.
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
-        let unknowns = self.expansion.truncation.order;
+        let unknowns = self.expansion.truncation().order();
         let mut header: Vec<String> = [
             "method",
             "setting",
@@ -364,10 +364,10 @@ impl MethodStudy {
         root.fill(&WHITE).map_err(|e| io(e.to_string()))?;
         let title = format!(
             "d = {}, {}, {} scheme, N = {}, alpha = {}: error against build time",
-            self.expansion.dim,
-            self.expansion.state,
-            self.expansion.scheme,
-            self.expansion.truncation.order,
+            self.expansion.dim(),
+            self.expansion.state(),
+            self.expansion.scheme(),
+            self.expansion.truncation().order(),
             self.alpha
         );
         let mut chart = ChartBuilder::on(&root)

@@ -61,7 +61,7 @@ impl Profile {
             .as_ref()
             .ok_or_else(|| no_solution(&solution.alpha, solution.status.label()))?;
         let basis = SonineBasis::new(dim, truncation);
-        let coefficients: Vec<Vec<f64>> = (0..=truncation.order)
+        let coefficients: Vec<Vec<f64>> = (0..=truncation.order())
             .map(|p| basis.coefficients_f64(p))
             .collect();
         let norm = std::f64::consts::PI.powf(-dim.to_f64() / 2.0);
@@ -84,7 +84,8 @@ impl Profile {
             .and_then(|g| tail_coefficient(state, dim, &solution.alpha, g));
         let title = format!(
             "d = {dim}, {state}, alpha = {}: Sonine N = {}, f / phi",
-            solution.alpha, truncation.order
+            solution.alpha,
+            truncation.order()
         );
         Self::sample(state, dim, tail, at, c_max, step, title)
     }

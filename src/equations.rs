@@ -144,7 +144,7 @@ pub struct RightHandSides {
 impl RightHandSides {
     /// `L_q` and `s_q` of `state` for `d` and `truncation`.
     pub fn new(dim: &Dimension, truncation: crate::params::Truncation, state: State) -> Self {
-        let order = truncation.order;
+        let order = truncation.order();
         let n = truncation.unknowns() + 1;
         let basis = SonineBasis::new(dim, truncation);
         let d = dim.value();

@@ -62,6 +62,13 @@ pub enum SonineError {
 /// Shorthand for results of this crate.
 pub type Result<T> = std::result::Result<T, SonineError>;
 
+/// A conversion that cannot fail (a [`crate::Dimension`] passed where one is converted into).
+impl From<std::convert::Infallible> for SonineError {
+    fn from(never: std::convert::Infallible) -> Self {
+        match never {}
+    }
+}
+
 impl SonineError {
     /// An [`SonineError::InvalidParameter`] for `flag`.
     pub fn invalid(flag: &'static str, message: impl Into<String>) -> Self {

@@ -31,7 +31,7 @@
 //!
 //! ```
 //! use sonine::prelude::*;
-//! let s = Expansion::new(3, State::Cooling, 6)?.scheme(Scheme::Nonlinear).solve_at(0.5)?;
+//! let s = Expansion::new(3, State::Cooling, 6)?.with_scheme(Scheme::Nonlinear).solve_at(0.5)?;
 //! let a = s.coefficients().unwrap(); // a_2 .. a_6
 //! assert_eq!(s.status(), &Status::Converged);
 //! assert!((a[0] - 0.048392767355633).abs() < 1e-14 && s.digits().unwrap() >= 12.0);
@@ -55,18 +55,14 @@
 //! use sonine::solve::{Expansion, Precision};
 //! use sonine::{Dimension, Restitution, Truncation};
 //!
-//! let expansion = Expansion {
-//!     dim: Dimension::integer(3)?,
-//!     state: State::Cooling,
-//!     scheme: Scheme::Linear,
-//!     truncation: Truncation::new(2)?,
-//!     method: Method::Exact,
-//!     precision: Precision::Double,
-//! };
+//! let expansion = Expansion::new(Dimension::integer(3)?, State::Cooling, 2)?
+//!     .with_scheme(Scheme::Linear)
+//!     .with_method(Method::Exact)
+//!     .with_precision(Precision::Double)?;
 //! let rows = expansion.solve(&Restitution::parse_list("0,0.5")?)?;
 //! // eq:a2 exactly: a_2(alpha = 0) = 16/81 in three dimensions
 //! let a2 = &rows[0].exact.as_ref().unwrap()[0];
-//! assert_eq!(*a2, sonine::paper::a2(State::Cooling, &expansion.dim, &rows[0].alpha));
+//! assert_eq!(*a2, sonine::paper::a2(State::Cooling, expansion.dim(), &rows[0].alpha));
 //! assert_eq!(a2.to_string(), "16/81");
 //! # Ok::<(), sonine::SonineError>(())
 //! ```

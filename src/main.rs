@@ -4,7 +4,6 @@
 
 use clap::{Parser, Subcommand};
 use sonine::equations::{Scheme, State};
-use sonine::method::Method;
 use sonine::report::OutputFile;
 use sonine::solve::{Expansion, Precision};
 use sonine::tail::TailExpansion;
@@ -534,14 +533,9 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                         .as_deref()
                         .map(OutputFile::prepare)
                         .transpose()?;
-                    let expansion = Expansion {
-                        dim,
-                        state,
-                        scheme: scheme.parse::<Scheme>()?,
-                        truncation,
-                        method: Method::Exact,
-                        precision: Precision::Double,
-                    };
+                    let expansion = Expansion::new(dim, state, truncation.order())?
+                        .with_scheme(scheme.parse::<Scheme>()?)
+                        .with_precision(Precision::Double)?;
                     let settings = convergence::default_settings(
                         truncation,
                         sonine::request::count("seed", &seed, 0)?,
@@ -562,7 +556,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
                 }
                 "order" => {
                     let study =
-                        convergence::OrderStudy::run(&dim, state, &alphas, truncation.order)?;
+                        convergence::OrderStudy::run(&dim, state, &alphas, truncation.order())?;
                     csv_out(&|w| study.write(w))?;
                     if let Some(svg) = &svg_file {
                         study.plot(svg.temp_path())?;

@@ -48,7 +48,7 @@ impl Method {
 
     /// Nodes per rule at which quadrature is exact for order `N`: `3N + 1`.
     pub fn exact_nodes(truncation: Truncation) -> usize {
-        3 * truncation.order + 1
+        3 * truncation.order() + 1
     }
 }
 

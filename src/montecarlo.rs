@@ -48,7 +48,7 @@ pub fn chunk_size(samples: u64) -> u64 {
 /// included) keeps the variance finite and small enough that the error falls as `n^{-1/2}` from
 /// modest `n`.
 pub fn proposal_temperature(truncation: Truncation) -> f64 {
-    PROPOSAL_BASE + PROPOSAL_SLOPE * truncation.order as f64
+    PROPOSAL_BASE + PROPOSAL_SLOPE * truncation.order() as f64
 }
 
 const PROPOSAL_BASE: f64 = 1.0;

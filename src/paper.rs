@@ -124,7 +124,7 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
     let zero_of = |order: usize| -> crate::error::Result<f64> {
         let e = expansion(&d3, State::Cooling, Scheme::Linear, order)?;
         let tensor =
-            crate::collision::CollisionTensor::build(&e.dim, e.truncation, e.scheme.scope());
+            crate::collision::CollisionTensor::build(&e.dim(), e.truncation(), e.scheme().scope());
         let value = |a: f64| -> crate::error::Result<f64> {
             let s = e
                 .solve_with(&tensor, &[Restitution::from_f64(a)?])?

@@ -237,8 +237,7 @@ impl fmt::Display for Restitution {
 /// Truncation of the Sonine series: `a_p = 0` for `p > order`; unknowns `a_2 .. a_order`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Truncation {
-    /// The highest Sonine coefficient kept, `N >= 2`.
-    pub order: usize,
+    order: usize,
 }
 
 impl Truncation {
@@ -253,6 +252,11 @@ impl Truncation {
             ));
         }
         Ok(Truncation { order })
+    }
+
+    /// The highest Sonine coefficient kept, `N`, in `2..=`[`MAX_ORDER`].
+    pub fn order(&self) -> usize {
+        self.order
     }
 
     /// Number of unknowns `a_2 .. a_N`, equal to the number of equations `p = 4, 6, .., 2N`.

@@ -271,7 +271,7 @@ pub(crate) fn empty_moments(truncation: Truncation, scope: Scope) -> CollisionMo
     CollisionMoments {
         truncation,
         scope,
-        mu: vec![vec![vec![0.0; n]; n]; truncation.order],
+        mu: vec![vec![vec![0.0; n]; n]; truncation.order()],
         cooling: vec![vec![0.0; n]; n],
         frequency: vec![vec![0.0; n]; n],
     }

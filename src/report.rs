@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 /// The CSV header of `sonine solve`: the coefficients `a2 .. aN`, derived quantities, and the
 /// error bar of every coefficient `a2_err .. aN_err`.
 pub fn solution_header(expansion: &Expansion) -> Vec<String> {
-    let truncation = expansion.truncation;
+    let truncation = expansion.truncation();
     let mut header: Vec<String> = [
         "dim",
         "state",
@@ -38,21 +38,21 @@ pub fn solution_header(expansion: &Expansion) -> Vec<String> {
     .iter()
     .map(|s| s.to_string())
     .collect();
-    header.extend((2..=truncation.order).map(|p| format!("a{p}")));
+    header.extend((2..=truncation.order()).map(|p| format!("a{p}")));
     header.extend(["gamma_ratio", "omega_ratio", "temperature_ratio", "tail_A"].map(String::from));
-    header.extend((2..=truncation.order).map(|p| format!("a{p}_err")));
+    header.extend((2..=truncation.order()).map(|p| format!("a{p}_err")));
     header
 }
 
 /// One CSV record of `sonine solve`.
 pub fn solution_record(expansion: &Expansion, solution: &Solution) -> Vec<String> {
     let mut record = vec![
-        expansion.dim.to_string(),
-        expansion.state.name().to_string(),
-        expansion.scheme.name().to_string(),
-        expansion.method.name().to_string(),
-        expansion.method.setting(),
-        expansion.truncation.order.to_string(),
+        expansion.dim().to_string(),
+        expansion.state().name().to_string(),
+        expansion.scheme().name().to_string(),
+        expansion.method().name().to_string(),
+        expansion.method().setting(),
+        expansion.truncation().order().to_string(),
         solution.alpha.to_string(),
         solution.converged().to_string(),
         solution.status.label(),
@@ -68,7 +68,7 @@ pub fn solution_record(expansion: &Expansion, solution: &Solution) -> Vec<String
             (true, Some(bits)) => bits.to_string(),
         },
     ];
-    let unknowns = expansion.truncation.unknowns();
+    let unknowns = expansion.truncation().unknowns();
     let cells = |values: &Option<Vec<f64>>| -> Vec<String> {
         match values {
             Some(a) => a.iter().map(|x| format_float(*x)).collect(),
@@ -343,7 +343,7 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
         ));
     }
     let (expansion, alpha) = convergence_case();
-    let settings = convergence::default_settings(expansion.truncation, 1);
+    let settings = convergence::default_settings(expansion.truncation(), 1);
     let study = convergence::MethodStudy::run(&expansion, &alpha, &settings)?;
     let csv = dir.join(format!("{CONVERGENCE_STEM}.csv"));
     let summary = dir.join(format!("{CONVERGENCE_STEM}_summary.csv"));

@@ -224,30 +224,27 @@ impl SolveRequest {
             return Ok(SolveRows::Tail(Box::new(tail), rows));
         }
         let truncation = order(&self.order)?;
-        let expansion = Expansion {
-            dim,
-            state,
-            scheme: self.scheme.parse::<Scheme>()?,
-            truncation,
-            method: method(
+        let expansion = Expansion::new(dim, state, truncation.order())?
+            .with_scheme(self.scheme.parse::<Scheme>()?)
+            .with_method(method(
                 &self.method,
                 self.nodes.as_deref(),
                 self.samples.as_deref(),
                 self.seed.as_deref(),
                 truncation,
-            )?,
-            precision: self
-                .precision
-                .as_deref()
-                .unwrap_or("auto")
-                .parse::<Precision>()?,
-        };
-        if self.precision.is_some() && expansion.method != Method::Exact {
+            )?);
+        let precision = self
+            .precision
+            .as_deref()
+            .unwrap_or("auto")
+            .parse::<Precision>()?;
+        if self.precision.is_some() && *expansion.method() != Method::Exact {
             return Err(SonineError::invalid(
                 "precision",
                 "applies to --method exact only (the approximate methods are solved in f64 and assessed on the exact equations)",
             ));
         }
+        let expansion = expansion.with_precision(precision)?;
         let rows = expansion.solve(&Restitution::parse_list(&self.alpha)?)?;
         Ok(SolveRows::Sonine(Box::new(expansion), rows))
     }
@@ -320,14 +317,9 @@ impl DistributionRequest {
             }
             None => {
                 let truncation = order(&self.order)?;
-                let expansion = Expansion {
-                    dim: dim.clone(),
-                    state,
-                    scheme: self.scheme.parse::<Scheme>()?,
-                    truncation,
-                    method: Method::Exact,
-                    precision: Precision::Double,
-                };
+                let expansion = Expansion::new(dim.clone(), state, truncation.order())?
+                    .with_scheme(self.scheme.parse::<Scheme>()?)
+                    .with_precision(Precision::Double)?;
                 let solution = expansion.solve(std::slice::from_ref(&alpha))?.remove(0);
                 if !solution.converged() {
                     return Ok(Err(solution.status.label()));

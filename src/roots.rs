@@ -89,7 +89,7 @@ impl RootSearch {
         seed: u64,
     ) -> Result<Self> {
         let tensor = CollisionTensor::build(dim, truncation, Scope::Quadratic);
-        let expansion = Expansion::exact(dim, state, Scheme::Nonlinear, truncation.order)?;
+        let expansion = Expansion::exact(dim, state, Scheme::Nonlinear, truncation.order())?;
         let branch = expansion
             .solve_with(&tensor, std::slice::from_ref(alpha))?
             .remove(0);
@@ -159,13 +159,13 @@ impl RootSearch {
         .iter()
         .map(|s| s.to_string())
         .collect();
-        header.extend((2..=self.truncation.order).map(|p| format!("a{p}")));
+        header.extend((2..=self.truncation.order()).map(|p| format!("a{p}")));
         w.write_record(&header)?;
         for (i, r) in self.roots.iter().enumerate() {
             let mut record = vec![
                 self.dim.to_string(),
                 self.state.to_string(),
-                self.truncation.order.to_string(),
+                self.truncation.order().to_string(),
                 self.alpha.to_string(),
                 (i + 1).to_string(),
                 r.class.label().to_string(),
@@ -183,8 +183,5 @@ impl RootSearch {
 }
 
 fn expansion_linear(e: &Expansion) -> Expansion {
-    Expansion {
-        scheme: Scheme::Linear,
-        ..e.clone()
-    }
+    e.clone().with_scheme(Scheme::Linear)
 }

@@ -106,7 +106,7 @@ fn condition(
     let Some(x) = &s.coefficients else {
         return Ok(None);
     };
-    let eq = MomentEquations::<f64>::exact(tensor, e.state, e.scheme, alpha)?;
+    let eq = MomentEquations::<f64>::exact(tensor, e.state(), e.scheme(), alpha)?;
     let j = eq.jacobian(x);
     let n = j.len();
     let sv = Mat::from_fn(n, n, |a, b| j[a][b])
@@ -124,16 +124,16 @@ impl StabilityRow {
         let alphas = std::slice::from_ref(&case.alpha);
         let start = Instant::now();
         let tensor = CollisionTensor::build(
-            &case.expansion.dim,
-            case.expansion.truncation,
-            case.expansion.scheme.scope(),
+            &case.expansion.dim(),
+            case.expansion.truncation(),
+            case.expansion.scheme().scope(),
         );
         let double = case.expansion.solve_with(&tensor, alphas)?.remove(0);
         let seconds = start.elapsed().as_secs_f64();
-        let refined = Expansion {
-            precision: Precision::DoubleDouble,
-            ..case.expansion.clone()
-        };
+        let refined = case
+            .expansion
+            .clone()
+            .with_precision(Precision::DoubleDouble)?;
         let double_double = refined.solve_with(&tensor, alphas)?.remove(0);
         let difference = match (&double.coefficients, &double_double.coefficients) {
             (Some(x), Some(y)) => Some(relative_difference(x, y)),
@@ -181,10 +181,10 @@ pub fn write<W: Write>(rows: &[StabilityRow], out: W) -> Result<()> {
         let e = &r.case.expansion;
         w.write_record([
             r.case.name.to_string(),
-            e.dim.to_string(),
-            e.state.to_string(),
-            e.scheme.to_string(),
-            e.truncation.order.to_string(),
+            e.dim().to_string(),
+            e.state().to_string(),
+            e.scheme().to_string(),
+            e.truncation().order().to_string(),
             r.case.alpha.to_string(),
             r.double.converged().to_string(),
             r.double.status.label(),

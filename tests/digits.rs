@@ -4,22 +4,18 @@
 //! coefficient crossing zero is printed, not refused.
 
 use sonine::equations::{Scheme, State};
-use sonine::method::Method;
 use sonine::solve::{Expansion, Precision, Solution, Status};
-use sonine::{Dimension, Restitution, Truncation};
+use sonine::{Dimension, Restitution};
 
 fn solve(d: u32, state: State, order: usize, alpha: &str, precision: Precision) -> Solution {
-    Expansion {
-        dim: Dimension::integer(d).unwrap(),
-        state,
-        scheme: Scheme::Nonlinear,
-        truncation: Truncation::new(order).unwrap(),
-        method: Method::Exact,
-        precision,
-    }
-    .solve(&Restitution::parse_list(alpha).unwrap())
-    .unwrap()
-    .remove(0)
+    Expansion::new(Dimension::integer(d).unwrap(), state, order)
+        .unwrap()
+        .with_scheme(Scheme::Nonlinear)
+        .with_precision(precision)
+        .unwrap()
+        .solve(&Restitution::parse_list(alpha).unwrap())
+        .unwrap()
+        .remove(0)
 }
 
 /// The f64 rows the issue found over-claimed (norm-wise `digits` hid bad small coefficients):

@@ -2,24 +2,20 @@
 
 use sonine::distribution::Profile;
 use sonine::equations::{Scheme, State};
-use sonine::method::Method;
 use sonine::solve::{Expansion, Precision};
-use sonine::{Dimension, Restitution, Truncation};
+use sonine::{Dimension, Restitution};
 
 fn profile(state: State, scheme: Scheme, order: usize, alpha: &str) -> Profile {
-    let e = Expansion {
-        dim: Dimension::integer(3).unwrap(),
-        state,
-        scheme,
-        truncation: Truncation::new(order).unwrap(),
-        method: Method::Exact,
-        precision: Precision::Double,
-    };
+    let e = Expansion::new(Dimension::integer(3).unwrap(), state, order)
+        .unwrap()
+        .with_scheme(scheme)
+        .with_precision(Precision::Double)
+        .unwrap();
     let s = e
         .solve(&[Restitution::parse(alpha).unwrap()])
         .unwrap()
         .remove(0);
-    Profile::new(&s, &e.dim, state, e.truncation, 5.0, 0.25).unwrap()
+    Profile::new(&s, &e.dim(), state, e.truncation(), 5.0, 0.25).unwrap()
 }
 
 #[test]

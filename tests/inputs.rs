@@ -85,3 +85,33 @@ proptest! {
         }
     }
 }
+
+/// The builder's settings are checked where they are made: a fixed precision is refused with an
+/// approximate method (its rows are solved in `f64`), an approximate method drops a fixed
+/// precision, and the getters give back what was set.
+#[test]
+fn expansion_builder_checks_its_settings() {
+    use sonine::equations::{Scheme, State};
+    use sonine::method::Method;
+    use sonine::solve::{Expansion, Precision};
+    let e = Expansion::new(3, State::Heated, 4)
+        .unwrap()
+        .with_scheme(Scheme::Nonlinear);
+    let quadrature = Method::Quadrature { nodes: 12 };
+    let err = e
+        .clone()
+        .with_method(quadrature.clone())
+        .with_precision(Precision::DoubleDouble)
+        .unwrap_err();
+    assert!(err.to_string().contains("exact method only"), "{err}");
+    let dd = e.clone().with_precision(Precision::DoubleDouble).unwrap();
+    assert_eq!(dd.precision(), Precision::DoubleDouble);
+    let approximate = dd.with_method(quadrature.clone());
+    assert_eq!(approximate.precision(), Precision::Adaptive);
+    assert_eq!(*approximate.method(), quadrature);
+    assert_eq!(approximate.truncation().order(), 4);
+    assert_eq!(approximate.scheme(), Scheme::Nonlinear);
+    assert_eq!(approximate.dim().to_f64(), 3.0);
+    assert!(Expansion::new(3, State::Heated, 1).is_err());
+    assert!(Expansion::new("0", State::Heated, 4).is_err());
+}

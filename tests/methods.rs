@@ -146,9 +146,9 @@ fn linear_scope_builds_only_the_first_row() {
     let lin = quadrature::moments(&dim, t, Scope::Linear, &alpha, 13);
     let mc = montecarlo::moments(&dim, t, Scope::Linear, &alpha, 10_000, 1).mean;
     for m in [&lin, &mc] {
-        for q in 0..t.order {
-            for i in 0..t.order {
-                for j in 0..t.order {
+        for q in 0..t.order() {
+            for i in 0..t.order() {
+                for j in 0..t.order() {
                     if i == 0 || j == 0 {
                         if std::ptr::eq(m, &lin) {
                             assert_eq!(m.mu[q][i][j], full.mu[q][i][j]);
@@ -172,13 +172,13 @@ fn solves_by_every_method() {
     let t = Truncation::new(3).unwrap();
     let alphas = Restitution::parse_list("0.3,0.9").unwrap();
     for scheme in [Scheme::Linear, Scheme::Nonlinear] {
-        let make = |method| Expansion {
-            dim: Dimension::integer(3).unwrap(),
-            state: State::Heated,
-            scheme,
-            truncation: t,
-            method,
-            precision: Precision::Double,
+        let make = |method| {
+            Expansion::new(Dimension::integer(3).unwrap(), State::Heated, t.order())
+                .unwrap()
+                .with_scheme(scheme)
+                .with_precision(Precision::Double)
+                .unwrap()
+                .with_method(method)
         };
         let exact = make(Method::Exact).solve(&alphas).unwrap();
         let quad = make(Method::Quadrature { nodes: 10 })
@@ -218,14 +218,11 @@ fn solves_by_every_method() {
 #[test]
 fn method_study_shows_saturation_and_the_half_power_law() {
     let t = Truncation::new(4).unwrap();
-    let expansion = Expansion {
-        dim: Dimension::integer(3).unwrap(),
-        state: State::Cooling,
-        scheme: Scheme::Linear,
-        truncation: t,
-        method: Method::Exact,
-        precision: Precision::Double,
-    };
+    let expansion = Expansion::new(Dimension::integer(3).unwrap(), State::Cooling, t.order())
+        .unwrap()
+        .with_scheme(Scheme::Linear)
+        .with_precision(Precision::Double)
+        .unwrap();
     let alpha = Restitution::parse("0.5").unwrap();
     let settings: Vec<Method> = default_settings(t, 1)
         .into_iter()
@@ -286,15 +283,13 @@ fn monte_carlo_error_bars_are_honest_across_seeds() {
     let dim = Dimension::integer(3).unwrap();
     let alpha = Restitution::parse_list("0.5").unwrap();
     let run = |order: usize, samples: u64, seed: u64| {
-        Expansion {
-            dim: dim.clone(),
-            state: State::Cooling,
-            scheme: Scheme::Linear,
-            truncation: Truncation::new(order).unwrap(),
-            method: Method::MonteCarlo { samples, seed },
-            precision: Precision::Double,
-        }
-        .solve(&alpha)
+        Expansion::new(dim.clone(), State::Cooling, order)
+            .unwrap()
+            .with_scheme(Scheme::Linear)
+            .with_precision(Precision::Double)
+            .unwrap()
+            .with_method(Method::MonteCarlo { samples, seed })
+            .solve(&alpha)
     };
     for order in [2, 3] {
         let rows: Vec<_> = (1..=20)
@@ -342,16 +337,14 @@ fn approximate_methods_follow_the_exact_branch() {
     let dim = Dimension::integer(2).unwrap();
     let alphas = Restitution::parse_list("0,0.2,0.6").unwrap();
     let run = |method: Method| {
-        Expansion {
-            dim: dim.clone(),
-            state: State::Cooling,
-            scheme: Scheme::Nonlinear,
-            truncation: Truncation::new(8).unwrap(),
-            method,
-            precision: Precision::Double,
-        }
-        .solve(&alphas)
-        .unwrap()
+        Expansion::new(dim.clone(), State::Cooling, 8)
+            .unwrap()
+            .with_scheme(Scheme::Nonlinear)
+            .with_precision(Precision::Double)
+            .unwrap()
+            .with_method(method)
+            .solve(&alphas)
+            .unwrap()
     };
     let exact = run(Method::Exact);
     for method in [

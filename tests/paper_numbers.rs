@@ -4,25 +4,21 @@
 use dashu::rational::RBig;
 use sonine::derived::HeatedSystem;
 use sonine::equations::{Scheme, State};
-use sonine::method::Method;
 use sonine::paper;
 use sonine::params::to_f64;
 use sonine::solve::{Expansion, Precision, Status};
-use sonine::{Dimension, Restitution, Truncation};
+use sonine::{Dimension, Restitution};
 
 fn r(n: i64, d: u64) -> RBig {
     RBig::from_parts(n.into(), d.into())
 }
 
 fn linear2(dim: &Dimension, state: State) -> Expansion {
-    Expansion {
-        dim: dim.clone(),
-        state,
-        scheme: Scheme::Linear,
-        truncation: Truncation::new(2).unwrap(),
-        method: Method::Exact,
-        precision: Precision::Double,
-    }
+    Expansion::new(dim.clone(), state, 2)
+        .unwrap()
+        .with_scheme(Scheme::Linear)
+        .with_precision(Precision::Double)
+        .unwrap()
 }
 
 fn alphas(list: &str) -> Vec<Restitution> {

@@ -7,19 +7,15 @@ use faer::Mat;
 use faer::linalg::solvers::Solve;
 use sonine::collision::{CollisionTensor, Scope};
 use sonine::equations::{MomentEquations, Scheme, State};
-use sonine::method::Method;
 use sonine::solve::{Expansion, Precision, Status};
-use sonine::{Dimension, Restitution, Truncation};
+use sonine::{Dimension, Restitution};
 
 fn expansion(d: u32, state: State, scheme: Scheme, order: usize) -> Expansion {
-    Expansion {
-        dim: Dimension::integer(d).unwrap(),
-        state,
-        scheme,
-        truncation: Truncation::new(order).unwrap(),
-        method: Method::Exact,
-        precision: Precision::Double,
-    }
+    Expansion::new(Dimension::integer(d).unwrap(), state, order)
+        .unwrap()
+        .with_scheme(scheme)
+        .with_precision(Precision::Double)
+        .unwrap()
 }
 
 fn alphas(list: &str) -> Vec<Restitution> {
@@ -35,7 +31,7 @@ fn nonlinear_residuals_are_below_1e_12_exactly() {
         for state in [State::Cooling, State::Heated] {
             for order in 2..=6 {
                 let e = expansion(d, state, Scheme::Nonlinear, order);
-                let tensor = CollisionTensor::build(&e.dim, e.truncation, Scope::Quadratic);
+                let tensor = CollisionTensor::build(&e.dim(), e.truncation(), Scope::Quadratic);
                 let solutions = e.solve_with(&tensor, &grid).unwrap();
                 for s in solutions {
                     // The heated branch exists everywhere; the cooling one at least for alpha >= 0.5.
@@ -120,7 +116,7 @@ fn exact_linear_solve_matches_faer() {
         for state in [State::Cooling, State::Heated] {
             let order = 8;
             let e = expansion(d, state, Scheme::Linear, order);
-            let tensor = CollisionTensor::build(&e.dim, e.truncation, Scope::Linear);
+            let tensor = CollisionTensor::build(&e.dim(), e.truncation(), Scope::Linear);
             for alpha in alphas("0.1,0.5,0.9") {
                 let exact = e
                     .solve_with(&tensor, std::slice::from_ref(&alpha))
@@ -156,7 +152,7 @@ fn order_two_nonlinear_is_the_physical_root_of_the_cubic() {
     for d in [2, 3] {
         for state in [State::Cooling, State::Heated] {
             let e = expansion(d, state, Scheme::Nonlinear, 2);
-            let tensor = CollisionTensor::build(&e.dim, e.truncation, Scope::Quadratic);
+            let tensor = CollisionTensor::build(&e.dim(), e.truncation(), Scope::Quadratic);
             for alpha in alphas("0,0.3,0.7,0.99") {
                 let newton = e
                     .solve_with(&tensor, std::slice::from_ref(&alpha))
@@ -247,7 +243,7 @@ fn order_two_nonlinear_is_the_physical_root_of_the_cubic() {
 #[test]
 fn cooling_branch_loss_is_reported_and_is_a_fold() {
     let e = expansion(3, State::Cooling, Scheme::Nonlinear, 6);
-    let tensor = CollisionTensor::build(&e.dim, e.truncation, Scope::Quadratic);
+    let tensor = CollisionTensor::build(&e.dim(), e.truncation(), Scope::Quadratic);
     let lost = e.solve_with(&tensor, &alphas("0")).unwrap().remove(0);
     let Status::BranchLost { at } = lost.status else {
         panic!("expected a lost branch, got {:?}", lost.status)
@@ -299,7 +295,7 @@ fn folds_are_located_exactly_and_independently_of_the_grid() {
         };
         let (a, b) = (fold("0,0.5"), fold("0.01:0.013:0.9"));
         assert!((a - b).abs() < 1e-10, "d = {d}, N = {order}: {a} vs {b}");
-        let tensor = CollisionTensor::build(&dim, e.truncation, e.scheme.scope());
+        let tensor = CollisionTensor::build(&dim, e.truncation(), e.scheme().scope());
         let sigma2 = |alpha: f64| {
             let r = Restitution::from_f64(alpha).unwrap();
             let x = e.solve_with(&tensor, std::slice::from_ref(&r)).unwrap()[0]

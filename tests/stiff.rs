@@ -4,7 +4,6 @@
 use dashu::rational::RBig;
 use sonine::collision::{CollisionTensor, Scope};
 use sonine::equations::{MomentEquations, Scheme, State};
-use sonine::method::Method;
 use sonine::paper;
 use sonine::params::to_f64;
 use sonine::solve::{Expansion, F64_DIGITS, Precision, Status};
@@ -17,14 +16,11 @@ fn expansion(
     order: usize,
     precision: Precision,
 ) -> Expansion {
-    Expansion {
-        dim: Dimension::parse(d).unwrap(),
-        state,
-        scheme,
-        truncation: Truncation::new(order).unwrap(),
-        method: Method::Exact,
-        precision,
-    }
+    Expansion::new(Dimension::parse(d).unwrap(), state, order)
+        .unwrap()
+        .with_scheme(scheme)
+        .with_precision(precision)
+        .unwrap()
 }
 
 fn near_elastic() -> Restitution {

@@ -9,8 +9,8 @@
 use sonine::beyond::Beyond;
 use sonine::convergence::{MethodStudy, OrderStudy, default_settings};
 use sonine::report::{
-    CONVERGENCE_STEM, CumulantTable, ORDER_MAX, STABILITY_FILE, beyond_tail, convergence_case,
-    order_stem, table_cases, table_studies,
+    CONVERGENCE_STEM, CumulantTable, STABILITY_FILE, beyond_tail, convergence_case, order_stem,
+    table_cases, table_studies,
 };
 use std::path::Path;
 
@@ -127,7 +127,7 @@ fn convergence_tables_are_current() {
     let study = MethodStudy::run(
         &expansion,
         &alpha,
-        &default_settings(expansion.truncation, 1),
+        &default_settings(expansion.truncation(), 1),
     )
     .unwrap();
     let name = format!("{CONVERGENCE_STEM}.csv");

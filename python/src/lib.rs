@@ -93,7 +93,7 @@ fn convergence(
         let state = state.parse::<sonine::equations::State>()?;
         let alphas = Restitution::parse_list(&alpha)?;
         let truncation = sonine::request::order(&order)?;
-        let study = sonine::convergence::OrderStudy::run(&dim, state, &alphas, truncation.order)?;
+        let study = sonine::convergence::OrderStudy::run(&dim, state, &alphas, truncation.order())?;
         csv(|out| study.write(out))
     })
     .map_err(to_py)

@@ -151,18 +151,12 @@ impl Solution {
 /// A truncated Sonine expansion to solve: dimension, state, scheme and order.
 #[derive(Clone, Debug)]
 pub struct Expansion {
-    /// Dimension.
-    pub dim: Dimension,
-    /// Cooling or heated.
-    pub state: State,
-    /// Linear or nonlinear.
-    pub scheme: Scheme,
-    /// Order `N`.
-    pub truncation: Truncation,
-    /// How the collision moments are built.
-    pub method: Method,
-    /// Arithmetic of the nonlinear solve (exact method).
-    pub precision: Precision,
+    dim: Dimension,
+    state: State,
+    scheme: Scheme,
+    truncation: Truncation,
+    method: Method,
+    precision: Precision,
 }
 
 /// Arithmetic of Newton's method for the nonlinear scheme.
@@ -228,15 +222,16 @@ impl std::str::FromStr for Precision {
 impl Expansion {
     /// The expansion of `state` to order `order` in dimension `dim` (a `u32`, a `&str` such as
     /// `"5/2"`, or a [`Dimension`]), with the CLI's defaults: the paper's linear scheme, the
-    /// exact tensor, adaptive precision. Change them with [`Expansion::scheme`],
-    /// [`Expansion::method`] and [`Expansion::precision`].
+    /// exact tensor, adaptive precision. Change them with [`Expansion::with_scheme`],
+    /// [`Expansion::with_method`] and [`Expansion::with_precision`].
     ///
     /// # Errors
     ///
     /// [`SonineError::InvalidParameter`] for a dimension or an order out of range.
     pub fn new<D>(dim: D, state: State, order: usize) -> Result<Self>
     where
-        D: TryInto<Dimension, Error = SonineError>,
+        D: TryInto<Dimension>,
+        SonineError: From<D::Error>,
     {
         Ok(Expansion {
             dim: dim.try_into()?,
@@ -249,13 +244,24 @@ impl Expansion {
     }
 
     /// The same expansion in `scheme`.
-    pub fn scheme(self, scheme: Scheme) -> Self {
+    pub fn with_scheme(self, scheme: Scheme) -> Self {
         Expansion { scheme, ..self }
     }
 
-    /// The same expansion with the collision moments built by `method`.
-    pub fn method(self, method: Method) -> Self {
-        Expansion { method, ..self }
+    /// The same expansion with the collision moments built by `method` (an approximate method
+    /// resets a fixed precision to the default: its rows are solved in `f64` and assessed on
+    /// the exact equations).
+    pub fn with_method(self, method: Method) -> Self {
+        let precision = if method == Method::Exact {
+            self.precision
+        } else {
+            Precision::Adaptive
+        };
+        Expansion {
+            method,
+            precision,
+            ..self
+        }
     }
 
     /// The same expansion with the nonlinear solve in `precision` (exact method only).
@@ -264,7 +270,7 @@ impl Expansion {
     ///
     /// [`SonineError::InvalidParameter`] for a fixed precision with an approximate method
     /// (they are solved in `f64` and assessed on the exact equations).
-    pub fn precision(self, precision: Precision) -> Result<Self> {
+    pub fn with_precision(self, precision: Precision) -> Result<Self> {
         if precision != Precision::Adaptive && self.method != Method::Exact {
             return Err(SonineError::invalid(
                 "precision",
@@ -272,6 +278,36 @@ impl Expansion {
             ));
         }
         Ok(Expansion { precision, ..self })
+    }
+
+    /// The dimension.
+    pub fn dim(&self) -> &Dimension {
+        &self.dim
+    }
+
+    /// Cooling or heated.
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// Linear or nonlinear.
+    pub fn scheme(&self) -> Scheme {
+        self.scheme
+    }
+
+    /// The order `N`.
+    pub fn truncation(&self) -> Truncation {
+        self.truncation
+    }
+
+    /// How the collision moments are built.
+    pub fn method(&self) -> &Method {
+        &self.method
+    }
+
+    /// Arithmetic of the nonlinear solve.
+    pub fn precision(&self) -> Precision {
+        self.precision
     }
 
     /// The solution at one alpha (an `f64` — its exact binary value —, a decimal `&str`, or a
@@ -283,7 +319,8 @@ impl Expansion {
     /// is not an error: its [`Solution::status`] says why.
     pub fn solve_at<A>(&self, alpha: A) -> Result<Solution>
     where
-        A: TryInto<Restitution, Error = SonineError>,
+        A: TryInto<Restitution>,
+        SonineError: From<A::Error>,
     {
         let mut rows = self.solve(&[alpha.try_into()?])?;
         rows.pop()
