@@ -95,7 +95,7 @@ fn dsmc(c: &mut Criterion) {
     };
     group.throughput(criterion::Throughput::Elements(105_000));
     group.bench_function("d3_one_core_105k_collisions", |b| {
-        b.iter(|| setup.run(None).unwrap())
+        b.iter(|| setup.run().unwrap())
     });
     // the heated state pays for 1 + 16 eps white-noise kicks (N d normals each) per sweep
     let heated = sonine::dsmc::DsmcSetup {
@@ -104,7 +104,7 @@ fn dsmc(c: &mut Criterion) {
         ..setup
     };
     group.bench_function("d3_heated_alpha_0.5_one_core_105k_collisions", |b| {
-        b.iter(|| heated.run(None).unwrap())
+        b.iter(|| heated.run().unwrap())
     });
     group.finish();
 }

@@ -6,10 +6,14 @@ use crate::compare::DsmcSize;
 use crate::convergence::{OrderStudy, Verdict};
 use crate::dsmc::{DsmcResult, Estimate};
 use crate::equations::{Scheme, State};
-use crate::error::{Result, SonineError};
+use crate::error::Result;
+#[cfg(feature = "report")]
+use crate::error::SonineError;
+#[cfg(feature = "report")]
 use crate::format::{cell, format_float, plot_error};
 use crate::params::{Dimension, Restitution, to_f64};
 use crate::tail::{TailExpansion, TailSolution};
+#[cfg(feature = "report")]
 use std::io::Write;
 
 /// Highest Sonine order of the verdict.
@@ -99,7 +103,7 @@ impl Beyond {
         self.dsmc = self
             .rows
             .iter()
-            .map(|row| size.setup(&self.dim, self.state, &row.alpha).run(None))
+            .map(|row| size.setup(&self.dim, self.state, &row.alpha).run())
             .collect::<Result<Vec<_>>>()?;
         Ok(self)
     }
@@ -133,6 +137,7 @@ impl Beyond {
     }
 
     /// CSV, one row per alpha (DSMC cells empty when not run).
+    #[cfg(feature = "report")]
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         w.write_record(self.header())?;
@@ -176,6 +181,7 @@ impl Beyond {
 
     /// SVG: `a_2(alpha)` and `a_3(alpha)`: the tail basis and the paper as curves, the best
     /// Sonine estimate as open circles, DSMC as points with error bars.
+    #[cfg(feature = "report")]
     pub fn plot(&self, path: &std::path::Path) -> Result<()> {
         use plotters::prelude::*;
         let io = plot_error(path);

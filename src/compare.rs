@@ -4,10 +4,16 @@
 use crate::convergence::OrderStudy;
 use crate::cumulants::CumulantTable;
 use crate::dsmc::{DsmcResult, DsmcSetup};
-use crate::equations::{Scheme, State};
-use crate::error::{Result, SonineError};
+#[cfg(feature = "report")]
+use crate::equations::Scheme;
+use crate::equations::State;
+use crate::error::Result;
+#[cfg(feature = "report")]
+use crate::error::SonineError;
+#[cfg(feature = "report")]
 use crate::format::{cell, format_float};
 use crate::params::{Dimension, Restitution};
+#[cfg(feature = "report")]
 use std::io::Write;
 
 /// Highest order of the verdict in the comparison.
@@ -78,13 +84,14 @@ impl Comparison {
         let dsmc = study
             .alphas
             .iter()
-            .map(|alpha| size.setup(&study.dim, study.state, alpha).run(None))
+            .map(|alpha| size.setup(&study.dim, study.state, alpha).run())
             .collect::<Result<Vec<_>>>()?;
         Ok(Comparison { table, study, dsmc })
     }
 
     /// CSV: per alpha the DSMC `a_2, a_3` with errors, every column of the cumulant table, and
     /// the nonlinear verdict with its best estimate of `a_2`.
+    #[cfg(feature = "report")]
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         let mut header: Vec<String> = ["alpha", "dsmc_a2", "dsmc_a2_err", "dsmc_a3", "dsmc_a3_err"]

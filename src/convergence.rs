@@ -11,15 +11,19 @@
 use crate::collision::{CollisionMoments, CollisionTensor};
 use crate::equations::{Scheme, State};
 use crate::error::{Result, SonineError};
-use crate::format::{cell, format_float, plot_error};
+use crate::format::format_float;
+#[cfg(feature = "report")]
+use crate::format::{cell, plot_error};
 use crate::method::Method;
 use crate::params::{Dimension, Restitution, Truncation};
 use crate::solve::{Expansion, Precision, Solution, solve_moments};
 use crate::{montecarlo, quadrature};
+#[cfg(feature = "report")]
 use std::io::Write;
 use std::time::Instant;
 
 /// A quantity read off a point.
+#[cfg(feature = "report")]
 type Metric<'a> = &'a dyn Fn(&MethodPoint) -> Option<f64>;
 
 /// Smallest Monte Carlo run included in the fitted slopes.
@@ -242,6 +246,7 @@ impl MethodStudy {
     }
 
     /// The study as CSV.
+    #[cfg(feature = "report")]
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         let unknowns = self.expansion.truncation().order();
@@ -279,6 +284,7 @@ impl MethodStudy {
 
     /// The summary as CSV: per method the cheapest setting reaching `1e-6`, `1e-9`, `1e-12` on
     /// every `a_p`, and the Monte Carlo slopes of error against time.
+    #[cfg(feature = "report")]
     pub fn write_summary<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         w.write_record(["method", "measure", "value", "seconds"])?;
@@ -342,6 +348,7 @@ impl MethodStudy {
 
     /// SVG plot: worst `a_p` error and tensor error against build time, log-log (errors that
     /// are exactly zero are drawn at `1e-17`).
+    #[cfg(feature = "report")]
     pub fn plot(&self, path: &std::path::Path) -> Result<()> {
         use plotters::prelude::*;
         let io = plot_error(path);
@@ -703,6 +710,7 @@ impl OrderStudy {
     /// CSV, one row per (scheme, alpha, order): `a_2 .. a_6` (empty above the order), the
     /// derived `gamma_ratio`, `omega_ratio`, `temperature_ratio` (heated), `tail_A`, the differences from the previous order of the same scheme (a coefficient
     /// absent there counts as 0), and the verdict on `a_2` for that (scheme, alpha).
+    #[cfg(feature = "report")]
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         let ps: Vec<usize> = (2..=STUDY_COEFFICIENTS.min(self.max_order)).collect();
@@ -776,6 +784,7 @@ impl OrderStudy {
 
     /// SVG: `a_2` against `N`, one curve per alpha, linear and nonlinear side by side (the
     /// vertical range is that of the values with `|a_2| <= 1`; wilder ones run off the chart).
+    #[cfg(feature = "report")]
     pub fn plot(&self, path: &std::path::Path) -> Result<()> {
         use plotters::prelude::*;
         let io = plot_error(path);

@@ -5,11 +5,14 @@
 use crate::convergence::OrderStudy;
 use crate::equations::{Scheme, State};
 use crate::error::{Result, SonineError};
+#[cfg(feature = "report")]
 use crate::format::{cell, plot_error};
 use crate::paper;
 use crate::params::{Dimension, Restitution, to_f64};
 use crate::solve::Solution;
+#[cfg(feature = "report")]
 use std::io::Write;
+#[cfg(feature = "report")]
 use std::path::Path;
 
 /// The orders the `tables/` CSVs compare.
@@ -76,6 +79,7 @@ impl CumulantTable {
     }
 
     /// Write as CSV.
+    #[cfg(feature = "report")]
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut writer = csv::Writer::from_writer(out);
         writer.write_record(&self.header)?;
@@ -93,6 +97,7 @@ impl CumulantTable {
     /// The paper's Fig. 1 (cooling) or Fig. 2 (heated) extended: `a_2` against alpha, the
     /// paper's formula beside the linear (blue) and nonlinear (red) values at orders 2..8;
     /// empty cells (lost branches) are gaps. SVG at `path`.
+    #[cfg(feature = "report")]
     pub fn plot(&self, dim: &Dimension, state: State, path: &Path) -> Result<()> {
         use plotters::prelude::*;
         let io = plot_error(path);

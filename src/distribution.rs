@@ -8,10 +8,12 @@ use crate::derived::tail_coefficient;
 use crate::dsmc::DsmcResult;
 use crate::equations::State;
 use crate::error::{Result, SonineError};
+#[cfg(feature = "report")]
 use crate::format::{format_float, plot_error};
 use crate::params::{Dimension, Restitution, Truncation};
 use crate::solve::Solution;
 use crate::tail::{TailExpansion, TailSolution};
+#[cfg(feature = "report")]
 use std::io::Write;
 
 /// Largest speed of a profile.
@@ -197,6 +199,7 @@ impl Profile {
 
     /// CSV: `c, f_over_phi, phi, f, log_f, tail_log` (`log_f` empty where `f <= 0`, any cell
     /// empty where its value is not a finite number).
+    #[cfg(feature = "report")]
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         w.write_record(["c", "f_over_phi", "phi", "f", "log_f", "tail_log"])?;
@@ -231,6 +234,7 @@ impl Profile {
     /// (`c <= 4`) on the left, the whole grid on the right, with the DSMC histogram's ratio to
     /// the Maxwellian (bins with at least 25 counts, one snapshot per collision per particle)
     /// as points.
+    #[cfg(feature = "report")]
     pub fn plot(&self, path: &std::path::Path, dsmc: Option<&DsmcResult>) -> Result<()> {
         use plotters::prelude::*;
         let io = plot_error(path);
@@ -329,7 +333,7 @@ pub fn histogram_run(dim: &Dimension, state: State, alpha: &Restitution) -> Resu
         seed: 1,
     }
     .setup(dim, state, alpha)
-    .run(None)
+    .run()
 }
 
 /// `alpha` of a profile request, checked to be a single value.

@@ -35,6 +35,7 @@ use crate::basis::SonineBasis;
 use crate::derived::{beta_1, collision_prefactor, sphere_area};
 use crate::equations::State;
 use crate::error::{Result, SonineError};
+#[cfg(feature = "report")]
 use crate::format::format_float;
 use crate::params::{Dimension, Restitution, Truncation};
 use crate::quadrature::GaussRule;
@@ -42,6 +43,7 @@ use rand::{Rng, SeedableRng};
 use rand_distr::StandardNormal;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
+#[cfg(feature = "report")]
 use std::io::Write;
 
 /// Snapshots per block of the block average.
@@ -499,7 +501,20 @@ impl DsmcSetup {
     }
 
     /// Run every replica and combine.
-    pub fn run(&self, progress: Option<&indicatif::ProgressBar>) -> Result<DsmcResult> {
+    ///
+    /// # Errors
+    /// [`SonineError::InvalidParameter`] for a setup out of range (dimension, particles,
+    /// replicas, collisions).
+    pub fn run(&self) -> Result<DsmcResult> {
+        self.run_reporting(&|| {})
+    }
+
+    /// [`DsmcSetup::run`], calling `replica_done` as each replica finishes (from the thread
+    /// that ran it): for a progress display.
+    ///
+    /// # Errors
+    /// As [`DsmcSetup::run`].
+    pub fn run_reporting(&self, replica_done: &(dyn Fn() + Sync)) -> Result<DsmcResult> {
         let d = self.check()?;
         let start = std::time::Instant::now();
         let sonine = SonineMoments::new(&self.dim)?;
@@ -508,9 +523,7 @@ impl DsmcSetup {
             .into_par_iter()
             .map(|r| {
                 let out = self.replica_in(d, r as u64, beta_1, &sonine);
-                if let Some(p) = progress {
-                    p.inc(1);
-                }
+                replica_done();
                 out
             })
             .collect();
@@ -682,6 +695,7 @@ impl DsmcResult {
     /// (averaged over the bin), the Maxwellian's `Omega_d c^(d-1) pi^(-d/2) exp(-c^2)` averaged
     /// over the same bin (8-point Gauss–Legendre: at small `c` the density `∝ c^(d-1)` is far
     /// from its value at the centre), and their ratio (the departure from the Maxwellian).
+    #[cfg(feature = "report")]
     pub fn write_histogram<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         w.write_record(["c", "density", "maxwell", "ratio"])?;
@@ -727,6 +741,7 @@ impl DsmcResult {
 
     /// CSV like `sonine solve`: one row with `a2, a2_err, a3, a3_err, a4, a4_err`,
     /// `gamma_ratio, gamma_ratio_err`, the heated `<v^2>`, collisions and time.
+    #[cfg(feature = "report")]
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         w.write_record([

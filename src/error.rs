@@ -56,6 +56,7 @@ pub enum SonineError {
 
     /// Writing CSV failed.
     #[error("CSV error: {0}")]
+    #[cfg(feature = "report")]
     Csv(#[from] csv::Error),
 }
 

@@ -41,6 +41,7 @@ pub fn fold_table(
 
 /// CSV: `dim, state, order, fold_alpha, outcome` (`fold_alpha` to 10 decimals, empty where no
 /// fold was located).
+#[cfg(feature = "report")]
 pub fn write_fold_table<W: std::io::Write>(rows: &[FoldRow], out: W) -> Result<()> {
     use crate::solve::Status;
     let mut w = csv::Writer::from_writer(out);

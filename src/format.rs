@@ -2,10 +2,13 @@
 //! an optional one, and the error of a failed plot. The bottom of the reporting layer: the
 //! studies above import it, it imports nothing of theirs.
 
+#[cfg(feature = "report")]
 use crate::error::SonineError;
+#[cfg(feature = "report")]
 use std::path::Path;
 
 /// The error for a failed plot into `path` (plotters reports its errors as text).
+#[cfg(feature = "report")]
 pub(crate) fn plot_error(path: &Path) -> impl Fn(String) -> SonineError + '_ {
     move |e| SonineError::Io {
         path: path.display().to_string(),

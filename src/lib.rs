@@ -90,6 +90,7 @@ pub mod params;
 pub mod poly;
 pub mod quadrature;
 pub mod real;
+#[cfg(feature = "report")]
 pub mod report;
 pub mod request;
 pub mod roots;

@@ -679,7 +679,7 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
             };
             let histogram_file = histogram.as_deref().map(OutputFile::prepare).transpose()?;
             let bar = indicatif::ProgressBar::new(setup.replicas as u64);
-            let result = setup.run(Some(&bar))?;
+            let result = setup.run_reporting(&|| bar.inc(1))?;
             bar.finish_and_clear();
             result.write(std::io::stdout().lock())?;
             if let Some(file) = histogram_file {

@@ -1,6 +1,7 @@
 //! The paper's closed forms, exactly (van Noije & Ernst 1998; MATH.md).
 
 use crate::equations::State;
+#[cfg(feature = "report")]
 use crate::format::format_float;
 use crate::params::{Dimension, Restitution};
 use dashu::rational::RBig;
@@ -300,6 +301,7 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
 }
 
 /// The report as an aligned text table, or as CSV.
+#[cfg(feature = "report")]
 pub fn write_report<W: std::io::Write>(
     lines: &[PaperLine],
     csv_format: bool,

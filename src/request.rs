@@ -175,6 +175,7 @@ pub enum SolveRows {
 
 impl SolveRows {
     /// The CSV table of `sonine solve` for these rows.
+    #[cfg(feature = "report")]
     pub fn write<W: std::io::Write>(&self, out: W) -> Result<()> {
         match self {
             SolveRows::Sonine(expansion, rows) => {

@@ -12,11 +12,13 @@
 use crate::collision::{CollisionTensor, Scope};
 use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::Result;
+#[cfg(feature = "report")]
 use crate::format::format_float;
 use crate::params::{Dimension, Restitution, Truncation};
 use crate::solve::{Continuation, Expansion, Solution, newton};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+#[cfg(feature = "report")]
 use std::io::Write;
 
 /// How a root relates to the physical branch.
@@ -151,6 +153,7 @@ impl RootSearch {
     }
 
     /// The roots as CSV.
+    #[cfg(feature = "report")]
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         let mut header: Vec<String> = [

@@ -5,10 +5,12 @@
 use crate::collision::CollisionTensor;
 use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::{Result, SonineError};
+#[cfg(feature = "report")]
 use crate::format::cell;
 use crate::params::{Dimension, Restitution};
 use crate::solve::{Expansion, Precision, Solution, relative_difference};
 use faer::Mat;
+#[cfg(feature = "report")]
 use std::io::Write;
 use std::time::Instant;
 
@@ -156,6 +158,7 @@ pub fn run(cases: &[StabilityCase]) -> Result<Vec<StabilityRow>> {
 }
 
 /// The report as CSV.
+#[cfg(feature = "report")]
 pub fn write<W: Write>(rows: &[StabilityRow], out: W) -> Result<()> {
     let mut w = csv::Writer::from_writer(out);
     w.write_record([

@@ -18,7 +18,7 @@ fn run(d: u32, state: State, alpha: &str, seed: u64) -> DsmcResult {
         replicas: 2,
         seed,
     }
-    .run(None)
+    .run()
     .unwrap()
 }
 
@@ -138,7 +138,7 @@ fn same_seed_same_numbers_on_any_thread_count() {
             .num_threads(threads)
             .build()
             .unwrap()
-            .install(|| setup.run(None).unwrap())
+            .install(|| setup.run().unwrap())
     };
     let (one, two) = (on(1), on(2));
     assert_eq!(format!("{:?}", one.a), format!("{:?}", two.a));
@@ -147,7 +147,7 @@ fn same_seed_same_numbers_on_any_thread_count() {
         seed: 12,
         ..setup.clone()
     }
-    .run(None)
+    .run()
     .unwrap();
     assert_ne!(format!("{:?}", one.a), format!("{:?}", other.a));
 }

@@ -187,7 +187,7 @@ fn matches_dsmc_where_the_sonine_series_fails() {
         replicas: 2,
         seed: 7,
     };
-    let dsmc = size.setup(&dim(d), State::Cooling, &a).run(None).unwrap();
+    let dsmc = size.setup(&dim(d), State::Cooling, &a).run().unwrap();
     let s = TailExpansion::new(&dim(d), State::Cooling, 20)
         .unwrap()
         .solve_at(&a)

@@ -127,7 +127,7 @@ fn dsmc(
             replicas: count("replicas", &replicas, 1)? as usize,
             seed: count("seed", &seed, 0)?,
         };
-        let result = setup.run(None)?;
+        let result = setup.run()?;
         Ok((
             csv(|out| result.write(out))?,
             csv(|out| result.write_histogram(out))?,
