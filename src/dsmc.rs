@@ -298,9 +298,11 @@ impl<const D: usize> Gas<D> {
     }
 
     /// Heated state: a white-noise kick of variance `xi_0^2 dt = dt` per component to every
-    /// velocity (`eq:fp`), then the total momentum removed. (Fusing the kicks with
-    /// [`Gas::recenter`]'s first pass was measured 15 % slower: the normal generator's loop
-    /// runs best alone.)
+    /// velocity (`eq:fp`), then the total momentum removed. Its own function, so that the
+    /// normal generator is inlined into its loop (inlined into the sweep, it was not, and
+    /// the heated run was 20 % slower); fusing the kicks with [`Gas::recenter`]'s first pass
+    /// was measured 15 % slower too.
+    #[inline(never)]
     fn kick<R: Rng>(&mut self, rng: &mut R, dt: f64) {
         let sd = dt.sqrt();
         for p in self.particles.iter_mut() {
