@@ -13,21 +13,13 @@ use crate::params::{Dimension, Truncation};
 use dashu::rational::RBig;
 
 /// Rising factorial `(x)_n = x (x+1) ... (x+n-1)`.
-pub fn pochhammer(x: &RBig, n: usize) -> RBig {
+pub(crate) fn pochhammer(x: &RBig, n: usize) -> RBig {
     (0..n).fold(RBig::ONE, |acc, j| acc * (x + RBig::from(j)))
 }
 
 /// `n!` as a rational.
-pub fn factorial(n: usize) -> RBig {
+pub(crate) fn factorial(n: usize) -> RBig {
     (1..=n).fold(RBig::ONE, |acc, j| acc * RBig::from(j))
-}
-
-/// Binomial coefficient `C(n, k)` as a rational.
-pub fn binomial(n: usize, k: usize) -> RBig {
-    if k > n {
-        return RBig::ZERO;
-    }
-    factorial(n) / (factorial(k) * factorial(n - k))
 }
 
 /// The Sonine basis of a truncation: `S_0 .. S_N` in dimension `d`.

@@ -193,13 +193,14 @@ pub struct CollisionMoments<T> {
     pub frequency: Vec<Vec<T>>,
 }
 
-/// Position of Sonine index `k` among the tensor's indices `{0, 2, .., N}`.
+/// Position of Sonine index `k` among the tensor's indices `{0, 2, .., N}`: the index of
+/// [`CollisionMoments`]' rows and columns.
 pub fn position(k: usize) -> usize {
     if k == 0 { 0 } else { k - 1 }
 }
 
 /// Sonine index at position `pos` (inverse of [`position`]).
-pub fn sonine_index(pos: usize) -> usize {
+pub(crate) fn sonine_index(pos: usize) -> usize {
     if pos == 0 { 0 } else { pos + 1 }
 }
 

@@ -12,7 +12,7 @@
 //! so every loop over components is unrolled.
 //!
 //! - cooling state: velocities are rescaled to `<v^2> = d/2` every `N/2` collisions (and the
-//!   mean removed every [`RECENTER_EVERY`] of them) — the scaled distribution is what is
+//!   mean removed every 8 of them) — the scaled distribution is what is
 //!   measured;
 //! - heated state: [`kicks_per_sweep`] times per `N/2` collisions each velocity gets a Gaussian
 //!   kick of variance `xi_0^2 Δt` per component (`eq:fp`), then the total momentum is removed;
@@ -51,7 +51,7 @@ pub const BLOCK: usize = 20;
 /// The cooling state's rescalings between two full recentrings (mean velocity removed): the
 /// rescalings amplify the rounding-level mean velocity, by at most about `1.2` per sweep
 /// (alpha = 0), so it stays negligible over this many.
-pub const RECENTER_EVERY: usize = 8;
+pub(crate) const RECENTER_EVERY: usize = 8;
 /// Histogram bins of `c` on `[0, HISTOGRAM_MAX)`.
 pub const HISTOGRAM_BINS: usize = 60;
 /// Most particles per replica.

@@ -8,13 +8,13 @@
 //! Each sample is used with `+u` and `-u` (antithetic variates: odd parts cancel exactly) and
 //! its `(k, l)` and `(l, k)` contributions are averaged (the tensor is symmetric).
 //!
-//! Determinism: samples are cut into chunks of at most [`CHUNK`] (and at least [`GROUPS`]
+//! Determinism: samples are cut into chunks of at most 4096 (and at least 16
 //! chunks, [`chunk_size`]); chunk `c` draws from ChaCha8 with stream `c` of the seed, chunks
 //! run in parallel (rayon) and are summed in chunk order, so the same seed gives the same
 //! numbers on any number of threads. Errors of quantities solved from the tensor come from a
-//! delete-one-group jackknife over [`GROUPS`] groups of chunks, which carries the correlations
+//! delete-one-group jackknife over 16 groups of chunks, which carries the correlations
 //! between entries and the nonlinearity of the solve. Fewer than [`MIN_SAMPLES`] samples are
-//! refused: with fewer groups than [`GROUPS`] the jackknife had no error or one 10× too small.
+//! refused: with fewer than 16 groups the jackknife had no error or one 10× too small.
 
 use crate::basis::SonineBasis;
 use crate::collision::{CollisionMoments, Scope};
@@ -27,16 +27,16 @@ use rand_distr::{Distribution, Exp1, Gamma, StandardNormal};
 use rayon::prelude::*;
 
 /// Samples per chunk (the unit of parallel work and of reproducibility).
-pub const CHUNK: u64 = 4096;
+pub(crate) const CHUNK: u64 = 4096;
 /// Jackknife groups.
-pub const GROUPS: usize = 16;
+pub(crate) const GROUPS: usize = 16;
 /// The fewest samples that give every jackknife group [`MIN_SAMPLES`]` / GROUPS` samples.
 pub const MIN_SAMPLES: u64 = 4096;
 /// The most samples of one run (about a minute at N = 6 here).
 pub const MAX_SAMPLES: u64 = 1 << 27;
 
-/// Samples per chunk for a run of `samples`: [`CHUNK`], or fewer so that there are at least
-/// [`GROUPS`] chunks (one per jackknife group).
+/// Samples per chunk for a run of `samples`: `CHUNK`, or fewer so that there are at least
+/// `GROUPS` chunks (one per jackknife group).
 pub fn chunk_size(samples: u64) -> u64 {
     CHUNK.min(samples.div_ceil(GROUPS as u64)).max(1)
 }

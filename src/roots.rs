@@ -3,7 +3,7 @@
 //! The nonlinear system (quadratic `mu_p`, cubic right-hand sides) has several real roots; only
 //! one is physical — the branch that starts at `a = 0` for `alpha = 1`, followed by continuation
 //! ([`crate::solve::Continuation`]). This module searches for all the real roots it can: Newton
-//! ([`crate::solve::newton`]) from the linear solution, from `a = 0`, and from seeded random
+//! (`solve::newton`) from the linear solution, from `a = 0`, and from seeded random
 //! starts spread over several decades of size, keeping distinct converged roots. Each root is
 //! classified as the physical one (it coincides with the continued branch) or spurious. The
 //! search is not a proof of completeness; at `N = 2` the count is checked against the cubic's

@@ -3,7 +3,7 @@
 //! - [`Scheme::Linear`]: `J(0) a = -R(0)` solved exactly in rationals (alpha is always an exact
 //!   rational here: decimals are parsed exactly, and every `f64` is a binary rational), then
 //!   rounded once. At `N = 2` this is the paper's `eq:a2` / `eq:a2h`, digit for digit.
-//! - [`Scheme::Nonlinear`]: Newton–Raphson ([`NewtonRaphson`], an `argmin` [`Solver`](argmin::core::Solver) on
+//! - [`Scheme::Nonlinear`]: Newton–Raphson (`NewtonRaphson`, an `argmin` [`Solver`](argmin::core::Solver) on
 //!   faer's LU with argmin's backtracking line search on `|R|^2 / 2`), on the physical branch:
 //!   continuation in alpha from `alpha = 1`, where `a = 0` exactly. A step that does not
 //!   converge, or whose Jacobian determinant changes sign (a fold or a crossing root), is halved;
@@ -12,7 +12,7 @@
 //!   never jumps to another root.
 //!
 //! argmin has no Newton method for square systems (its Gauss–Newton forms `J^T J`, squaring
-//! the condition number), hence [`NewtonRaphson`] here.
+//! the condition number), hence `NewtonRaphson` here.
 
 use crate::collision::{CollisionMoments, CollisionTensor};
 use crate::dense::solve_dense;
@@ -33,9 +33,8 @@ mod newton;
 pub use assess::relative_difference;
 use assess::{adaptive, assess, fewest_digits, rounding_errors, unresolved};
 pub use continuation::Continuation;
-pub use newton::{
-    NewtonOutcome, NewtonProblem, NewtonRaphson, SquareSystem, newton, newton_to_floor,
-};
+pub use newton::SquareSystem;
+pub(crate) use newton::{NewtonOutcome, newton, newton_to_floor};
 
 /// Why a row has or lacks coefficients.
 #[derive(Clone, Debug, PartialEq)]
@@ -511,7 +510,7 @@ impl Expansion {
 }
 
 /// Solve from collision moments in `f64` (quadrature, Monte Carlo): the linear scheme by faer's
-/// partially pivoted LU; the nonlinear scheme by [`newton`] started from that linear solution
+/// partially pivoted LU; the nonlinear scheme by Newton started from that linear solution
 /// (the physical root, where it exists; an approximate tensor at one alpha carries no path to
 /// continue along — use the exact method for continuation).
 pub fn solve_moments(

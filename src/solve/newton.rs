@@ -13,7 +13,7 @@ use argmin::solver::linesearch::{BacktrackingLineSearch, LineSearch};
 use faer::Mat;
 use faer::linalg::solvers::Solve;
 
-/// A square system `R(x) = 0` with its Jacobian, in `f64`: what [`newton`] solves (the Sonine
+/// A square system `R(x) = 0` with its Jacobian, in `f64`: what Newton solves (the Sonine
 /// moment equations, and those of the tail-adapted basis, [`crate::tail`]).
 pub trait SquareSystem {
     /// The residuals at `x`.

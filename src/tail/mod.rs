@@ -13,7 +13,7 @@
 //! ([`polynomials`]). The `K + 1` equations ([`equations`]) are normalization, temperature and
 //! the exact moment relations `eq:mu2` / `eq:rec1` for $p = 4, .., 2K$, with the collision
 //! moments $\mu_p = b^T T_p b$ by quadrature in the collision frame ([`tensor`]); Newton
-//! ([`crate::solve::newton`]) solves degree `K` from degree `K - 1` padded with a zero, degree 2
+//! (`solve::newton`) solves degree `K` from degree `K - 1` padded with a zero, degree 2
 //! from the Maxwellian's projection. The answer is reported as the Sonine coefficients of the
 //! computed `f`, $a_k = \langle S_k(c^2) \rangle / N_k$ (what DSMC measures), with an error
 //! bar from the convergence in `K`.
