@@ -82,28 +82,32 @@ fn dsmc(c: &mut Criterion) {
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(10));
-    // 10^4 particles x 20 collisions per particle (plus 1 of relaxation) = 105 000 collisions
+    // 10^4 particles x 40 collisions per particle (two blocks, the least that has an error
+    // bar) plus 1 of relaxation: 41 sweeps of 5000 collisions
     let setup = sonine::dsmc::DsmcSetup {
         dim: Dimension::integer(3).unwrap(),
         state: State::Cooling,
         alpha: Restitution::parse("0.8").unwrap(),
         particles: 10_000,
-        collisions_per_particle: 20,
+        collisions_per_particle: 40,
         relaxation: 1,
         replicas: 1,
         seed: 1,
     };
-    group.throughput(criterion::Throughput::Elements(105_000));
-    group.bench_function("d3_one_core_105k_collisions", |b| {
+    group.throughput(criterion::Throughput::Elements(41 * 5000));
+    group.bench_function("d3_one_core_205k_collisions", |b| {
         b.iter(|| setup.run().unwrap())
     });
-    // the heated state pays for 1 + 16 eps white-noise kicks (N d normals each) per sweep
+    // the heated state pays for 1 + 16 eps white-noise kicks (N d normals each) per sweep,
+    // and relaxes 20 / eps = 27 collisions per particle at alpha = 0.5: 67 sweeps
     let heated = sonine::dsmc::DsmcSetup {
         state: State::Heated,
         alpha: Restitution::parse("0.5").unwrap(),
         ..setup
     };
-    group.bench_function("d3_heated_alpha_0.5_one_core_105k_collisions", |b| {
+    assert_eq!(heated.effective_relaxation(), 27);
+    group.throughput(criterion::Throughput::Elements(67 * 5000));
+    group.bench_function("d3_heated_alpha_0.5_one_core_335k_collisions", |b| {
         b.iter(|| heated.run().unwrap())
     });
     group.finish();
@@ -167,8 +171,41 @@ fn tail(c: &mut Criterion) {
     group.finish();
 }
 
+/// The Sonine studies of `sonine table` (d = 2, 3, both states): each (scheme, order, alpha)
+/// solved once (`report::table_studies`: orders 2..8 on `0:0.01:1`, that study on `0:0.1:1`
+/// extended to 12, the comparison a view of it) against the four studies of before (the
+/// cumulant table, the truncation-order study, and the comparison's own table and verdicts).
+fn table_studies(c: &mut Criterion) {
+    use sonine::convergence::OrderStudy;
+    use sonine::report::{order_alphas, table_alphas, table_cases, table_studies};
+    let mut group = c.benchmark_group("table_studies");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(60));
+    group.bench_function("each_solve_once", |b| {
+        b.iter(|| {
+            for (dim, state) in table_cases() {
+                black_box(table_studies(&dim, state).unwrap());
+            }
+        })
+    });
+    let five = sonine::compare::table_alphas();
+    group.bench_function("four_studies_as_before", |b| {
+        b.iter(|| {
+            for (dim, state) in table_cases() {
+                black_box(OrderStudy::run(&dim, state, &table_alphas(), 8).unwrap());
+                black_box(OrderStudy::run(&dim, state, &order_alphas(), 12).unwrap());
+                black_box(OrderStudy::run(&dim, state, &five, 8).unwrap());
+                black_box(OrderStudy::run(&dim, state, &five, 12).unwrap());
+            }
+        })
+    });
+    group.finish();
+}
+
 criterion_group!(
     benches,
+    table_studies,
     tail,
     exact_build,
     high_order_build,

@@ -233,7 +233,11 @@ impl<T: Scalar> MomentEquations<T> {
     }
 
     fn full(&self, x: &[T]) -> Vec<T> {
-        assert_eq!(x.len(), self.unknowns(), "expected a_2 .. a_N");
+        assert_eq!(
+            x.len(),
+            self.unknowns(),
+            "MomentEquations: x must hold a_2 .. a_N"
+        );
         let mut a = Vec::with_capacity(x.len() + 1);
         a.push(T::from_rational(&RBig::ONE));
         a.extend_from_slice(x);
@@ -247,6 +251,9 @@ impl<T: Scalar> MomentEquations<T> {
     }
 
     /// The residuals `R_q`, `q = 2..N`, of the scheme at `x = (a_2 .. a_N)`.
+    ///
+    /// # Panics
+    /// If `x` does not hold the [`MomentEquations::unknowns`] coefficients `a_2 .. a_N`.
     pub fn residual(&self, x: &[T]) -> Vec<T> {
         match self.scheme {
             Scheme::Nonlinear => {
@@ -269,7 +276,10 @@ impl<T: Scalar> MomentEquations<T> {
         }
     }
 
-    /// The Jacobian `dR_q / da_k` (rows `q = 2..N`, columns `k = 2..N`).
+    /// The Jacobian `dR_q / da_k` (rows `q = 2..N`, columns `k = 2..N`) at `x`.
+    ///
+    /// # Panics
+    /// If `x` does not hold the [`MomentEquations::unknowns`] coefficients `a_2 .. a_N`.
     pub fn jacobian(&self, x: &[T]) -> Vec<Vec<T>> {
         match self.scheme {
             Scheme::Nonlinear => {
@@ -298,6 +308,9 @@ impl<T: Scalar> MomentEquations<T> {
     /// The size of the terms summed into each residual at `x`: `s_q (|a|^T |M_{2q}| |a| +
     /// |a|^T |M_2| |a| |L_q| |a|)` (nonlinear) or `|R(0)| + |J(0)| |x|` (linear). Rounding in a
     /// `b`-bit arithmetic perturbs residual `q` by a small multiple of `2^-b` times it.
+    ///
+    /// # Panics
+    /// If `x` does not hold the [`MomentEquations::unknowns`] coefficients `a_2 .. a_N`.
     pub fn residual_terms(&self, x: &[T]) -> Vec<f64> {
         let magnitudes = |v: &[T]| -> Vec<f64> { v.iter().map(Scalar::magnitude).collect() };
         let dot_abs = |row: &[T], a: &[f64]| -> f64 {

@@ -6,10 +6,10 @@ use thiserror::Error;
 /// Everything that can go wrong in `sonine`.
 #[derive(Debug, Error)]
 pub enum SonineError {
-    /// A command-line or API parameter is out of its domain.
-    #[error("--{flag}: {message}")]
+    /// A parameter is out of its domain (the command line prints it as `--{flag}: ...`).
+    #[error("{flag}: {message}")]
     InvalidParameter {
-        /// The flag (CLI) or parameter name (library) that is wrong.
+        /// The name of the parameter that is wrong (the command line's flag without `--`).
         flag: &'static str,
         /// What is wrong with it.
         message: String,

@@ -795,7 +795,12 @@ fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(code) => code,
         Err(error) => {
-            eprintln!("sonine: {error}");
+            match &error {
+                SonineError::InvalidParameter { flag, message } => {
+                    eprintln!("sonine: --{flag}: {message}")
+                }
+                other => eprintln!("sonine: {other}"),
+            }
             match error {
                 SonineError::InvalidParameter { .. } => ExitCode::from(2),
                 _ => ExitCode::FAILURE,

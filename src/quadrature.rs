@@ -56,9 +56,9 @@ impl<R: Real> GaussRule<R> {
                 0.0
             }
         });
-        let guesses = jacobi
-            .self_adjoint_eigenvalues(Side::Lower)
-            .expect("a symmetric tridiagonal matrix has real eigenvalues");
+        let guesses = jacobi.self_adjoint_eigenvalues(Side::Lower).expect(
+            "faer's symmetric eigenvalue iteration converges on a tridiagonal Jacobi matrix",
+        );
         let roots: Vec<R> = (0..=n).map(|j| b(j).sqrt()).collect();
         let zero = R::from_f64(0.0);
         // p_n(x), p_n'(x) and sum_{j<n} p_j(x)^2.

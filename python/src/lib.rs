@@ -12,6 +12,10 @@ use sonine::{Dimension, Restitution, SonineError};
 fn to_py(error: SonineError) -> PyErr {
     match error {
         SonineError::Io { .. } => PyIOError::new_err(error.to_string()),
+        // the command line's message, flag included
+        SonineError::InvalidParameter { flag, message } => {
+            PyValueError::new_err(format!("--{flag}: {message}"))
+        }
         other => PyValueError::new_err(other.to_string()),
     }
 }
