@@ -104,6 +104,8 @@ fn expansion_builder_checks_its_settings() {
         .with_precision(Precision::DoubleDouble)
         .unwrap_err();
     assert!(err.to_string().contains("exact method only"), "{err}");
+    // a library error names the parameter, not a command-line flag
+    assert!(err.to_string().starts_with("precision: "), "{err}");
     let dd = e.clone().with_precision(Precision::DoubleDouble).unwrap();
     assert_eq!(dd.precision(), Precision::DoubleDouble);
     let approximate = dd.with_method(quadrature.clone());
