@@ -25,7 +25,8 @@
 //! expansion (`basis`, `method`, `collision`, `integrand`, `quadrature`, `montecarlo`,
 //! `equations`, `derived`); solving (`solve`, `fold`, `folds`, `roots`, `stability`); studies
 //! (`convergence`, `paper`, `dsmc`, `tail`, `cumulants`, `compare`, `distribution`, `beyond`);
-//! output (`report`, `request`).
+//! output (`report`, `request`). The command line (`src/bin/sonine/`, feature `cli`) sits on
+//! top: one module per command, each parsing its flags and calling the library.
 //!
 //! In three lines (d = 3, cooling state, order 6, every nonlinear term, alpha = 0.5):
 //!

@@ -1,6 +1,6 @@
 //! The crate's modules form layers: no module imports, directly or through others, a module
-//! that imports it back. Read from the source (`crate::name` paths of every file in `src/`,
-//! folders counting as one module), so a change that closes a circle fails here.
+//! that imports it back. Read from the source (`crate::name` paths of every library file in
+//! `src/`, folders counting as one module; `src/bin/` is the command line), so a change that closes a circle fails here.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -36,7 +36,9 @@ fn imports() -> BTreeMap<String, BTreeSet<String>> {
     let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     for path in all {
         let module = module_of(&path, &src);
-        if module == "main" || module == "lib" {
+        // the library's modules only: `lib.rs` re-exports, `bin/` is the command line (its
+        // `crate::` is the binary's own root)
+        if module == "bin" || module == "lib" {
             continue;
         }
         // code only: doc links (`[`crate::x`]`) are not imports

@@ -1,0 +1,95 @@
+//! `sonine distribution`.
+
+use crate::BasisArgs;
+use sonine::Dimension;
+use sonine::equations::State;
+use sonine::report::OutputFile;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(clap::Args)]
+pub(crate) struct DistributionArgs {
+    /// Spatial dimension d >= 1.
+    #[arg(long, value_name = "D", allow_hyphen_values = true)]
+    pub(crate) dim: String,
+    /// hcs or heated.
+    #[arg(long, value_name = "STATE")]
+    pub(crate) state: String,
+    /// linear or nonlinear.
+    #[arg(long, value_name = "SCHEME", default_value = "nonlinear")]
+    pub(crate) scheme: String,
+    /// Truncation order N >= 2.
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    pub(crate) order: String,
+    /// One coefficient of restitution in [0, 1].
+    #[arg(long, value_name = "A", allow_hyphen_values = true)]
+    pub(crate) alpha: String,
+    /// Largest speed c, at most 100 [default: 6 for the Sonine basis, 12 for the tail basis].
+    #[arg(long, value_name = "C", allow_hyphen_values = true)]
+    pub(crate) cmax: Option<String>,
+    /// Grid step in c.
+    #[arg(
+        long,
+        value_name = "H",
+        default_value = "0.05",
+        allow_hyphen_values = true
+    )]
+    pub(crate) step: String,
+    #[command(flatten)]
+    pub(crate) basis: BasisArgs,
+    /// Also draw f/phi on a log scale into FILE.svg, with the speed histogram of a DSMC run
+    /// (2 replicas x 20 000 particles x 200 collisions per particle) on it.
+    #[arg(long, value_name = "FILE.svg")]
+    pub(crate) plot: Option<PathBuf>,
+}
+
+pub(crate) fn run(
+    DistributionArgs {
+        dim,
+        state,
+        scheme,
+        order,
+        alpha,
+        cmax,
+        step,
+        basis,
+        plot,
+    }: DistributionArgs,
+) -> sonine::Result<ExitCode> {
+    let request = sonine::request::DistributionRequest {
+        dim,
+        state,
+        scheme,
+        order,
+        alpha,
+        cmax,
+        step,
+        basis: basis.basis,
+        tail_scale: basis.tail_scale,
+    };
+    let (dim, state) = (
+        Dimension::parse(&request.dim)?,
+        request.state.parse::<State>()?,
+    );
+    let alpha = request.alpha()?;
+    let svg_file = plot.as_deref().map(OutputFile::prepare).transpose()?;
+    let profile = match request.run()? {
+        Ok(profile) => profile,
+        Err(status) => {
+            eprintln!("sonine: no solution at alpha = {alpha} ({status}): no distribution to draw");
+            return Ok(ExitCode::from(3));
+        }
+    };
+    profile.write(std::io::stdout().lock())?;
+    if let Some(svg) = svg_file {
+        let dsmc = sonine::distribution::histogram_run(&dim, state, &alpha)?;
+        profile.plot(svg.temp_path(), Some(&dsmc))?;
+        svg.commit()?;
+    }
+    if let Some(c) = profile.first_negative {
+        eprintln!(
+            "sonine: f turns negative at c = {c:.6} (a truncated series is not a distribution there)"
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,169 @@
+//! The `sonine` command line. Exit codes: 0 success; 2 bad input (one line on stderr naming
+//! the flag); 3 some rows did not converge (the CSV is still written, with `converged=false`
+//! and empty coefficients in those rows); 1 anything else (I/O).
+
+use clap::{Parser, Subcommand};
+use sonine::equations::State;
+use sonine::tail::TailExpansion;
+use sonine::{Dimension, SonineError};
+use std::process::ExitCode;
+
+mod compare;
+mod convergence;
+mod distribution;
+mod dsmc;
+mod roots;
+mod solve;
+mod tables;
+
+/// Sonine-polynomial expansion of the homogeneous Enskog-Boltzmann equation for inelastic
+/// hard spheres (van Noije & Ernst 1998), to any order, in any dimension.
+#[derive(Parser)]
+#[command(name = "sonine", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Solve the truncated moment equations and print one CSV row per alpha to stdout.
+    Solve(solve::SolveArgs),
+    /// Convergence reports at one alpha: error against run time of the three methods
+    /// (--over method), or the change of a_p and gamma_ratio with truncation order
+    /// (--over order, both schemes, orders 2..N).
+    Convergence(convergence::ConvergenceArgs),
+    /// All the real roots the search finds of the nonlinear equations at one alpha, each
+    /// marked physical (the branch continued from alpha = 1) or spurious, with residuals.
+    Roots(roots::RootsArgs),
+    /// The truncated distribution f(c)/phi(c) = 1 + sum a_p S_p(c^2) on a grid of speeds, with
+    /// phi, f, log f and the high-energy tail law; reports on stderr where f turns negative.
+    Distribution(distribution::DistributionArgs),
+    /// Direct Simulation Monte Carlo of the homogeneous Enskog-Boltzmann equation (ground
+    /// truth): a_2, a_3, a_4 with block-average errors, gamma_ratio, and for the heated state
+    /// <v^2> at xi_0^2 = 1. One CSV row on stdout; progress on stderr.
+    Dsmc(dsmc::DsmcArgs),
+    /// DSMC beside the paper's formula, the linear and nonlinear Sonine a_2, a_3 at orders
+    /// 2..8, and the convergence verdict with its best estimate, per alpha (CSV on stdout).
+    Compare(compare::CompareArgs),
+    /// The stability report: stiff and extreme cases (alpha = 0, alpha = 1 - 1e-12, d = 1,
+    /// d = 20, high order, a lost branch) in f64 and double-double, with condition numbers,
+    /// residuals, digits and the f64-versus-double-double difference.
+    Stability(tables::StabilityArgs),
+    /// Where the nonlinear cooling branch ends for d = 2, 3 and orders 4..24: the fold alpha
+    /// (Newton on the Moore-Spence extended system), newton-failed, or kept to alpha = 0.
+    Folds(tables::FoldsArgs),
+    /// Every number the paper states: the paper's value, sonine's at the paper's order, and
+    /// with the best truncation; disagreements between the paper's text and its formulas are
+    /// flagged, never fudged.
+    Paper(tables::PaperArgs),
+    /// Regenerate the CSV tables of tables/ (a_2, a_3 against alpha for d = 2, 3, both states,
+    /// orders 2..8, linear and nonlinear, beside the paper's closed form).
+    Table(tables::TableArgs),
+}
+
+/// How the collision moments are built.
+#[derive(clap::Args)]
+pub(crate) struct MethodArgs {
+    /// exact (rational polynomials in alpha; the reference), quadrature (Gauss rules, exact to
+    /// rounding from --nodes 3N+1) or montecarlo (seeded sampling, with standard errors).
+    #[arg(long, value_name = "METHOD", default_value = "exact")]
+    method: String,
+    /// Quadrature: nodes per one-dimensional rule [default: 3N+1, where it is exact].
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
+    nodes: Option<String>,
+    /// Monte Carlo: number of samples, 4096..2^27 [default: 100000].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    samples: Option<String>,
+    /// Monte Carlo: seed (same seed, same numbers, on any number of threads) [default: 1].
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
+    seed: Option<String>,
+}
+
+/// Which trial space.
+#[derive(clap::Args)]
+pub(crate) struct BasisArgs {
+    /// sonine (phi times Sonine polynomials, the paper's expansion) or tail (a weight that
+    /// carries the high-energy tail, exp(-k c) cooling, exp(-k c^(3/2)) heated: converges at
+    /// every alpha; --order is then the polynomial degree K in c^2, 2..40, and the scheme
+    /// nonlinear).
+    #[arg(long, value_name = "BASIS", default_value = "sonine")]
+    basis: String,
+    /// Tail basis: the scale k of the weight's tail, in (0, 1000] [default: 1.5 A at each
+    /// alpha, A the tail coefficient of the paper's N = 2 solution].
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
+    tail_scale: Option<String>,
+}
+
+impl BasisArgs {
+    /// `Some(expansion)` for `--basis tail`, `None` for `sonine`.
+    fn tail(
+        &self,
+        dim: &Dimension,
+        state: State,
+        order: &str,
+    ) -> sonine::Result<Option<TailExpansion>> {
+        sonine::request::tail_basis(&self.basis, self.tail_scale.as_deref(), dim, state, order)
+    }
+}
+
+/// Exit code 3 with the failed rows (`alpha=A (status)`) and the remedy on stderr if any row
+/// failed, else 0.
+pub(crate) fn rows_exit(failed: Vec<String>, total: usize, what: &str, remedy: &str) -> ExitCode {
+    if failed.is_empty() {
+        return ExitCode::SUCCESS;
+    }
+    eprintln!(
+        "sonine: {} of {total} rows {what}: {}. {remedy}",
+        failed.len(),
+        failed.join(", ")
+    );
+    ExitCode::from(3)
+}
+
+/// [`rows_exit`] for tail-basis rows.
+pub(crate) fn tail_exit(solutions: &[sonine::tail::TailSolution]) -> ExitCode {
+    rows_exit(
+        solutions
+            .iter()
+            .filter(|s| !s.converged())
+            .map(|s| format!("alpha={} ({})", s.alpha, s.status.label()))
+            .collect(),
+        solutions.len(),
+        "did not converge in the degree K",
+        "Raise --order, or set --tail-scale below 2A (README, \"Beyond the Sonine series\").",
+    )
+}
+
+fn run(cli: Cli) -> sonine::Result<ExitCode> {
+    match cli.command {
+        Command::Solve(args) => solve::run(args),
+        Command::Convergence(args) => convergence::run(args),
+        Command::Roots(args) => roots::run(args),
+        Command::Distribution(args) => distribution::run(args),
+        Command::Dsmc(args) => dsmc::run(args),
+        Command::Compare(args) => compare::run(args),
+        Command::Stability(args) => tables::stability(args),
+        Command::Folds(args) => tables::folds(args),
+        Command::Paper(args) => tables::paper(args),
+        Command::Table(args) => tables::table(args),
+    }
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(code) => code,
+        Err(error) => {
+            match &error {
+                SonineError::InvalidParameter { flag, message } => {
+                    eprintln!("sonine: --{flag}: {message}")
+                }
+                other => eprintln!("sonine: {other}"),
+            }
+            match error {
+                SonineError::InvalidParameter { .. } => ExitCode::from(2),
+                _ => ExitCode::FAILURE,
+            }
+        }
+    }
+}

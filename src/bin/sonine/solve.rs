@@ -1,0 +1,101 @@
+//! `sonine solve`.
+
+use crate::{BasisArgs, MethodArgs, rows_exit, tail_exit};
+use std::process::ExitCode;
+
+#[derive(clap::Args)]
+pub(crate) struct SolveArgs {
+    /// Spatial dimension d >= 1 (integer, decimal or fraction: 2, 3, 2.5, 5/2).
+    #[arg(long, value_name = "D", allow_hyphen_values = true)]
+    pub(crate) dim: String,
+    /// hcs (homogeneous cooling state, eq:mu2) or heated (white-noise thermostat, eq:rec1).
+    #[arg(long, value_name = "STATE")]
+    pub(crate) state: String,
+    /// linear (first order in the a's, the paper's scheme; exact rationals) or nonlinear
+    /// (every term; Newton with continuation from alpha = 1 on the physical branch).
+    #[arg(long, value_name = "SCHEME")]
+    pub(crate) scheme: String,
+    /// Truncation order N >= 2: unknowns a_2 .. a_N, equations for p = 4, 6, .., 2N.
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    pub(crate) order: String,
+    /// Coefficients of restitution in [0, 1]: a comma list (0,0.5,0.9) or a range
+    /// start:step:stop (0:0.05:1). Decimals are taken as exact rationals.
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    pub(crate) alpha: String,
+    #[command(flatten)]
+    pub(crate) method: MethodArgs,
+    #[command(flatten)]
+    pub(crate) basis: BasisArgs,
+    /// Arithmetic of the nonlinear solve: auto (f64 Newton with continuation, then Newton in
+    /// double-double at every alpha whose f64 row has fewer than 12 correct digits in some
+    /// coefficient, and wider where the condition asks for it), 53 (f64 only), 106
+    /// (double-double at every alpha) or any width from 54 to 4096 bits. Every row's
+    /// `digits` is the fewest correct digits over its coefficients, `precision` the bits used
+    /// [default: auto; --method exact only].
+    #[arg(long, value_name = "BITS", allow_hyphen_values = true)]
+    pub(crate) precision: Option<String>,
+}
+
+pub(crate) fn run(
+    SolveArgs {
+        dim,
+        state,
+        scheme,
+        order,
+        alpha,
+        method,
+        basis,
+        precision,
+    }: SolveArgs,
+) -> sonine::Result<ExitCode> {
+    let request = sonine::request::SolveRequest {
+        dim,
+        state,
+        scheme,
+        order,
+        alpha,
+        method: method.method,
+        nodes: method.nodes,
+        samples: method.samples,
+        seed: method.seed,
+        precision,
+        basis: basis.basis,
+        tail_scale: basis.tail_scale,
+    };
+    let rows = request.run()?;
+    rows.write(std::io::stdout().lock())?;
+    let solutions = match rows {
+        sonine::request::SolveRows::Tail(_, solutions) => {
+            return Ok(tail_exit(&solutions));
+        }
+        sonine::request::SolveRows::Sonine(_, solutions) => solutions,
+    };
+    let failed: Vec<&sonine::solve::Solution> =
+        solutions.iter().filter(|s| !s.converged()).collect();
+    let mut remedies = Vec::new();
+    let seen = |f: fn(&sonine::solve::Status) -> bool| failed.iter().any(|s| f(&s.status));
+    if seen(|s| matches!(s, sonine::solve::Status::BranchLost { .. })) {
+        remedies.push("a lost branch is a property of the truncated equations: try a lower order, the linear scheme or --basis tail (README, \"The cooling state at strong inelasticity\")");
+    }
+    if seen(|s| matches!(s, sonine::solve::Status::Unresolved { .. })) {
+        remedies.push("an unresolved row needs a wider --precision (e.g. 256), a lower order, or (Monte Carlo) more --samples");
+    }
+    if seen(|s| matches!(s, sonine::solve::Status::NotConverged)) {
+        remedies.push("newton-failed: a smaller --alpha spacing or --precision 106");
+    }
+    if seen(|s| matches!(s, sonine::solve::Status::Singular)) {
+        remedies.push(
+            "singular: the linear system has no unique solution at that alpha (d = 1 at alpha = 1)",
+        );
+    }
+    let remedy = remedies.join("; ") + ".";
+    Ok(rows_exit(
+        failed
+            .iter()
+            .map(|s| format!("alpha={} ({})", s.alpha, s.status.label()))
+            .collect(),
+        solutions.len(),
+        "have no solution",
+        &remedy,
+    ))
+}

@@ -1,0 +1,83 @@
+//! `sonine stability`, `sonine folds`, `sonine paper`, `sonine table`.
+
+use sonine::SonineError;
+use sonine::report;
+use sonine::report::OutputFile;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(clap::Args)]
+pub(crate) struct StabilityArgs {
+    /// Where to write the CSV.
+    #[arg(long, value_name = "FILE", default_value = "tables/stability.csv")]
+    pub(crate) out: PathBuf,
+}
+
+pub(crate) fn stability(StabilityArgs { out }: StabilityArgs) -> sonine::Result<ExitCode> {
+    let file = OutputFile::prepare(&out)?;
+    let rows = sonine::stability::run(&sonine::stability::default_cases())?;
+    sonine::stability::write(&rows, file.file()?)?;
+    file.commit()?;
+    eprintln!("wrote {}", out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+#[derive(clap::Args)]
+pub(crate) struct FoldsArgs {
+    /// Where to write the CSV.
+    #[arg(long, value_name = "FILE", default_value = "tables/folds.csv")]
+    pub(crate) out: PathBuf,
+}
+
+pub(crate) fn folds(FoldsArgs { out }: FoldsArgs) -> sonine::Result<ExitCode> {
+    let file = OutputFile::prepare(&out)?;
+    let rows = sonine::folds::fold_table(&report::fold_dims(), report::FOLD_ORDERS)?;
+    sonine::folds::write_fold_table(&rows, file.file()?)?;
+    file.commit()?;
+    eprintln!("wrote {}", out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+#[derive(clap::Args)]
+pub(crate) struct PaperArgs {
+    /// table (aligned text) or csv.
+    #[arg(long, value_name = "FORMAT", default_value = "table")]
+    pub(crate) format: String,
+}
+
+pub(crate) fn paper(PaperArgs { format }: PaperArgs) -> sonine::Result<ExitCode> {
+    let csv_format = match format.as_str() {
+        "table" => false,
+        "csv" => true,
+        other => {
+            return Err(SonineError::invalid(
+                "format",
+                format!("unknown format '{other}' (expected table or csv)"),
+            ));
+        }
+    };
+    sonine::paper::write_report(
+        &sonine::paper::report()?,
+        csv_format,
+        std::io::stdout().lock(),
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+#[derive(clap::Args)]
+pub(crate) struct TableArgs {
+    /// Directory to write into.
+    #[arg(long, value_name = "DIR", default_value = "tables")]
+    pub(crate) out: PathBuf,
+    /// Also draw the paper's Fig. 1 and Fig. 2 (a_2 against alpha, d = 2, 3, orders 2..8,
+    /// both schemes) into DIR/figures/.
+    #[arg(long)]
+    pub(crate) plots: bool,
+}
+
+pub(crate) fn table(TableArgs { out, plots }: TableArgs) -> sonine::Result<ExitCode> {
+    for path in report::write_tables(&out, plots)? {
+        eprintln!("wrote {path}");
+    }
+    Ok(ExitCode::SUCCESS)
+}
