@@ -14,138 +14,30 @@
 //! argmin has no Newton method for square systems (its Gauss–Newton forms `J^T J`, squaring
 //! the condition number), hence `NewtonRaphson` here.
 
-use crate::collision::{CollisionMoments, CollisionTensor};
-use crate::dense::solve_dense;
-use crate::derived::Derived;
+use crate::collision::CollisionTensor;
 use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::{Result, SonineError};
 use crate::method::Method;
-use crate::params::{Dimension, Restitution, Truncation, to_f64};
+use crate::params::{Dimension, Restitution, Truncation};
 use crate::{montecarlo, quadrature};
-use dashu::rational::RBig;
-use faer::linalg::solvers::Solve;
-use faer::{Mat, fx128};
+use faer::fx128;
 
 mod assess;
 mod continuation;
+mod moments;
 mod newton;
+mod precision;
+mod solution;
 
 pub use assess::relative_difference;
-use assess::{adaptive, assess, fewest_digits, rounding_errors, unresolved};
+use assess::{adaptive, assess, fewest_digits, unresolved};
 pub use continuation::Continuation;
+use moments::{jackknife_errors, max_norm, solve_moments_from, to_mat};
+pub use moments::{solve_linear, solve_moments};
 pub use newton::SquareSystem;
 pub(crate) use newton::{NewtonOutcome, newton, newton_to_floor};
-
-/// Why a row has or lacks coefficients.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Status {
-    /// Solved; coefficients present.
-    Converged,
-    /// The linear system is singular at this alpha.
-    Singular,
-    /// Newton's method did not reach the tolerance.
-    NotConverged,
-    /// Continuation lost the physical branch at this alpha (above the requested one).
-    BranchLost {
-        /// The last alpha at which the branch was still followed.
-        at: f64,
-    },
-    /// Converged, but with fewer than one correct digit in this precision.
-    Unresolved {
-        /// The estimated digits.
-        digits: f64,
-    },
-}
-
-impl Status {
-    /// Short CSV label.
-    pub fn label(&self) -> String {
-        match self {
-            Status::Converged => "ok".into(),
-            Status::Singular => "singular".into(),
-            Status::NotConverged => "newton-failed".into(),
-            Status::BranchLost { at } => format!("branch-lost-below-alpha={at:.10}"),
-            Status::Unresolved { digits } => format!("unresolved-digits={digits:.1}"),
-        }
-    }
-}
-
-/// One solved (or honestly unsolved) row: the Sonine coefficients at one alpha.
-#[derive(Clone, Debug)]
-pub struct Solution {
-    /// Coefficient of restitution.
-    pub alpha: Restitution,
-    /// What happened.
-    pub status: Status,
-    /// `a_2 .. a_N` (present only when converged).
-    pub coefficients: Option<Vec<f64>>,
-    /// The exact rational `a_2 .. a_N` (linear scheme only).
-    pub exact: Option<Vec<RBig>>,
-    /// `gamma / gamma_0`, `omega / omega_0`, temperature ratio and tail coefficient, in the
-    /// scheme's convention (present only when converged).
-    pub derived: Option<Derived>,
-    /// Newton iterations at this alpha (0 for the linear scheme).
-    pub iterations: u64,
-    /// Max-norm of the scaled residual at the reported coefficients (`f64` evaluation).
-    pub residual: Option<f64>,
-    /// Error bars of `a_2 .. a_N`, one per coefficient: exact rationals, their rounding to
-    /// `f64`; Newton rows (exact tensor, and quadrature rows measured on it), twice the
-    /// Newton correction on the exact equations in the checking arithmetic (double-double, or
-    /// the row's own width), plus the residual's rounding carried through `|J^{-1}|`, plus the
-    /// rounding to `f64`; Monte Carlo, the delete-one-group jackknife standard errors.
-    pub errors: Option<Vec<f64>>,
-    /// The fewest correct significant digits over the printed coefficients,
-    /// `min_k -log10(errors_k / |a_k|)` in `[0, F64_DIGITS]`.
-    pub digits: Option<f64>,
-    /// Bits of the arithmetic that produced the coefficients (53 for `f64`, 106 for
-    /// double-double, or the width of [`Precision::Bits`]; `None` for exact rationals).
-    pub bits: Option<usize>,
-}
-
-/// Significant decimal digits of a correctly rounded `f64`: `53 log10(2)`.
-pub const F64_DIGITS: f64 = 15.95;
-
-impl Solution {
-    /// `a_2 .. a_N`, when converged.
-    pub fn coefficients(&self) -> Option<&[f64]> {
-        self.coefficients.as_deref()
-    }
-
-    /// The fewest correct significant digits over the coefficients, when converged.
-    pub fn digits(&self) -> Option<f64> {
-        self.digits
-    }
-
-    /// What happened at this alpha.
-    pub fn status(&self) -> &Status {
-        &self.status
-    }
-
-    /// Whether coefficients are present.
-    pub fn converged(&self) -> bool {
-        self.status == Status::Converged
-    }
-
-    /// `gamma / gamma_0`, when converged.
-    pub fn gamma_ratio(&self) -> Option<f64> {
-        self.derived.as_ref().map(|d| d.gamma_ratio)
-    }
-
-    fn failed(alpha: &Restitution, status: Status, iterations: u64) -> Self {
-        Solution {
-            alpha: alpha.clone(),
-            status,
-            coefficients: None,
-            exact: None,
-            derived: None,
-            iterations,
-            residual: None,
-            errors: None,
-            digits: None,
-            bits: None,
-        }
-    }
-}
+pub use precision::{ADAPTIVE_DIGITS, MAX_BITS, Precision};
+pub use solution::{F64_DIGITS, Solution, Status};
 
 /// A truncated Sonine expansion to solve: dimension, state, scheme and order.
 #[derive(Clone, Debug)]
@@ -156,66 +48,6 @@ pub struct Expansion {
     truncation: Truncation,
     method: Method,
     precision: Precision,
-}
-
-/// Arithmetic of Newton's method for the nonlinear scheme.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Precision {
-    /// `f64` (53 bits): argmin Newton with continuation.
-    Double,
-    /// Double-double (106 bits, [`faer::fx128`]): the `f64` continuation, then Newton in
-    /// double-double at every requested alpha, on the exact tensor evaluated in double-double.
-    DoubleDouble,
-    /// Binary floats of this many significant bits (dashu's `FBig`, 54 to [`MAX_BITS`]): the
-    /// `f64` continuation, then Newton at that width at every requested alpha, on the exact
-    /// tensor rounded to it.
-    Bits(usize),
-    /// The `f64` continuation, then, wherever a row has fewer than [`ADAPTIVE_DIGITS`] correct
-    /// digits in any coefficient, Newton in double-double, and where that is not enough either,
-    /// at the width the double-double row's lost digits call for (`log10` of the condition),
-    /// doubled until the row has them or the width reaches [`MAX_BITS`].
-    Adaptive,
-}
-
-/// Correct digits below which [`Precision::Adaptive`] refines a row.
-pub const ADAPTIVE_DIGITS: f64 = 12.0;
-
-/// The widest arithmetic offered (about 1233 decimal digits).
-pub const MAX_BITS: usize = 4096;
-
-impl Precision {
-    /// The bits of a fixed precision (`None` for [`Precision::Adaptive`]).
-    pub fn bits(self) -> Option<usize> {
-        match self {
-            Precision::Double => Some(53),
-            Precision::DoubleDouble => Some(106),
-            Precision::Bits(b) => Some(b),
-            Precision::Adaptive => None,
-        }
-    }
-}
-
-impl std::str::FromStr for Precision {
-    type Err = SonineError;
-    fn from_str(s: &str) -> Result<Self> {
-        let refuse = |what: &str| {
-            SonineError::invalid(
-                "precision",
-                format!(
-                    "'{what}' is not available: auto (f64, refined where a row has fewer than {ADAPTIVE_DIGITS} correct digits), 53 (f64), 106 (double-double) or any number of bits from 54 to {MAX_BITS}"
-                ),
-            )
-        };
-        match s.trim() {
-            "auto" => Ok(Precision::Adaptive),
-            "53" => Ok(Precision::Double),
-            "106" => Ok(Precision::DoubleDouble),
-            other => match other.parse::<usize>() {
-                Ok(b) if (54..=MAX_BITS).contains(&b) => Ok(Precision::Bits(b)),
-                _ => Err(refuse(other)),
-            },
-        }
-    }
 }
 
 impl Expansion {
@@ -507,150 +339,4 @@ impl Expansion {
             .follow(tensor, self.state, alphas),
         }
     }
-}
-
-/// Solve from collision moments in `f64` (quadrature, Monte Carlo): the linear scheme by faer's
-/// partially pivoted LU; the nonlinear scheme by Newton started from that linear solution
-/// (the physical root, where it exists; an approximate tensor at one alpha carries no path to
-/// continue along — use the exact method for continuation).
-pub fn solve_moments(
-    moments: &CollisionMoments<f64>,
-    dim: &Dimension,
-    state: State,
-    scheme: Scheme,
-    alpha: &Restitution,
-) -> Result<Solution> {
-    solve_moments_from(moments, dim, state, scheme, alpha, None)
-}
-
-/// [`solve_moments`] with the nonlinear Newton started from `branch` (the exact branch's root
-/// at this alpha) instead of the linear solution, so that an approximate tensor's root is the
-/// one on the physical branch.
-fn solve_moments_from(
-    moments: &CollisionMoments<f64>,
-    dim: &Dimension,
-    state: State,
-    scheme: Scheme,
-    alpha: &Restitution,
-    branch: Option<&[f64]>,
-) -> Result<Solution> {
-    let linear = MomentEquations::new(moments, dim, state, Scheme::Linear)?;
-    let (r0, j0) = linear.linearization();
-    let n = r0.len();
-    let rhs = Mat::from_fn(n, 1, |i, _| -r0[i]);
-    let x = to_mat(&j0).partial_piv_lu().solve(&rhs);
-    let start: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
-    if start.iter().any(|v| !v.is_finite()) {
-        return Ok(Solution::failed(alpha, Status::Singular, 0));
-    }
-    let (equations, x, iterations) = match scheme {
-        Scheme::Linear => (linear, start, 0),
-        Scheme::Nonlinear => {
-            let equations = MomentEquations::new(moments, dim, state, Scheme::Nonlinear)?;
-            let outcome = newton(
-                &equations,
-                branch.map_or(start, <[f64]>::to_vec),
-                Continuation::default().tolerance,
-                Continuation::default().max_iters,
-            );
-            if !outcome.converged {
-                return Ok(Solution::failed(
-                    alpha,
-                    Status::NotConverged,
-                    outcome.iterations,
-                ));
-            }
-            (equations, outcome.x, outcome.iterations)
-        }
-    };
-    Ok(Solution {
-        alpha: alpha.clone(),
-        status: Status::Converged,
-        residual: Some(max_norm(&equations.residual(&x))),
-        derived: Some(Derived::of(&equations, &x, dim, alpha)),
-        coefficients: Some(x),
-        exact: None,
-        iterations,
-        errors: None,
-        digits: None,
-        bits: Some(53),
-    })
-}
-
-/// Delete-one-group jackknife standard errors of `a_2 .. a_N`:
-/// `sqrt((G-1)/G sum_g (a_(g) - mean)^2)`; `None` if a replica has no solution.
-fn jackknife_errors(
-    replicas: &[CollisionMoments<f64>],
-    dim: &Dimension,
-    state: State,
-    scheme: Scheme,
-    alpha: &Restitution,
-    start: Option<&[f64]>,
-) -> Result<Option<Vec<f64>>> {
-    let mut values = Vec::with_capacity(replicas.len());
-    for m in replicas {
-        match solve_moments_from(m, dim, state, scheme, alpha, start)?.coefficients {
-            Some(a) => values.push(a),
-            None => return Ok(None),
-        }
-    }
-    if values.len() < 2 {
-        return Ok(None);
-    }
-    let g = values.len() as f64;
-    let unknowns = values[0].len();
-    Ok(Some(
-        (0..unknowns)
-            .map(|p| {
-                let mean = values.iter().map(|a| a[p]).sum::<f64>() / g;
-                ((g - 1.0) / g * values.iter().map(|a| (a[p] - mean).powi(2)).sum::<f64>()).sqrt()
-            })
-            .collect(),
-    ))
-}
-
-/// The linear scheme at one alpha, exactly: `J(0) a = -R(0)` by rational Gaussian elimination.
-pub fn solve_linear(
-    tensor: &CollisionTensor,
-    state: State,
-    alpha: &Restitution,
-) -> Result<Solution> {
-    let exact_eq = MomentEquations::<RBig>::exact(tensor, state, Scheme::Linear, alpha)?;
-    let (r0, j0) = exact_eq.linearization();
-    let rhs: Vec<RBig> = r0.into_iter().map(|r| -r).collect();
-    let Some(exact) = solve_dense(j0, rhs) else {
-        return Ok(Solution::failed(alpha, Status::Singular, 0));
-    };
-    let coefficients: Vec<f64> = exact.iter().map(to_f64).collect();
-    let derived = Derived::from_ratios(
-        state,
-        tensor.dim(),
-        alpha,
-        to_f64(&exact_eq.gamma_ratio(&exact)),
-        to_f64(&exact_eq.omega_ratio(&exact)),
-    );
-    let float_eq = MomentEquations::<f64>::exact(tensor, state, Scheme::Linear, alpha)?;
-    let residual = max_norm(&float_eq.residual(&coefficients));
-    Ok(Solution {
-        alpha: alpha.clone(),
-        status: Status::Converged,
-        exact: Some(exact),
-        derived: Some(derived),
-        iterations: 0,
-        residual: Some(residual),
-        errors: Some(rounding_errors(&coefficients)),
-        coefficients: Some(coefficients),
-        digits: Some(F64_DIGITS),
-        bits: None,
-    })
-}
-
-fn max_norm(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
-}
-
-fn to_mat(rows: &[Vec<f64>]) -> Mat<f64> {
-    Mat::from_fn(rows.len(), rows.first().map_or(0, Vec::len), |i, j| {
-        rows[i][j]
-    })
 }
