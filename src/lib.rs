@@ -17,7 +17,7 @@
 //! - [`dsmc`], [`compare`]: Direct Simulation Monte Carlo, and the comparison with it;
 //! - [`tail`], [`beyond`]: beyond the Sonine series, a basis whose weight carries the
 //!   high-energy tail (converges at every alpha), and its comparison with DSMC;
-//! - [`report`]: CSV rows, tables and figures of `tables/`.
+//! - `report` (feature `report`): CSV rows, tables and figures of `tables/`.
 //!
 //! Layers, from the bottom (each imports only from its own layer and those below; no import
 //! cycle between modules — `tests/layers.rs` reads every `crate::` path and checks both):

@@ -41,7 +41,8 @@ impl DsmcResult {
     }
 
     /// Per bin of the speed histogram: its centre `c`, the measured density of `|c|`, and the
-    /// Maxwellian's averaged over the bin (see [`DsmcResult::write_histogram`]).
+    /// Maxwellian's averaged over the bin (8-point Gauss–Legendre: at small `c` the density
+    /// `∝ c^(d-1)` is far from its value at the centre).
     pub fn histogram_bins(&self) -> Vec<(f64, f64, f64)> {
         let d = self.setup.dim.to_f64();
         let width = HISTOGRAM_MAX / HISTOGRAM_BINS as f64;
