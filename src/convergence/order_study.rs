@@ -294,11 +294,27 @@ impl OrderStudy {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::solve::Status;
 
-    fn csv(study: &OrderStudy) -> String {
-        let mut out = Vec::new();
-        study.write(&mut out).unwrap();
-        String::from_utf8(out).unwrap()
+    type Rows = Vec<(
+        Scheme,
+        usize,
+        Vec<(Option<Vec<f64>>, Option<Vec<f64>>, Status)>,
+    )>;
+    /// Every row's scheme, order, and per alpha its coefficients (bit for bit), error bars
+    /// and status.
+    fn rows(study: &OrderStudy) -> Rows {
+        study
+            .rows
+            .iter()
+            .map(|(scheme, order, solutions)| {
+                let cells = solutions
+                    .iter()
+                    .map(|s| (s.coefficients.clone(), s.errors.clone(), s.status.clone()))
+                    .collect();
+                (*scheme, *order, cells)
+            })
+            .collect()
     }
 
     /// A study restricted to some of its alphas and extended to higher orders is the study
@@ -312,8 +328,8 @@ mod tests {
         let fine = OrderStudy::run(&dim, State::Cooling, &alphas, 4).unwrap();
         let view = fine.restricted(&some, 4).unwrap().extended(6).unwrap();
         assert_eq!(
-            csv(&view),
-            csv(&OrderStudy::run(&dim, State::Cooling, &some, 6).unwrap())
+            rows(&view),
+            rows(&OrderStudy::run(&dim, State::Cooling, &some, 6).unwrap())
         );
         assert_eq!(view.solutions(Scheme::Nonlinear, 6).unwrap().len(), 2);
         assert!(view.solutions(Scheme::Nonlinear, 7).is_none());
