@@ -2,7 +2,6 @@
 
 use sonine::SonineError;
 use sonine::report;
-use sonine::report::OutputFile;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -14,10 +13,11 @@ pub(crate) struct StabilityArgs {
 }
 
 pub(crate) fn stability(StabilityArgs { out }: StabilityArgs) -> sonine::Result<ExitCode> {
-    let file = OutputFile::prepare(&out)?;
-    let rows = sonine::stability::run(&sonine::stability::default_cases())?;
-    sonine::stability::write(&rows, file.file()?)?;
-    file.commit()?;
+    // the file is checked before the work, written atomically after it
+    report::write_file(&out, |file| {
+        let rows = sonine::stability::run(&sonine::stability::default_cases())?;
+        sonine::stability::write(&rows, file)
+    })?;
     eprintln!("wrote {}", out.display());
     Ok(ExitCode::SUCCESS)
 }
@@ -30,10 +30,10 @@ pub(crate) struct FoldsArgs {
 }
 
 pub(crate) fn folds(FoldsArgs { out }: FoldsArgs) -> sonine::Result<ExitCode> {
-    let file = OutputFile::prepare(&out)?;
-    let rows = sonine::folds::fold_table(&report::fold_dims(), report::FOLD_ORDERS)?;
-    sonine::folds::write_fold_table(&rows, file.file()?)?;
-    file.commit()?;
+    report::write_file(&out, |file| {
+        let rows = sonine::folds::fold_table(&report::fold_dims(), report::FOLD_ORDERS)?;
+        sonine::folds::write_fold_table(&rows, file)
+    })?;
     eprintln!("wrote {}", out.display());
     Ok(ExitCode::SUCCESS)
 }
