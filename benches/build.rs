@@ -4,11 +4,11 @@
 //! `cargo bench --bench build`; the README's table quotes these numbers.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use sonine::collision::{CollisionTensor, Scope};
-use sonine::equations::{Scheme, State};
+use sonine::expansion::collision::{CollisionTensor, Scope};
+use sonine::expansion::equations::{Scheme, State};
 use sonine::method::Method;
 use sonine::solve::{Expansion, Precision};
-use sonine::{Dimension, Restitution, Truncation, montecarlo, quadrature};
+use sonine::{Dimension, Restitution, Truncation, method::montecarlo, method::quadrature};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -176,7 +176,7 @@ fn tail(c: &mut Criterion) {
 /// extended to 12, the comparison a view of it) against the four studies of before (the
 /// cumulant table, the truncation-order study, and the comparison's own table and verdicts).
 fn table_studies(c: &mut Criterion) {
-    use sonine::convergence::OrderStudy;
+    use sonine::analysis::convergence::OrderStudy;
     use sonine::report::{order_alphas, table_alphas, table_cases, table_studies};
     let mut group = c.benchmark_group("table_studies");
     group
@@ -189,7 +189,7 @@ fn table_studies(c: &mut Criterion) {
             }
         })
     });
-    let five = sonine::compare::table_alphas();
+    let five = sonine::analysis::compare::table_alphas();
     group.bench_function("four_studies_as_before", |b| {
         b.iter(|| {
             for (dim, state) in table_cases() {

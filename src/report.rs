@@ -4,12 +4,12 @@
 //! the inputs `dim` and `alpha` are echoed in their shortest round-trip form. A cell with no
 //! value (a row that did not converge) is empty, never `NaN`.
 
-use crate::beyond::Beyond;
-use crate::convergence;
-pub use crate::cumulants::{CumulantTable, TABLE_ORDERS};
-use crate::equations::{Scheme, State};
+use crate::analysis::beyond::Beyond;
+use crate::analysis::convergence;
+pub use crate::analysis::cumulants::{CumulantTable, TABLE_ORDERS};
 use crate::error::{Result, SonineError};
-use crate::format::{cell, format_float};
+use crate::expansion::equations::{Scheme, State};
+use crate::numeric::format::{cell, format_float};
 use crate::params::{Dimension, Restitution};
 use crate::solve::{Expansion, Solution};
 use crate::tail::TailExpansion;
@@ -265,10 +265,10 @@ pub fn order_alphas() -> Vec<Restitution> {
     Restitution::parse_list("0:0.1:1").expect("the grid is valid")
 }
 
-/// The tail basis of `tables/beyond_*.csv`: degree [`crate::beyond::TAIL_ORDER`], default
+/// The tail basis of `tables/beyond_*.csv`: degree [`crate::analysis::beyond::TAIL_ORDER`], default
 /// tail scale.
 pub fn beyond_tail(dim: &Dimension, state: State) -> Result<TailExpansion> {
-    TailExpansion::new(dim, state, crate::beyond::TAIL_ORDER)
+    TailExpansion::new(dim, state, crate::analysis::beyond::TAIL_ORDER)
 }
 
 /// The order studies of `tables/` for `d`, `state`, both schemes, each (scheme, order, alpha)
@@ -327,7 +327,7 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
         plot_file(&svg, |p| study.plot(p))?;
         written.extend([csv, svg]);
         let beyond = Beyond::theory(&study, beyond_tail(&dim, state)?)?
-            .with_dsmc(&crate::beyond::table_size())?;
+            .with_dsmc(&crate::analysis::beyond::table_size())?;
         let stem = Beyond::stem(&dim, state);
         let (csv, svg) = (
             dir.join(format!("{stem}.csv")),
@@ -339,7 +339,7 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
         comparisons.push((
             dim,
             state,
-            study.restricted(&crate::compare::table_alphas(), ORDER_MAX)?,
+            study.restricted(&crate::analysis::compare::table_alphas(), ORDER_MAX)?,
         ));
     }
     let (expansion, alpha) = convergence_case();
@@ -353,8 +353,10 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
     plot_file(&svg, |p| study.plot(p))?;
     written.extend([csv, summary, svg]);
     for (dim, state, study) in comparisons {
-        let comparison =
-            crate::compare::Comparison::from_study(study, &crate::compare::table_size())?;
+        let comparison = crate::analysis::compare::Comparison::from_study(
+            study,
+            &crate::analysis::compare::table_size(),
+        )?;
         let path = dir.join(format!("compare_d{dim}_{}.csv", state.name()));
         write_file(&path, |f| comparison.write(f))?;
         written.push(path);
@@ -365,18 +367,21 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
         Restitution::parse("0").expect("0 is a valid alpha"),
     );
     let tail = beyond_tail(&dim, State::Cooling)?;
-    let profile = crate::distribution::Profile::tail(&tail, &tail.solve_at(&alpha)?, 12.0, 0.05)?;
+    let profile =
+        crate::analysis::distribution::Profile::tail(&tail, &tail.solve_at(&alpha)?, 12.0, 0.05)?;
     let svg = figures.join(TAIL_DISTRIBUTION_FIGURE);
-    let dsmc = crate::distribution::histogram_run(&dim, State::Cooling, &alpha)?;
+    let dsmc = crate::analysis::distribution::histogram_run(&dim, State::Cooling, &alpha)?;
     plot_file(&svg, |p| profile.plot(p, Some(&dsmc)))?;
     written.push(svg);
     let path = dir.join(FOLD_FILE);
-    let folds = crate::folds::fold_table(&fold_dims(), FOLD_ORDERS)?;
-    write_file(&path, |f| crate::folds::write_fold_table(&folds, f))?;
+    let folds = crate::analysis::folds::fold_table(&fold_dims(), FOLD_ORDERS)?;
+    write_file(&path, |f| {
+        crate::analysis::folds::write_fold_table(&folds, f)
+    })?;
     written.push(path);
     let path = dir.join(STABILITY_FILE);
-    let rows = crate::stability::run(&crate::stability::default_cases())?;
-    write_file(&path, |f| crate::stability::write(&rows, f))?;
+    let rows = crate::analysis::stability::run(&crate::analysis::stability::default_cases())?;
+    write_file(&path, |f| crate::analysis::stability::write(&rows, f))?;
     written.push(path);
     Ok(written.iter().map(|p| p.display().to_string()).collect())
 }

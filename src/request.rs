@@ -3,8 +3,8 @@
 //! the rows written by the same CSV writers — so a notebook and the `sonine solve` command print
 //! the same numbers, the same empty cells and the same refusals.
 
-use crate::equations::{Scheme, State};
 use crate::error::{Result, SonineError};
+use crate::expansion::equations::{Scheme, State};
 use crate::method::Method;
 use crate::params::{Dimension, Restitution, Truncation};
 use crate::solve::{Expansion, Precision, Solution};
@@ -83,8 +83,8 @@ pub fn method(
             samples: whole_number(
                 "samples",
                 samples.unwrap_or("100000"),
-                crate::montecarlo::MIN_SAMPLES,
-                crate::montecarlo::MAX_SAMPLES,
+                crate::method::montecarlo::MIN_SAMPLES,
+                crate::method::montecarlo::MAX_SAMPLES,
             )?,
             seed: count("seed", seed.unwrap_or("1"), 0)?,
         }),
@@ -275,13 +275,13 @@ pub struct DistributionRequest {
 }
 
 /// A distribution, or the status of the row that has none.
-pub type DistributionOutcome = std::result::Result<crate::distribution::Profile, String>;
+pub type DistributionOutcome = std::result::Result<crate::analysis::distribution::Profile, String>;
 
 impl DistributionRequest {
     /// The alpha, validated (exactly one).
     pub fn alpha(&self) -> Result<Restitution> {
         let alphas = Restitution::parse_list(&self.alpha)?;
-        crate::distribution::single_alpha(&alphas).cloned()
+        crate::analysis::distribution::single_alpha(&alphas).cloned()
     }
 
     /// Validate every setting, solve at the alpha and tabulate `f / phi`; `Ok(Err(status))`
@@ -312,7 +312,7 @@ impl DistributionRequest {
                 if solution.last().is_none() {
                     return Ok(Err(solution.status.label()));
                 }
-                Ok(Ok(crate::distribution::Profile::tail(
+                Ok(Ok(crate::analysis::distribution::Profile::tail(
                     &tail, &solution, cmax, step,
                 )?))
             }
@@ -325,7 +325,7 @@ impl DistributionRequest {
                 if !solution.converged() {
                     return Ok(Err(solution.status.label()));
                 }
-                Ok(Ok(crate::distribution::Profile::new(
+                Ok(Ok(crate::analysis::distribution::Profile::new(
                     &solution, &dim, state, truncation, cmax, step,
                 )?))
             }
@@ -342,8 +342,8 @@ pub fn roots(
     alpha: &str,
     starts: &str,
     seed: &str,
-) -> Result<crate::roots::RootSearch> {
-    crate::roots::RootSearch::run(
+) -> Result<crate::solve::roots::RootSearch> {
+    crate::solve::roots::RootSearch::run(
         &Dimension::parse(dim)?,
         state.parse::<State>()?,
         order(order_text)?,

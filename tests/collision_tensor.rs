@@ -2,9 +2,9 @@
 //! nested-quadrature integration of the full d-dimensional collision integral.
 
 use dashu::rational::RBig;
-use sonine::basis::SonineBasis;
-use sonine::collision::{CollisionTensor, Scope};
-use sonine::poly::AlphaPowers;
+use sonine::expansion::basis::SonineBasis;
+use sonine::expansion::collision::{CollisionTensor, Scope};
+use sonine::numeric::poly::AlphaPowers;
 use sonine::{Dimension, Truncation};
 
 fn r(n: i64, d: u64) -> RBig {

@@ -3,7 +3,7 @@
 //! `f64` digits), `digits` is never optimistic for any single coefficient, and a
 //! coefficient crossing zero is printed, not refused.
 
-use sonine::equations::{Scheme, State};
+use sonine::expansion::equations::{Scheme, State};
 use sonine::solve::{Expansion, Precision, Solution, Status};
 use sonine::{Dimension, Restitution};
 

@@ -1,7 +1,7 @@
 //! The truncated distribution: its values, where it turns negative, and its tail law.
 
-use sonine::distribution::Profile;
-use sonine::equations::{Scheme, State};
+use sonine::analysis::distribution::Profile;
+use sonine::expansion::equations::{Scheme, State};
 use sonine::solve::{Expansion, Precision};
 use sonine::{Dimension, Restitution};
 

@@ -1,9 +1,9 @@
 //! DSMC against the Sonine solution and against itself: the elastic Maxwellian, agreement at
 //! alpha = 0.9, the heated stationary temperature, reproducibility, and honest error bars.
 
-use sonine::derived::collision_prefactor;
 use sonine::dsmc::{DsmcResult, DsmcSetup};
-use sonine::equations::{Scheme, State};
+use sonine::expansion::derived::collision_prefactor;
+use sonine::expansion::equations::{Scheme, State};
 use sonine::solve::Expansion;
 use sonine::{Dimension, Restitution};
 
@@ -173,7 +173,7 @@ fn error_bars_are_honest() {
 /// value where the heated series converges.
 #[test]
 fn small_comparison() {
-    use sonine::compare::{Comparison, DsmcSize};
+    use sonine::analysis::compare::{Comparison, DsmcSize};
     let size = DsmcSize {
         particles: 4000,
         collisions_per_particle: 100,

@@ -91,7 +91,7 @@ proptest! {
 /// precision, and the getters give back what was set.
 #[test]
 fn expansion_builder_checks_its_settings() {
-    use sonine::equations::{Scheme, State};
+    use sonine::expansion::equations::{Scheme, State};
     use sonine::method::Method;
     use sonine::solve::{Expansion, Precision};
     let e = Expansion::new(3, State::Heated, 4)

@@ -1,23 +1,65 @@
-//! The crate's modules form layers: no module imports, directly or through others, a module
-//! that imports it back. Read from the source (`crate::name` paths of every library file in
-//! `src/`, folders counting as one module; `src/bin/` is the command line), so a change that closes a circle fails here.
+//! The crate's modules form layers, as `src/lib.rs` states them: no module imports a module of a
+//! higher layer, and no module imports, directly or through others, a module that imports it
+//! back. Read from the source (the `crate::` paths of every library file in `src/`; `src/bin/`
+//! is the command line, whose `crate::` is its own root), so a change that breaks either fails
+//! here.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-/// Top-level module of a file in `src/` (`tail/tensor.rs` is `tail`).
-fn module_of(path: &Path, src: &Path) -> String {
-    let rel = path.strip_prefix(src).unwrap();
-    let first = rel
-        .components()
-        .next()
-        .unwrap()
-        .as_os_str()
-        .to_string_lossy();
-    first.trim_end_matches(".rs").to_string()
+/// Folders that group modules of one layer: each of their children is a module of its own.
+const GROUPS: [&str; 4] = ["numeric", "expansion", "method", "analysis"];
+
+/// Modules inside `solve/` that are ideas of their own (the rest of `solve/` is the expansion's
+/// solve and its private parts, one module).
+const SOLVE_MODULES: [&str; 3] = ["fold", "roots", "verdict"];
+
+fn src() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("src")
 }
 
-fn files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+/// The module a path of the library names: `["expansion", "collision", "X"]` is
+/// `expansion::collision`, `["method", "Method"]` is `method` (an item of `method/mod.rs`),
+/// `["solve", "Expansion"]` is `solve`, `["solve", "roots", ..]` is `solve::roots`.
+fn module_named(segments: &[&str]) -> Option<String> {
+    let first = *segments.first()?;
+    if GROUPS.contains(&first) {
+        // a child module of the folder, or an item of its `mod.rs` (the folder itself)
+        return Some(match segments.get(1) {
+            Some(child)
+                if src().join(first).join(format!("{child}.rs")).exists()
+                    || src().join(first).join(child).is_dir() =>
+            {
+                format!("{first}::{child}")
+            }
+            _ => first.to_string(),
+        });
+    }
+    if first == "solve" {
+        if let Some(second) = segments.get(1).filter(|s| SOLVE_MODULES.contains(s)) {
+            return Some(format!("solve::{second}"));
+        }
+    }
+    Some(first.to_string())
+}
+
+/// The module a file of `src/` belongs to (`tail/tensor.rs` is `tail`,
+/// `analysis/convergence/order_study.rs` is `analysis::convergence`).
+fn module_of(path: &Path) -> Option<String> {
+    let rel = path.strip_prefix(src()).unwrap().with_extension("");
+    let parts: Vec<String> = rel
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .filter(|c| c != "mod")
+        .collect();
+    let parts: Vec<&str> = parts.iter().map(String::as_str).collect();
+    match parts.first() {
+        Some(&"bin") | Some(&"lib") => None,
+        _ => module_named(&parts),
+    }
+}
+
+fn files(dir: &Path, out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
         if path.is_dir() {
@@ -28,19 +70,35 @@ fn files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
     }
 }
 
+/// The `a::b::c` path at the start of `text` (identifiers joined by `::`).
+fn path_at(text: &str) -> Vec<&str> {
+    let mut segments = Vec::new();
+    let mut rest = text;
+    loop {
+        let len = rest
+            .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .unwrap_or(rest.len());
+        if len == 0 {
+            break;
+        }
+        segments.push(&rest[..len]);
+        match rest[len..].strip_prefix("::") {
+            Some(next) => rest = next,
+            None => break,
+        }
+    }
+    segments
+}
+
 /// `module -> modules it names as crate::...`.
 fn imports() -> BTreeMap<String, BTreeSet<String>> {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut all = Vec::new();
-    files(&src, &mut all);
+    files(&src(), &mut all);
     let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     for path in all {
-        let module = module_of(&path, &src);
-        // the library's modules only: `lib.rs` re-exports, `bin/` is the command line (its
-        // `crate::` is the binary's own root)
-        if module == "bin" || module == "lib" {
+        let Some(module) = module_of(&path) else {
             continue;
-        }
+        };
         // code only: doc links (`[`crate::x`]`) are not imports
         let text: String = std::fs::read_to_string(&path)
             .unwrap()
@@ -49,32 +107,36 @@ fn imports() -> BTreeMap<String, BTreeSet<String>> {
             .collect::<Vec<_>>()
             .join("\n");
         let edges = graph.entry(module.clone()).or_default();
-        let mut rest = text.as_str();
-        while let Some(at) = rest.find("crate::") {
-            rest = &rest[at + "crate::".len()..];
-            let name: String = rest
-                .chars()
-                .take_while(|c| c.is_alphanumeric() || *c == '_')
-                .collect();
-            if rest[name.len()..].starts_with("::") || rest[name.len()..].starts_with(';') {
-                if name != module && !name.is_empty() && name != "Result" {
-                    edges.insert(name);
+        let mut named = |segments: Vec<&str>| {
+            if let Some(target) = module_named(&segments) {
+                if target != module && target.chars().next().unwrap().is_lowercase() {
+                    edges.insert(target);
                 }
             }
-        }
-        // `use crate::{a, b::c}`
-        for group in text.split("use crate::{").skip(1) {
-            let inner = &group[..group.find("};").unwrap_or(group.len())];
-            for item in inner.split(',') {
-                let name: String = item
-                    .trim()
-                    .chars()
-                    .take_while(|c| c.is_alphanumeric() || *c == '_')
-                    .collect();
-                if !name.is_empty() && name != module && name.chars().next().unwrap().is_lowercase()
-                {
-                    edges.insert(name);
+        };
+        for (at, _) in text.match_indices("crate::") {
+            let rest = &text[at + "crate::".len()..];
+            if let Some(group) = rest.strip_prefix('{') {
+                // `use crate::{a::b, c::{d, e}}`: the first path of each top-level item
+                let mut depth = 0;
+                let mut start = 0;
+                for (i, c) in group.char_indices() {
+                    match c {
+                        '{' => depth += 1,
+                        '}' if depth == 0 => {
+                            named(path_at(group[start..i].trim_start()));
+                            break;
+                        }
+                        '}' => depth -= 1,
+                        ',' if depth == 0 => {
+                            named(path_at(group[start..i].trim_start()));
+                            start = i + 1;
+                        }
+                        _ => {}
+                    }
                 }
+            } else {
+                named(path_at(rest));
             }
         }
     }
@@ -86,11 +148,71 @@ fn imports() -> BTreeMap<String, BTreeSet<String>> {
     graph
 }
 
+/// The layers `src/lib.rs` states: its numbered list, each item naming its top-level modules
+/// in backquotes.
+fn stated_layers(top_level: &BTreeSet<String>) -> BTreeMap<String, usize> {
+    let lib = std::fs::read_to_string(src().join("lib.rs")).unwrap();
+    let mut layer = BTreeMap::new();
+    let mut current = None;
+    for line in lib.lines() {
+        let Some(doc) = line.strip_prefix("//!") else {
+            continue;
+        };
+        let doc = doc.trim_start();
+        let number: String = doc.chars().take_while(char::is_ascii_digit).collect();
+        if !number.is_empty() && doc[number.len()..].starts_with(". ") {
+            current = Some(number.parse::<usize>().unwrap());
+        } else if doc.is_empty() {
+            current = None;
+        }
+        let Some(rank) = current else { continue };
+        for quoted in doc.split('`').skip(1).step_by(2) {
+            if top_level.contains(quoted) {
+                let previous = layer.insert(quoted.to_string(), rank);
+                assert!(
+                    previous.is_none_or(|p| p == rank),
+                    "{quoted} is stated in two layers"
+                );
+            }
+        }
+    }
+    layer
+}
+
+fn top_level(module: &str) -> String {
+    module.split("::").next().unwrap().to_string()
+}
+
+#[test]
+fn no_module_imports_from_a_higher_layer() {
+    let graph = imports();
+    assert!(graph.len() > 30, "read the modules: {:?}", graph.keys());
+    assert!(
+        graph["report"].contains("solve")
+            && graph["solve"].contains("expansion::collision")
+            && graph["solve"].contains("method"),
+        "the reader sees imports: {:?}",
+        graph["solve"]
+    );
+    let top: BTreeSet<String> = graph.keys().map(|m| top_level(m)).collect();
+    let layer = stated_layers(&top);
+    for m in &top {
+        assert!(layer.contains_key(m), "src/lib.rs states no layer for {m}");
+    }
+    for (from, edges) in &graph {
+        for to in edges {
+            let (a, b) = (layer[&top_level(from)], layer[&top_level(to)]);
+            assert!(
+                b <= a,
+                "{from} (layer {a}) imports {to} (layer {b}, above it)"
+            );
+        }
+    }
+}
+
 #[test]
 fn the_modules_have_no_import_cycle() {
     let graph = imports();
-    assert!(graph.len() > 20, "read the modules: {:?}", graph.keys());
-    assert!(graph["report"].contains("solve"), "the reader sees imports");
     // depth-first search for a back edge
     fn visit(
         m: &str,
@@ -117,19 +239,6 @@ fn the_modules_have_no_import_cycle() {
     for m in graph.keys() {
         if !state.contains_key(m.as_str()) {
             visit(m, &graph, &mut state, &mut Vec::new());
-        }
-    }
-}
-
-/// The bottom layer imports nothing of the layers above it.
-#[test]
-fn the_bottom_layer_stays_at_the_bottom() {
-    let graph = imports();
-    let bottom = ["error", "real", "scaled", "format", "poly", "params"];
-    let allowed: BTreeSet<&str> = bottom.into_iter().collect();
-    for m in bottom {
-        for dep in &graph[m] {
-            assert!(allowed.contains(dep.as_str()), "{m} imports {dep}");
         }
     }
 }

@@ -2,12 +2,12 @@
 //! rounding, Monte Carlo is unbiased with honest, n^{-1/2} standard errors and reproducible on
 //! any thread count, and the linear scope builds only what it needs.
 
-use sonine::collision::{CollisionMoments, CollisionTensor, Scope};
-use sonine::convergence::{MethodStudy, default_settings};
-use sonine::equations::{Scheme, State};
+use sonine::analysis::convergence::{MethodStudy, default_settings};
+use sonine::expansion::collision::{CollisionMoments, CollisionTensor, Scope};
+use sonine::expansion::equations::{Scheme, State};
 use sonine::method::Method;
 use sonine::solve::{Expansion, Precision};
-use sonine::{Dimension, Restitution, Truncation, montecarlo, quadrature};
+use sonine::{Dimension, Restitution, Truncation, method::montecarlo, method::quadrature};
 
 fn entries(m: &CollisionMoments<f64>) -> Vec<f64> {
     m.mu.iter()

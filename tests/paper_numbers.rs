@@ -2,9 +2,10 @@
 //! paper"), reproduced by the solver.
 
 use dashu::rational::RBig;
-use sonine::derived::HeatedSystem;
-use sonine::equations::{Scheme, State};
-use sonine::paper;
+use sonine::analysis::paper;
+use sonine::expansion::closed_forms;
+use sonine::expansion::derived::HeatedSystem;
+use sonine::expansion::equations::{Scheme, State};
 use sonine::params::to_f64;
 use sonine::solve::{Expansion, Precision, Status};
 use sonine::{Dimension, Restitution};
@@ -47,7 +48,7 @@ fn order_two_linear_is_the_paper_exactly() {
                 let exact = s.exact.as_ref().expect("linear solutions are exact");
                 assert_eq!(
                     exact[0],
-                    paper::a2(state, dim, &s.alpha),
+                    closed_forms::a2(state, dim, &s.alpha),
                     "d={dim} {state} alpha={}",
                     s.alpha
                 );
@@ -57,7 +58,7 @@ fn order_two_linear_is_the_paper_exactly() {
                 // gamma_ratio = 1 + 3 a_2 / 16 (eq:gamma2), to the last bit.
                 assert_eq!(
                     s.gamma_ratio().unwrap(),
-                    to_f64(&paper::gamma_ratio(&exact[0]))
+                    to_f64(&closed_forms::gamma_ratio(&exact[0]))
                 );
             }
         }
@@ -105,7 +106,7 @@ fn cooling_state_bounds() {
     assert!(max3 <= 0.2 && max3 > 0.19, "max |a_2| = {max3} at {at}");
     let gs_max = alphas("0:0.001:1")
         .iter()
-        .map(|a| to_f64(&paper::a2_goldshtein_shapiro(a)).abs())
+        .map(|a| to_f64(&closed_forms::a2_goldshtein_shapiro(a)).abs())
         .fold(0.0, f64::max);
     assert!(gs_max <= 0.04 && gs_max > 0.035, "max |a_2^GS| = {gs_max}");
 
@@ -196,7 +197,7 @@ fn peng_ohta_numbers() {
 /// temperature ratio `gamma_ratio^(-2/3)`.
 #[test]
 fn tail_coefficients_and_temperature_ratio() {
-    use sonine::derived::{beta_1, collision_prefactor};
+    use sonine::expansion::derived::{beta_1, collision_prefactor};
     let d3 = Dimension::integer(3).unwrap();
     let half = Restitution::parse("0.5").unwrap();
     for state in [State::Cooling, State::Heated] {

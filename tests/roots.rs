@@ -3,9 +3,9 @@
 //! of real roots follows from the sign of its discriminant, computed here in exact rationals.
 
 use dashu::rational::RBig;
-use sonine::collision::{CollisionTensor, Scope};
-use sonine::equations::{MomentEquations, Scheme, State};
-use sonine::roots::{RootClass, RootSearch};
+use sonine::expansion::collision::{CollisionTensor, Scope};
+use sonine::expansion::equations::{MomentEquations, Scheme, State};
+use sonine::solve::roots::{RootClass, RootSearch};
 use sonine::{Dimension, Restitution, Truncation};
 
 /// Exact coefficients `c0..c3` of the order-2 residual, by Lagrange interpolation through

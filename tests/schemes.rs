@@ -5,8 +5,8 @@
 use dashu::rational::RBig;
 use faer::Mat;
 use faer::linalg::solvers::Solve;
-use sonine::collision::{CollisionTensor, Scope};
-use sonine::equations::{MomentEquations, Scheme, State};
+use sonine::expansion::collision::{CollisionTensor, Scope};
+use sonine::expansion::equations::{MomentEquations, Scheme, State};
 use sonine::solve::{Expansion, Precision, Status};
 use sonine::{Dimension, Restitution};
 

@@ -2,9 +2,9 @@
 //! high order in f64 against double-double, and the digits the rows claim.
 
 use dashu::rational::RBig;
-use sonine::collision::{CollisionTensor, Scope};
-use sonine::equations::{MomentEquations, Scheme, State};
-use sonine::paper;
+use sonine::expansion::closed_forms;
+use sonine::expansion::collision::{CollisionTensor, Scope};
+use sonine::expansion::equations::{MomentEquations, Scheme, State};
 use sonine::params::to_f64;
 use sonine::solve::{Expansion, F64_DIGITS, Precision, Status};
 use sonine::{Dimension, Restitution, Truncation};
@@ -38,7 +38,11 @@ fn near_elastic_coefficients_scale_smoothly() {
     let gap = 1e-12f64;
     for d in ["2", "3"] {
         for state in [State::Cooling, State::Heated] {
-            let closed = to_f64(&paper::a2(state, &Dimension::parse(d).unwrap(), &tiny));
+            let closed = to_f64(&closed_forms::a2(
+                state,
+                &Dimension::parse(d).unwrap(),
+                &tiny,
+            ));
             let lin2 = expansion(d, state, Scheme::Linear, 2, Precision::Double)
                 .solve(std::slice::from_ref(&tiny))
                 .unwrap();
@@ -137,7 +141,7 @@ fn hard_rods() {
     assert_eq!(lin[2].status, Status::Singular);
     assert_eq!(
         lin[0].exact.as_ref().unwrap()[0],
-        paper::a2(State::Cooling, &rods, &grid[0])
+        closed_forms::a2(State::Cooling, &rods, &grid[0])
     );
     assert!((lin[1].coefficients.as_ref().unwrap()[0] + 16.0 / 63.0).abs() < 1e-5);
     let non = expansion("1", State::Cooling, Scheme::Nonlinear, 3, Precision::Double)
@@ -174,7 +178,7 @@ fn large_dimension() {
         .unwrap();
     assert_eq!(
         lin[0].exact.as_ref().unwrap()[0],
-        paper::a2(State::Cooling, &d20, &half)
+        closed_forms::a2(State::Cooling, &d20, &half)
     );
     for state in [State::Cooling, State::Heated] {
         let s = expansion("20", state, Scheme::Nonlinear, 6, Precision::Double)

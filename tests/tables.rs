@@ -6,8 +6,8 @@
 //! level (< 1e-12) count as equal; wall-clock columns (`seconds`, and the summary's fitted
 //! slopes of error against time) are not compared; empty cells must match exactly.
 
-use sonine::beyond::Beyond;
-use sonine::convergence::{MethodStudy, OrderStudy, default_settings};
+use sonine::analysis::beyond::Beyond;
+use sonine::analysis::convergence::{MethodStudy, OrderStudy, default_settings};
 use sonine::report::{
     CONVERGENCE_STEM, CumulantTable, STABILITY_FILE, beyond_tail, convergence_case, order_stem,
     table_cases, table_studies,
@@ -154,16 +154,16 @@ fn truncation_order_table_is_current(study: &OrderStudy) {
     let figure = format!("{}.svg", order_stem(dim, state));
     assert_figure_current(&figure, |path| study.plot(path).unwrap());
     // the heated Sonine series converges at every alpha, in both schemes (d = 2, 3)
-    if state == sonine::equations::State::Heated {
+    if state == sonine::expansion::equations::State::Heated {
         for scheme in [
-            sonine::equations::Scheme::Linear,
-            sonine::equations::Scheme::Nonlinear,
+            sonine::expansion::equations::Scheme::Linear,
+            sonine::expansion::equations::Scheme::Nonlinear,
         ] {
             for (i, alpha) in study.alphas.iter().enumerate() {
                 let v = study.verdict(scheme, i);
                 assert_eq!(
                     v.kind,
-                    sonine::convergence::VerdictKind::Converged,
+                    sonine::solve::verdict::VerdictKind::Converged,
                     "d={dim} {scheme} alpha={alpha}"
                 );
                 assert!(
@@ -250,8 +250,8 @@ fn fold_table_is_current() {
             other => panic!("{FOLD_FILE}: {other} in {line}"),
         }
     }
-    let rows = sonine::folds::fold_table(&fold_dims(), 4..=9).unwrap();
-    let fresh = render(|out| sonine::folds::write_fold_table(&rows, out).unwrap());
+    let rows = sonine::analysis::folds::fold_table(&fold_dims(), 4..=9).unwrap();
+    let fresh = render(|out| sonine::analysis::folds::write_fold_table(&rows, out).unwrap());
     for line in fresh.lines().skip(1) {
         assert!(
             old.contains(line),
@@ -267,12 +267,16 @@ fn tail_distribution_figure_is_current() {
         sonine::Dimension::integer(3).unwrap(),
         sonine::Restitution::parse("0").unwrap(),
     );
-    let state = sonine::equations::State::Cooling;
+    let state = sonine::expansion::equations::State::Cooling;
     let tail = beyond_tail(&dim, state).unwrap();
-    let profile =
-        sonine::distribution::Profile::tail(&tail, &tail.solve_at(&alpha).unwrap(), 12.0, 0.05)
-            .unwrap();
-    let dsmc = sonine::distribution::histogram_run(&dim, state, &alpha).unwrap();
+    let profile = sonine::analysis::distribution::Profile::tail(
+        &tail,
+        &tail.solve_at(&alpha).unwrap(),
+        12.0,
+        0.05,
+    )
+    .unwrap();
+    let dsmc = sonine::analysis::distribution::histogram_run(&dim, state, &alpha).unwrap();
     assert_figure_current(&format!("figures/{TAIL_DISTRIBUTION_FIGURE}"), |path| {
         profile.plot(path, Some(&dsmc)).unwrap()
     });
@@ -284,8 +288,9 @@ fn tail_distribution_figure_is_current() {
 
 #[test]
 fn stability_table_is_current_and_its_digits_are_honest() {
-    let rows = sonine::stability::run(&sonine::stability::default_cases()).unwrap();
-    let fresh = render(|out| sonine::stability::write(&rows, out).unwrap());
+    let rows =
+        sonine::analysis::stability::run(&sonine::analysis::stability::default_cases()).unwrap();
+    let fresh = render(|out| sonine::analysis::stability::write(&rows, out).unwrap());
     assert_same_csv(
         STABILITY_FILE,
         &checked_in(STABILITY_FILE),

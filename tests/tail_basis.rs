@@ -2,10 +2,10 @@
 //! quadrature, its limits and constraints, a second method (the converged Sonine series where
 //! it converges) and the DSMC where the Sonine series does not.
 
-use sonine::collision::{CollisionTensor, Scope, position};
-use sonine::compare::DsmcSize;
-use sonine::convergence::OrderStudy;
-use sonine::equations::{Scheme, State};
+use sonine::analysis::compare::DsmcSize;
+use sonine::analysis::convergence::OrderStudy;
+use sonine::expansion::collision::{CollisionTensor, Scope, position};
+use sonine::expansion::equations::{Scheme, State};
 use sonine::solve::SquareSystem;
 use sonine::tail::{TailBasis, TailEquations, TailExpansion, TailStatus};
 use sonine::{Dimension, Restitution, Truncation};
@@ -195,7 +195,7 @@ fn matches_dsmc_where_the_sonine_series_fails() {
     assert!(s.converged(), "{}", s.status.label());
     let t = s.coefficients().unwrap();
     assert!(
-        sonine::beyond::agrees(t, &dsmc.a),
+        sonine::analysis::beyond::agrees(t, &dsmc.a),
         "tail {t:?} against DSMC {:?}",
         dsmc.a
     );

@@ -94,10 +94,10 @@ fn convergence(
 ) -> PyResult<String> {
     py.allow_threads(|| {
         let dim = Dimension::parse(&dim)?;
-        let state = state.parse::<sonine::equations::State>()?;
+        let state = state.parse::<sonine::expansion::equations::State>()?;
         let alphas = Restitution::parse_list(&alpha)?;
         let truncation = sonine::request::order(&order)?;
-        let study = sonine::convergence::OrderStudy::run(&dim, state, &alphas, truncation.order())?;
+        let study = sonine::analysis::convergence::OrderStudy::run(&dim, state, &alphas, truncation.order())?;
         csv(|out| study.write(out))
     })
     .map_err(to_py)
@@ -122,7 +122,7 @@ fn dsmc(
     py.allow_threads(|| {
         let setup = sonine::dsmc::DsmcSetup {
             dim: Dimension::parse(&dim)?,
-            state: state.parse::<sonine::equations::State>()?,
+            state: state.parse::<sonine::expansion::equations::State>()?,
             alpha: Restitution::parse(&alpha)?,
             particles: count("particles", &particles, 16)? as usize,
             collisions_per_particle: count("collisions-per-particle", &collisions_per_particle, 1)?
@@ -202,8 +202,8 @@ fn distribution(
 #[pyfunction]
 fn paper(py: Python<'_>) -> PyResult<String> {
     py.allow_threads(|| {
-        let lines = sonine::paper::report()?;
-        csv(|out| sonine::paper::write_report(&lines, true, out))
+        let lines = sonine::analysis::paper::report()?;
+        csv(|out| sonine::analysis::paper::write_report(&lines, true, out))
     })
     .map_err(to_py)
 }

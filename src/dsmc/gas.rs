@@ -3,8 +3,8 @@
 //! (`eq:fp`), and the snapshot of the Sonine coefficients `a_2, a_3, a_4`.
 
 use super::{HISTOGRAM_BINS, HISTOGRAM_MAX};
-use crate::basis::SonineBasis;
 use crate::error::Result;
+use crate::expansion::basis::SonineBasis;
 use crate::params::{Dimension, Truncation};
 use rand::Rng;
 use rand_distr::StandardNormal;

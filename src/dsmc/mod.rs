@@ -34,9 +34,9 @@
 mod gas;
 mod output;
 
-use crate::derived::{beta_1, collision_prefactor};
-use crate::equations::State;
 use crate::error::{Result, SonineError};
+use crate::expansion::derived::{beta_1, collision_prefactor};
+use crate::expansion::equations::State;
 use crate::params::{Dimension, Restitution};
 use gas::{Gas, SonineMoments};
 use rand::SeedableRng;

@@ -4,12 +4,12 @@
 #[cfg(feature = "report")]
 use super::Estimate;
 use super::{DsmcResult, HISTOGRAM_BINS, HISTOGRAM_MAX};
-use crate::derived::sphere_area;
 #[cfg(feature = "report")]
 use crate::error::{Result, SonineError};
+use crate::expansion::derived::sphere_area;
 #[cfg(feature = "report")]
-use crate::format::format_float;
-use crate::quadrature::GaussRule;
+use crate::numeric::format::format_float;
+use crate::numeric::gauss::GaussRule;
 #[cfg(feature = "report")]
 use std::io::Write;
 

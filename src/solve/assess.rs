@@ -3,11 +3,11 @@
 //! the adaptive choice of that arithmetic.
 
 use super::*;
-use crate::dense::Lu;
-use crate::equations::MomentEquations;
 use crate::error::{Result, SonineError};
+use crate::expansion::equations::MomentEquations;
+use crate::numeric::dense::Lu;
+use crate::numeric::poly::Scalar;
 use crate::params::Restitution;
-use crate::poly::Scalar;
 use dashu::rational::RBig;
 
 /// A solution checked (and, in double-double, refined) on the exact tensor.

@@ -2,13 +2,13 @@
 //! `alpha = 1` down, and the row of each requested alpha.
 
 use super::*;
-use crate::collision::{CollisionMoments, CollisionTensor};
-use crate::dense::Lu;
-use crate::derived::Derived;
-use crate::equations::{MomentEquations, RightHandSides, Scheme, State};
 use crate::error::{Result, SonineError};
+use crate::expansion::collision::{CollisionMoments, CollisionTensor};
+use crate::expansion::derived::Derived;
+use crate::expansion::equations::{MomentEquations, RightHandSides, Scheme, State};
+use crate::numeric::dense::Lu;
+use crate::numeric::wide::{self, Wide};
 use crate::params::{Restitution, to_f64};
-use crate::wide::{self, Wide};
 use dashu::rational::RBig;
 use faer::fx128;
 
@@ -277,9 +277,10 @@ impl Continuation {
                         // f64 singular value is no evidence at high order, where the
                         // Jacobian's condition passes 1e16)
                         let last = to_f64(&current.alpha);
-                        let located = crate::fold::moore_spence(tensor, state, last, &current.x)?
-                            .map(|f| f.alpha)
-                            .filter(|a| *a <= last + 1e-9 && *a >= last - 0.05);
+                        let located =
+                            crate::solve::fold::moore_spence(tensor, state, last, &current.x)?
+                                .map(|f| f.alpha)
+                                .filter(|a| *a <= last + 1e-9 && *a >= last - 0.05);
                         lost = Some(match located {
                             Some(at) => Status::BranchLost { at },
                             None => Status::NotConverged,

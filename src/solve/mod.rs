@@ -14,20 +14,23 @@
 //! argmin has no Newton method for square systems (its Gauss–Newton forms `J^T J`, squaring
 //! the condition number), hence `NewtonRaphson` here.
 
-use crate::collision::CollisionTensor;
-use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::{Result, SonineError};
+use crate::expansion::collision::CollisionTensor;
+use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::method::Method;
 use crate::params::{Dimension, Restitution, Truncation};
-use crate::{montecarlo, quadrature};
+use crate::{method::montecarlo, method::quadrature};
 use faer::fx128;
 
 mod assess;
 mod continuation;
+pub mod fold;
 mod moments;
 mod newton;
 mod precision;
+pub mod roots;
 mod solution;
+pub mod verdict;
 
 pub use assess::relative_difference;
 use assess::{adaptive, assess, fewest_digits, unresolved};

@@ -3,11 +3,11 @@
 
 use super::assess::rounding_errors;
 use super::*;
-use crate::collision::{CollisionMoments, CollisionTensor};
-use crate::dense::solve_dense;
-use crate::derived::Derived;
-use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::Result;
+use crate::expansion::collision::{CollisionMoments, CollisionTensor};
+use crate::expansion::derived::Derived;
+use crate::expansion::equations::{MomentEquations, Scheme, State};
+use crate::numeric::dense::solve_dense;
 use crate::params::{Dimension, Restitution, to_f64};
 use dashu::rational::RBig;
 use faer::Mat;

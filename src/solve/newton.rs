@@ -3,7 +3,7 @@
 //! the residual's rounding floor.
 
 use super::*;
-use crate::equations::MomentEquations;
+use crate::expansion::equations::MomentEquations;
 use argmin::core::{
     CostFunction, Error as ArgminError, Executor, Gradient, IterState, Jacobian, KV, Operator,
     Problem, Solver, State as ArgminState, TerminationReason, TerminationStatus,

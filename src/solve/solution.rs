@@ -1,6 +1,6 @@
 //! One solved row: its coefficients, their digits and error bars, and why a row has none.
 
-use crate::derived::Derived;
+use crate::expansion::derived::Derived;
 use crate::params::Restitution;
 use dashu::rational::RBig;
 

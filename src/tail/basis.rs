@@ -5,7 +5,7 @@
 use super::polynomials::Orthonormal;
 use super::tensor::{Frame, TailTensor, sphere};
 use super::weight::{PanelRule, TailWeight};
-use crate::equations::State;
+use crate::expansion::equations::State;
 
 /// Sonine coefficients reported by the tail basis: `a_2 .. a_TAIL_SONINE`.
 pub const TAIL_SONINE: usize = 6;

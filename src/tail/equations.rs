@@ -15,7 +15,7 @@
 
 use super::basis::TailBasis;
 use super::tensor::TailTensor;
-use crate::equations::State;
+use crate::expansion::equations::State;
 use crate::solve::SquareSystem;
 
 /// The degree-`order` equations on a tensor built to at least that degree.

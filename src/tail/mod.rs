@@ -35,11 +35,11 @@ pub use equations::TailEquations;
 pub use tensor::TailTensor;
 pub use weight::TailWeight;
 
-use crate::convergence::{Verdict, VerdictKind, verdict_with_floor};
-use crate::derived::tail_coefficient;
-use crate::equations::State;
 use crate::error::{Result, SonineError};
+use crate::expansion::derived::tail_coefficient;
+use crate::expansion::equations::State;
 use crate::params::{Dimension, Restitution, to_f64};
+use crate::solve::verdict::{Verdict, VerdictKind, verdict_with_floor};
 use crate::solve::{F64_DIGITS, SquareSystem, newton_to_floor};
 
 /// Highest degree `K` of the tail basis.
@@ -74,7 +74,7 @@ fn order_verdicts(orders: &[TailOrder], order: usize) -> Vec<Verdict> {
 /// The default tail scale at `alpha`: `1.5 A_2`, from the paper's `N = 2` `a_2` and
 /// `gamma / gamma_0 = 1 + 3 a_2 / 16`; `None` at `alpha = 1`.
 pub fn default_tail_scale(state: State, dim: &Dimension, alpha: &Restitution) -> Option<f64> {
-    let a2 = to_f64(&crate::paper::a2(state, dim, alpha));
+    let a2 = to_f64(&crate::expansion::closed_forms::a2(state, dim, alpha));
     tail_coefficient(state, dim, alpha, 1.0 + 3.0 * a2 / 16.0).map(|a| TAIL_SCALE_FACTOR * a)
 }
 

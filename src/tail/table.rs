@@ -1,13 +1,13 @@
 //! CSV rows and the order plot of the tail-adapted basis.
 
 use super::{TAIL_SONINE, TailExpansion, TailSolution};
-use crate::derived::temperature_ratio;
-use crate::equations::State;
 #[cfg(feature = "report")]
 use crate::error::{Result, SonineError};
+use crate::expansion::derived::temperature_ratio;
+use crate::expansion::equations::State;
 #[cfg(feature = "report")]
-use crate::format::plot_error;
-use crate::format::{cell, format_float};
+use crate::numeric::format::plot_error;
+use crate::numeric::format::{cell, format_float};
 #[cfg(feature = "report")]
 use std::io::Write;
 

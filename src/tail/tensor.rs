@@ -30,7 +30,7 @@
 
 use super::polynomials::Orthonormal;
 use super::weight::{PanelRule, TailWeight, breakpoints};
-use crate::quadrature::GaussRule;
+use crate::numeric::gauss::GaussRule;
 use rayon::prelude::*;
 
 /// `T_{2q}`, `q = 1..=K`, as `(K+1) x (K+1)` row-major symmetric matrices; `q = 1` divided by

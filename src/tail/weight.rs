@@ -11,8 +11,8 @@
 //! it and from polynomials in $c^2$ is smooth on the real axis: composite Gauss rules on
 //! panels converge spectrally.
 
-use crate::equations::State;
-use crate::quadrature::GaussRule;
+use crate::expansion::equations::State;
+use crate::numeric::gauss::GaussRule;
 
 /// The weight `w(c)` of one state and tail scale.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,7 +1,7 @@
 //! `sonine compare`.
 
 use crate::{BasisArgs, rows_exit, tail_exit};
-use sonine::equations::{Scheme, State};
+use sonine::expansion::equations::{Scheme, State};
 use sonine::{Dimension, Restitution};
 use std::process::ExitCode;
 
@@ -78,7 +78,7 @@ pub(crate) fn run(
         order,
     }: CompareArgs,
 ) -> sonine::Result<ExitCode> {
-    let size = sonine::compare::DsmcSize {
+    let size = sonine::analysis::compare::DsmcSize {
         particles: sonine::request::count("particles", &particles, 16)? as usize,
         collisions_per_particle: sonine::request::count(
             "collisions-per-particle",
@@ -92,18 +92,18 @@ pub(crate) fn run(
     let (dim, state) = (Dimension::parse(&dim)?, state.parse::<State>()?);
     let alphas = Restitution::parse_list(&alpha)?;
     if let Some(tail) = basis.tail(&dim, state, &order)? {
-        let study = sonine::convergence::OrderStudy::run(
+        let study = sonine::analysis::convergence::OrderStudy::run(
             &dim,
             state,
             &alphas,
-            sonine::beyond::SONINE_ORDER,
+            sonine::analysis::beyond::SONINE_ORDER,
         )?;
-        let beyond = sonine::beyond::Beyond::theory(&study, tail)?.with_dsmc(&size)?;
+        let beyond = sonine::analysis::beyond::Beyond::theory(&study, tail)?.with_dsmc(&size)?;
         beyond.write(std::io::stdout().lock())?;
         let tails: Vec<_> = beyond.rows.into_iter().map(|r| r.tail).collect();
         return Ok(tail_exit(&tails));
     }
-    let comparison = sonine::compare::Comparison::run(&dim, state, &alphas, &size)?;
+    let comparison = sonine::analysis::compare::Comparison::run(&dim, state, &alphas, &size)?;
     comparison.write(std::io::stdout().lock())?;
     let without: Vec<String> = alphas
         .iter()

@@ -1,11 +1,11 @@
 //! `sonine convergence`.
 
 use crate::{BasisArgs, tail_exit};
-use sonine::equations::{Scheme, State};
+use sonine::expansion::equations::{Scheme, State};
 use sonine::report::OutputFile;
 use sonine::solve::{Expansion, Precision};
 use sonine::{Dimension, Restitution, SonineError};
-use sonine::{convergence, report};
+use sonine::{analysis::convergence, report};
 use std::path::PathBuf;
 use std::process::ExitCode;
 

@@ -2,7 +2,7 @@
 
 use crate::BasisArgs;
 use sonine::Dimension;
-use sonine::equations::State;
+use sonine::expansion::equations::State;
 use sonine::report::OutputFile;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -82,7 +82,7 @@ pub(crate) fn run(
     };
     profile.write(std::io::stdout().lock())?;
     if let Some(svg) = svg_file {
-        let dsmc = sonine::distribution::histogram_run(&dim, state, &alpha)?;
+        let dsmc = sonine::analysis::distribution::histogram_run(&dim, state, &alpha)?;
         profile.plot(svg.temp_path(), Some(&dsmc))?;
         svg.commit()?;
     }

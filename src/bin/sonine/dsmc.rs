@@ -1,6 +1,6 @@
 //! `sonine dsmc`.
 
-use sonine::equations::State;
+use sonine::expansion::equations::State;
 use sonine::report::OutputFile;
 use sonine::{Dimension, Restitution};
 use std::path::PathBuf;

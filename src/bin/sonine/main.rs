@@ -3,7 +3,7 @@
 //! and empty coefficients in those rows); 1 anything else (I/O).
 
 use clap::{Parser, Subcommand};
-use sonine::equations::State;
+use sonine::expansion::equations::State;
 use sonine::tail::TailExpansion;
 use sonine::{Dimension, SonineError};
 use std::process::ExitCode;

@@ -15,8 +15,8 @@ pub(crate) struct StabilityArgs {
 pub(crate) fn stability(StabilityArgs { out }: StabilityArgs) -> sonine::Result<ExitCode> {
     // the file is checked before the work, written atomically after it
     report::write_file(&out, |file| {
-        let rows = sonine::stability::run(&sonine::stability::default_cases())?;
-        sonine::stability::write(&rows, file)
+        let rows = sonine::analysis::stability::run(&sonine::analysis::stability::default_cases())?;
+        sonine::analysis::stability::write(&rows, file)
     })?;
     eprintln!("wrote {}", out.display());
     Ok(ExitCode::SUCCESS)
@@ -31,8 +31,8 @@ pub(crate) struct FoldsArgs {
 
 pub(crate) fn folds(FoldsArgs { out }: FoldsArgs) -> sonine::Result<ExitCode> {
     report::write_file(&out, |file| {
-        let rows = sonine::folds::fold_table(&report::fold_dims(), report::FOLD_ORDERS)?;
-        sonine::folds::write_fold_table(&rows, file)
+        let rows = sonine::analysis::folds::fold_table(&report::fold_dims(), report::FOLD_ORDERS)?;
+        sonine::analysis::folds::write_fold_table(&rows, file)
     })?;
     eprintln!("wrote {}", out.display());
     Ok(ExitCode::SUCCESS)
@@ -56,8 +56,8 @@ pub(crate) fn paper(PaperArgs { format }: PaperArgs) -> sonine::Result<ExitCode>
             ));
         }
     };
-    sonine::paper::write_report(
-        &sonine::paper::report()?,
+    sonine::analysis::paper::write_report(
+        &sonine::analysis::paper::report()?,
         csv_format,
         std::io::stdout().lock(),
     )?;

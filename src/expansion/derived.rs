@@ -3,11 +3,11 @@
 //! white-noise heated state (`eq:Tstat0`, corrected by a Sonine `mu_2`) and its relaxation time.
 //!
 //! The dimensionless ratios (`gamma_ratio`) live with the equations
-//! ([`crate::equations::MomentEquations::gamma_ratio`]); this module turns them into physical
+//! ([`crate::expansion::equations::MomentEquations::gamma_ratio`]); this module turns them into physical
 //! numbers for a given system.
 
-use crate::equations::{MomentEquations, State};
 use crate::error::{Result, SonineError};
+use crate::expansion::equations::{MomentEquations, State};
 use crate::params::{Dimension, Restitution};
 
 /// Surface area of the unit sphere in `d` dimensions, `Omega_d = 2 pi^(d/2) / Γ(d/2)`.

@@ -9,11 +9,11 @@
 //! search is not a proof of completeness; at `N = 2` the count is checked against the cubic's
 //! discriminant in the tests.
 
-use crate::collision::{CollisionTensor, Scope};
-use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::Result;
+use crate::expansion::collision::{CollisionTensor, Scope};
+use crate::expansion::equations::{MomentEquations, Scheme, State};
 #[cfg(feature = "report")]
-use crate::format::format_float;
+use crate::numeric::format::format_float;
 use crate::params::{Dimension, Restitution, Truncation};
 use crate::solve::{Continuation, Expansion, Solution, newton};
 use rand::{Rng, SeedableRng};

@@ -1,7 +1,7 @@
 //! The collision integrand at one point of the collision frame, in any [`Real`]: what the
 //! quadrature and Monte Carlo builders integrate.
 //!
-//! In the frame of [`crate::collision`] (`s = e_z`, `u = (x1 - x2)/sqrt 2`, `v = (x1 + x2)/sqrt 2`,
+//! In the frame of [`crate::expansion::collision`] (`s = e_z`, `u = (x1 - x2)/sqrt 2`, `v = (x1 + x2)/sqrt 2`,
 //! `P_i` the perpendicular squared speeds),
 //!
 //! ```text
@@ -14,8 +14,8 @@
 //! (Gamma(`(d-1)/2`)), all independent. The second line is the first at `q = 1` with the exact
 //! factor `A* + B* - A - B = -(1 - alpha^2) u^2` divided out.
 
-use crate::basis::SonineBasis;
-use crate::real::{Real, from_rational};
+use crate::expansion::basis::SonineBasis;
+use crate::numeric::real::{Real, from_rational};
 
 /// Evaluates Sonine polynomials and collisional changes of `c^{2q}` at points. The
 /// polynomials come from the Laguerre recurrence

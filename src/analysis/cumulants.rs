@@ -2,12 +2,12 @@
 //! (`eq:a2`, `eq:a2h`) beside the linear and nonlinear values at every order of
 //! [`TABLE_ORDERS`].
 
-use crate::convergence::OrderStudy;
-use crate::equations::{Scheme, State};
+use crate::analysis::convergence::OrderStudy;
 use crate::error::{Result, SonineError};
+use crate::expansion::closed_forms;
+use crate::expansion::equations::{Scheme, State};
 #[cfg(feature = "report")]
-use crate::format::{cell, plot_error};
-use crate::paper;
+use crate::numeric::format::{cell, plot_error};
 use crate::params::{Dimension, Restitution, to_f64};
 use crate::solve::Solution;
 #[cfg(feature = "report")]
@@ -45,7 +45,7 @@ impl CumulantTable {
         let mut columns: Vec<Vec<Option<f64>>> = vec![
             alphas
                 .iter()
-                .map(|a| Some(to_f64(&paper::a2(state, dim, a))))
+                .map(|a| Some(to_f64(&closed_forms::a2(state, dim, a))))
                 .collect(),
         ];
         let mut a3_header = Vec::new();
@@ -222,7 +222,7 @@ mod tests {
         assert_eq!(table.header.len(), 2 + 14 + 12);
         assert_eq!(
             table.rows[0].1[0],
-            Some(to_f64(&paper::a2(State::Heated, &dim, &alphas[0])))
+            Some(to_f64(&closed_forms::a2(State::Heated, &dim, &alphas[0])))
         );
     }
 }

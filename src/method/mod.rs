@@ -1,4 +1,11 @@
-//! How the collision moments are built: exactly, by Gauss quadrature, or by Monte Carlo.
+//! How the collision moments are built, at given `d`, alpha, order and scope: exactly (the
+//! tensor of [`crate::expansion::collision`], evaluated at alpha), by Gauss quadrature
+//! ([`quadrature`]) or by Monte Carlo ([`montecarlo`]), chosen by a [`Method`]; both
+//! approximate builders integrate the same integrand of the collision frame ([`integrand`]).
+
+pub mod integrand;
+pub mod montecarlo;
+pub mod quadrature;
 
 use crate::params::Truncation;
 use std::fmt;
@@ -9,16 +16,16 @@ pub const MAX_NODES: usize = 200;
 /// A builder of the collision-moment tensor `M_p[k][l]` at given `d`, alpha, order and scope.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Method {
-    /// Exact rational polynomials in alpha ([`crate::collision::CollisionTensor`]); the
+    /// Exact rational polynomials in alpha ([`crate::expansion::collision::CollisionTensor`]); the
     /// reference every other method is measured against.
     Exact,
-    /// Gauss quadrature with `nodes` nodes per rule ([`crate::quadrature`]); exact to rounding
+    /// Gauss quadrature with `nodes` nodes per rule ([`crate::method::quadrature`]); exact to rounding
     /// from `nodes = 3N + 1`.
     Quadrature {
         /// Nodes per one-dimensional rule.
         nodes: usize,
     },
-    /// Monte Carlo with `samples` samples from `seed` ([`crate::montecarlo`]).
+    /// Monte Carlo with `samples` samples from `seed` ([`crate::method::montecarlo`]).
     MonteCarlo {
         /// Number of samples.
         samples: u64,

@@ -2,16 +2,17 @@
 //! best Sonine estimate with its verdict, and the tail-adapted basis ([`crate::tail`]) with
 //! its verdict in the degree `K`; `tables/beyond_d{d}_{state}.csv` and its figure.
 
-use crate::compare::DsmcSize;
-use crate::convergence::{OrderStudy, Verdict};
+use crate::analysis::compare::DsmcSize;
+use crate::analysis::convergence::OrderStudy;
 use crate::dsmc::{DsmcResult, Estimate};
-use crate::equations::{Scheme, State};
 use crate::error::Result;
 #[cfg(feature = "report")]
 use crate::error::SonineError;
+use crate::expansion::equations::{Scheme, State};
 #[cfg(feature = "report")]
-use crate::format::{cell, format_float, plot_error};
+use crate::numeric::format::{cell, format_float, plot_error};
 use crate::params::{Dimension, Restitution, to_f64};
+use crate::solve::verdict::Verdict;
 use crate::tail::{TailExpansion, TailSolution};
 #[cfg(feature = "report")]
 use std::io::Write;
@@ -82,7 +83,7 @@ impl Beyond {
                 });
                 Ok(TheoryRow {
                     alpha: alpha.clone(),
-                    paper_a2: to_f64(&crate::paper::a2(state, dim, alpha)),
+                    paper_a2: to_f64(&crate::expansion::closed_forms::a2(state, dim, alpha)),
                     sonine,
                     sonine_a3,
                     tail: tail.solve_at(alpha)?,

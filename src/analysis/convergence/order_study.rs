@@ -1,11 +1,11 @@
 //! The change of the solution with truncation order, per alpha and scheme.
 
-use super::verdict::{Verdict, verdict};
-use crate::equations::{Scheme, State};
 use crate::error::{Result, SonineError};
+use crate::expansion::equations::{Scheme, State};
 #[cfg(feature = "report")]
-use crate::format::{cell, plot_error};
+use crate::numeric::format::{cell, plot_error};
 use crate::params::{Dimension, Restitution};
+use crate::solve::verdict::{Verdict, verdict};
 use crate::solve::{Expansion, Solution};
 #[cfg(feature = "report")]
 use std::io::Write;

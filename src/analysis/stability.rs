@@ -2,11 +2,11 @@
 //! with the condition number of the Newton Jacobian, the residual, the estimated digits and the
 //! measured difference between the two precisions.
 
-use crate::collision::CollisionTensor;
-use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::{Result, SonineError};
+use crate::expansion::collision::CollisionTensor;
+use crate::expansion::equations::{MomentEquations, Scheme, State};
 #[cfg(feature = "report")]
-use crate::format::cell;
+use crate::numeric::format::cell;
 use crate::params::{Dimension, Restitution};
 use crate::solve::{Expansion, Precision, Solution, relative_difference};
 use faer::Mat;

@@ -1,44 +1,11 @@
-//! The paper's closed forms, exactly (van Noije & Ernst 1998; MATH.md).
+//! The numbers the paper states, reproduced by `sonine` (the closed forms themselves:
+//! [`crate::expansion::closed_forms`]).
 
-use crate::equations::State;
+use crate::expansion::closed_forms::{a2, a2_goldshtein_shapiro};
+use crate::expansion::equations::State;
 #[cfg(feature = "report")]
-use crate::format::format_float;
+use crate::numeric::format::format_float;
 use crate::params::{Dimension, Restitution};
-use dashu::rational::RBig;
-
-fn int(n: i64) -> RBig {
-    RBig::from(n)
-}
-
-/// `16 (1 - alpha)(1 - 2 alpha^2)`, the numerator shared by every closed form.
-fn numerator(alpha: &RBig) -> RBig {
-    int(16) * (int(1) - alpha) * (int(1) - int(2) * alpha * alpha)
-}
-
-/// Linear `N = 2` fourth cumulant `a_2`:
-/// cooling (`eq:a2`) `16(1-α)(1-2α²) / (9 + 24d + 8αd - 41α + 30(1-α)α²)`,
-/// heated (`eq:a2h`) `16(1-α)(1-2α²) / (73 + 56d - 24αd - 105α + 30(1-α)α²)`.
-pub fn a2(state: State, dim: &Dimension, alpha: &Restitution) -> RBig {
-    let (a, d) = (alpha.value(), dim.value());
-    let tail = int(30) * (int(1) - a) * a * a;
-    let denominator = match state {
-        State::Cooling => int(9) + int(24) * d + int(8) * a * d - int(41) * a + tail,
-        State::Heated => int(73) + int(56) * d - int(24) * a * d - int(105) * a + tail,
-    };
-    numerator(a) / denominator
-}
-
-/// Goldshtein–Shapiro's `a_2` (d = 3), correct only to linear order in `1 - alpha`:
-/// `16(1-α)(1-2α²) / (401 - 337α + 190(1-α)α²)`.
-pub fn a2_goldshtein_shapiro(alpha: &Restitution) -> RBig {
-    let a = alpha.value();
-    numerator(a) / (int(401) - int(337) * a + int(190) * (int(1) - a) * a * a)
-}
-
-/// Linear `N = 2` cooling-rate ratio `gamma / gamma_0 = 1 + 3 a_2 / 16` (`eq:gamma2`).
-pub fn gamma_ratio(a2: &RBig) -> RBig {
-    int(1) + int(3) * a2 / int(16)
-}
 
 /// One number the paper states, reproduced.
 #[derive(Clone, Debug)]
@@ -75,11 +42,12 @@ fn printed_match(text: &str, rounded: &str, value: f64) -> bool {
 
 /// The paper's stated numbers (MATH.md, "Numbers stated in the paper").
 pub fn report() -> crate::error::Result<Vec<PaperLine>> {
-    use crate::convergence::{OrderStudy, VerdictKind};
-    use crate::derived::HeatedSystem;
-    use crate::equations::Scheme;
+    use crate::analysis::convergence::OrderStudy;
+    use crate::expansion::derived::HeatedSystem;
+    use crate::expansion::equations::Scheme;
     use crate::params::to_f64;
     use crate::solve::Expansion;
+    use crate::solve::verdict::VerdictKind;
 
     let d2 = Dimension::integer(2)?;
     let d3 = Dimension::integer(3)?;
@@ -124,8 +92,11 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
     // zero of a_2 at 1/sqrt 2: bisection on the exact N = 2 solution and on N = 12 (linear)
     let zero_of = |order: usize| -> crate::error::Result<f64> {
         let e = expansion(&d3, State::Cooling, Scheme::Linear, order)?;
-        let tensor =
-            crate::collision::CollisionTensor::build(&e.dim(), e.truncation(), e.scheme().scope());
+        let tensor = crate::expansion::collision::CollisionTensor::build(
+            &e.dim(),
+            e.truncation(),
+            e.scheme().scope(),
+        );
         let value = |a: f64| -> crate::error::Result<f64> {
             let s = e
                 .solve_with(&tensor, &[Restitution::from_f64(a)?])?

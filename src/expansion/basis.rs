@@ -9,18 +9,9 @@
 //! with `a_1 = 0` (temperature). Everything here is a rational function of `d`, so it is held
 //! as exact rationals for any rational `d >= 1`.
 
+use crate::numeric::pochhammer::{factorial, pochhammer};
 use crate::params::{Dimension, Truncation};
 use dashu::rational::RBig;
-
-/// Rising factorial `(x)_n = x (x+1) ... (x+n-1)`.
-pub(crate) fn pochhammer(x: &RBig, n: usize) -> RBig {
-    (0..n).fold(RBig::ONE, |acc, j| acc * (x + RBig::from(j)))
-}
-
-/// `n!` as a rational.
-pub(crate) fn factorial(n: usize) -> RBig {
-    (1..=n).fold(RBig::ONE, |acc, j| acc * RBig::from(j))
-}
 
 /// The Sonine basis of a truncation: `S_0 .. S_N` in dimension `d`.
 #[derive(Clone, Debug)]

@@ -1,17 +1,17 @@
 //! The comparison report: DSMC ground truth beside the paper's formula, the linear and
 //! nonlinear Sonine values at every order, and the convergence verdict with its best estimate.
 
-use crate::convergence::OrderStudy;
-use crate::cumulants::CumulantTable;
+use crate::analysis::convergence::OrderStudy;
+use crate::analysis::cumulants::CumulantTable;
 use crate::dsmc::{DsmcResult, DsmcSetup};
-#[cfg(feature = "report")]
-use crate::equations::Scheme;
-use crate::equations::State;
 use crate::error::Result;
 #[cfg(feature = "report")]
 use crate::error::SonineError;
 #[cfg(feature = "report")]
-use crate::format::{cell, format_float};
+use crate::expansion::equations::Scheme;
+use crate::expansion::equations::State;
+#[cfg(feature = "report")]
+use crate::numeric::format::{cell, format_float};
 use crate::params::{Dimension, Restitution};
 #[cfg(feature = "report")]
 use std::io::Write;

@@ -3,13 +3,13 @@
 //! `f = w sum_j b_j P_j(c^2)` ([`crate::tail`]), with where it turns negative and the
 //! high-energy tail law beside it; and its log-scale figure with a DSMC histogram.
 
-use crate::basis::SonineBasis;
-use crate::derived::tail_coefficient;
 use crate::dsmc::DsmcResult;
-use crate::equations::State;
 use crate::error::{Result, SonineError};
+use crate::expansion::basis::SonineBasis;
+use crate::expansion::derived::tail_coefficient;
+use crate::expansion::equations::State;
 #[cfg(feature = "report")]
-use crate::format::{format_float, plot_error};
+use crate::numeric::format::{format_float, plot_error};
 use crate::params::{Dimension, Restitution, Truncation};
 use crate::solve::Solution;
 use crate::tail::{TailExpansion, TailSolution};
@@ -325,7 +325,7 @@ impl Profile {
 /// The DSMC run whose speed histogram goes on a profile's figure: 2 replicas × 20 000
 /// particles × 200 collisions per particle after 50 of relaxation, seed 1.
 pub fn histogram_run(dim: &Dimension, state: State, alpha: &Restitution) -> Result<DsmcResult> {
-    crate::compare::DsmcSize {
+    crate::analysis::compare::DsmcSize {
         particles: 20_000,
         collisions_per_particle: 200,
         relaxation: 50,

@@ -14,12 +14,12 @@
 //! the fold is as accurate as `F` and `J v` evaluate (in double-double: far below the 1e-10
 //! in alpha the fold table prints).
 
-use crate::collision::CollisionTensor;
-use crate::dense::solve_dense;
-use crate::equations::{MomentEquations, Scheme, State};
 use crate::error::Result;
+use crate::expansion::collision::CollisionTensor;
+use crate::expansion::equations::{MomentEquations, Scheme, State};
+use crate::numeric::dense::solve_dense;
+use crate::numeric::poly::Scalar;
 use crate::params::Restitution;
-use crate::poly::Scalar;
 use dashu::rational::RBig;
 use faer::{Mat, fx128};
 

@@ -3,9 +3,9 @@
 //! doc of [`super`] derives them), memoized in dense tables indexed by the recursion's small
 //! integers, every value an integer over a power of two in `Z[1/(2m)]`.
 
-use crate::basis::{factorial, pochhammer};
+use crate::numeric::pochhammer::{factorial, pochhammer};
+use crate::numeric::scaled::{Ring, Scaled, ScaledPoly};
 use crate::params::Dimension;
-use crate::scaled::{Ring, Scaled, ScaledPoly};
 use dashu::integer::{IBig, UBig};
 use dashu::rational::RBig;
 

@@ -1,13 +1,13 @@
 //! Error against run time: the three methods at one alpha, each against the exact tensor.
 
-use crate::collision::{CollisionMoments, CollisionTensor};
 use crate::error::{Result, SonineError};
-#[cfg(feature = "report")]
-use crate::format::{format_float, plot_error};
+use crate::expansion::collision::{CollisionMoments, CollisionTensor};
 use crate::method::Method;
+#[cfg(feature = "report")]
+use crate::numeric::format::{format_float, plot_error};
 use crate::params::{Restitution, Truncation};
 use crate::solve::{Expansion, Precision, Solution, solve_moments};
-use crate::{montecarlo, quadrature};
+use crate::{method::montecarlo, method::quadrature};
 #[cfg(feature = "report")]
 use std::io::Write;
 use std::time::Instant;

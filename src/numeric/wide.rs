@@ -9,7 +9,7 @@
 //! "default precision" model, scoped instead of global. Written here (a newtype, not a crate)
 //! because no crate gives `FBig` the [`Scalar`] interface the equations are generic over.
 
-use crate::poly::Scalar;
+use crate::numeric::poly::Scalar;
 use dashu::float::FBig;
 use dashu::float::round::mode::HalfEven;
 use dashu::rational::RBig;

@@ -14,11 +14,12 @@
 //! Schemes: [`Scheme::Linear`] replaces `R` by its first-order expansion about `a = 0` (what the
 //! paper does); [`Scheme::Nonlinear`] keeps every term (quadratic `mu_p`, cubic right-hand side).
 
-use crate::basis::{SonineBasis, pochhammer};
-use crate::collision::{CollisionMoments, CollisionTensor, Scope, sonine_index};
 use crate::error::{Result, SonineError};
+use crate::expansion::basis::SonineBasis;
+use crate::expansion::collision::{CollisionMoments, CollisionTensor, Scope, sonine_index};
+use crate::numeric::pochhammer::pochhammer;
+use crate::numeric::poly::Scalar;
 use crate::params::{Dimension, Restitution};
-use crate::poly::Scalar;
 use dashu::rational::RBig;
 use std::fmt;
 use std::str::FromStr;

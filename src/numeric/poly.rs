@@ -177,7 +177,7 @@ impl Scalar for faer::fx128 {
         faer::fx128::ZERO
     }
     fn from_rational(x: &RBig) -> Self {
-        crate::real::from_rational(x)
+        crate::numeric::real::from_rational(x)
     }
     fn to_f64(&self) -> f64 {
         self.0 + self.1

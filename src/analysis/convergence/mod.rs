@@ -10,8 +10,6 @@
 
 mod method_study;
 mod order_study;
-mod verdict;
 
 pub use method_study::{MethodPoint, MethodStudy, SLOPE_MIN_SAMPLES, default_settings};
 pub use order_study::{OrderStudy, STUDY_COEFFICIENTS};
-pub use verdict::{Verdict, VerdictKind, verdict, verdict_with_floor};

@@ -1,7 +1,7 @@
 //! The collision moments by Monte Carlo, with a standard error for every entry.
 //!
 //! Sampling `c1, c2` from the Maxwellian and `s` from the hemisphere with density `∝ g.s` (the
-//! collision rate) is, in the collision frame of [`crate::integrand`], sampling
+//! collision rate) is, in the collision frame of [`crate::method::integrand`], sampling
 //! `u = sqrt(E)` with `E ~ Exp(1)` (density `|u| e^{-u^2}` after the antithetic `±u` below),
 //! `v ~ N(0, 1/2)` and the perpendicular squared speeds `P1, P2 ~ Gamma((d-1)/2)` — the rate
 //! weight is absorbed exactly, so every sample's weight is one and any real `d >= 1` works.
@@ -16,11 +16,11 @@
 //! between entries and the nonlinearity of the solve. Fewer than [`MIN_SAMPLES`] samples are
 //! refused: with fewer than 16 groups the jackknife had no error or one 10× too small.
 
-use crate::basis::SonineBasis;
-use crate::collision::{CollisionMoments, Scope};
-use crate::integrand::{CollisionIntegrand, ParticleValues};
+use crate::expansion::basis::SonineBasis;
+use crate::expansion::collision::{CollisionMoments, Scope};
+use crate::method::integrand::{CollisionIntegrand, ParticleValues};
+use crate::method::quadrature::{ParticleSums, empty_moments, scope_pairs, set_symmetric};
 use crate::params::{Dimension, Restitution, Truncation};
-use crate::quadrature::{ParticleSums, empty_moments, scope_pairs, set_symmetric};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Exp1, Gamma, StandardNormal};

@@ -1,9 +1,9 @@
 //! Where the physical cooling branch ends, per dimension and order (`tables/folds.csv`):
 //! the continuation from alpha = 1 to 0 of [`crate::solve`], whose losses are located as folds
-//! by [`crate::fold`].
+//! by [`crate::solve::fold`].
 
-use crate::equations::{Scheme, State};
 use crate::error::Result;
+use crate::expansion::equations::{Scheme, State};
 use crate::params::Restitution;
 
 /// Where the physical cooling branch ends, per dimension and order: `tables/folds.csv`.

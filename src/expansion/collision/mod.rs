@@ -41,11 +41,12 @@
 
 mod gaussian;
 
-use crate::basis::{SonineBasis, factorial};
 use crate::error::{Result, SonineError};
+use crate::expansion::basis::SonineBasis;
+use crate::numeric::pochhammer::factorial;
+use crate::numeric::poly::{AlphaPoly, AlphaPowers, Scalar};
+use crate::numeric::scaled::{Ring, Scaled, ScaledPoly};
 use crate::params::{Dimension, Restitution, Truncation};
-use crate::poly::{AlphaPoly, AlphaPowers, Scalar};
-use crate::scaled::{Ring, Scaled, ScaledPoly};
 use dashu::integer::IBig;
 use faer::fx128;
 use gaussian::{GaussianMoments, factorial_int};
@@ -385,7 +386,7 @@ impl CollisionTensor {
                         e.as_ref().map(|p| {
                             p.coefficients()
                                 .iter()
-                                .map(crate::real::from_rational)
+                                .map(crate::numeric::real::from_rational)
                                 .collect()
                         })
                     })
@@ -397,7 +398,7 @@ impl CollisionTensor {
                 frequency: convert(&self.frequency),
             }
         });
-        let x: fx128 = crate::real::from_rational(alpha.value());
+        let x: fx128 = crate::numeric::real::from_rational(alpha.value());
         let horner = |c: &Vec<fx128>| -> T {
             out(c.iter().rev().fold(fx128::ZERO, |acc, ck| acc * x + *ck))
         };
