@@ -181,7 +181,7 @@ impl SolveRows {
             SolveRows::Sonine(expansion, rows) => {
                 crate::report::write_solutions(out, expansion, rows)
             }
-            SolveRows::Tail(tail, rows) => crate::tail::table::write_solutions(out, tail, rows),
+            SolveRows::Tail(tail, rows) => crate::report::tail::write_solutions(out, tail, rows),
         }
     }
 }

@@ -251,7 +251,7 @@ fn fold_table_is_current() {
         }
     }
     let rows = sonine::analysis::folds::fold_table(&fold_dims(), 4..=9).unwrap();
-    let fresh = render(|out| sonine::analysis::folds::write_fold_table(&rows, out).unwrap());
+    let fresh = render(|out| sonine::report::folds::write_fold_table(&rows, out).unwrap());
     for line in fresh.lines().skip(1) {
         assert!(
             old.contains(line),
@@ -290,7 +290,7 @@ fn tail_distribution_figure_is_current() {
 fn stability_table_is_current_and_its_digits_are_honest() {
     let rows =
         sonine::analysis::stability::run(&sonine::analysis::stability::default_cases()).unwrap();
-    let fresh = render(|out| sonine::analysis::stability::write(&rows, out).unwrap());
+    let fresh = render(|out| sonine::report::stability::write(&rows, out).unwrap());
     assert_same_csv(
         STABILITY_FILE,
         &checked_in(STABILITY_FILE),

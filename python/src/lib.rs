@@ -203,7 +203,7 @@ fn distribution(
 fn paper(py: Python<'_>) -> PyResult<String> {
     py.allow_threads(|| {
         let lines = sonine::analysis::paper::report()?;
-        csv(|out| sonine::analysis::paper::write_report(&lines, true, out))
+        csv(|out| sonine::report::paper::write_report(&lines, true, out))
     })
     .map_err(to_py)
 }

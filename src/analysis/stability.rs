@@ -5,13 +5,9 @@
 use crate::error::{Result, SonineError};
 use crate::expansion::collision::CollisionTensor;
 use crate::expansion::equations::{MomentEquations, Scheme, State};
-#[cfg(feature = "report")]
-use crate::numeric::format::cell;
 use crate::params::{Dimension, Restitution};
 use crate::solve::{Expansion, Precision, Solution, relative_difference};
 use faer::Mat;
-#[cfg(feature = "report")]
-use std::io::Write;
 use std::time::Instant;
 
 /// One case of the report.
@@ -155,54 +151,4 @@ impl StabilityRow {
 /// Run every case.
 pub fn run(cases: &[StabilityCase]) -> Result<Vec<StabilityRow>> {
     cases.iter().map(StabilityRow::run).collect()
-}
-
-/// The report as CSV.
-#[cfg(feature = "report")]
-pub fn write<W: Write>(rows: &[StabilityRow], out: W) -> Result<()> {
-    let mut w = csv::Writer::from_writer(out);
-    w.write_record([
-        "case",
-        "dim",
-        "state",
-        "scheme",
-        "order",
-        "alpha",
-        "converged",
-        "status",
-        "condition",
-        "residual",
-        "digits",
-        "digits_dd",
-        "f64_vs_dd",
-        "a2",
-        "a2_dd",
-        "seconds",
-    ])?;
-    let digits = |x: Option<f64>| x.map(|d| format!("{d:.1}")).unwrap_or_default();
-    for r in rows {
-        let e = &r.case.expansion;
-        w.write_record([
-            r.case.name.to_string(),
-            e.dim().to_string(),
-            e.state().to_string(),
-            e.scheme().to_string(),
-            e.truncation().order().to_string(),
-            r.case.alpha.to_string(),
-            r.double.converged().to_string(),
-            r.double.status.label(),
-            cell(r.condition),
-            cell(r.double.residual),
-            digits(r.double.digits),
-            digits(r.double_double.digits),
-            cell(r.difference),
-            cell(r.double.coefficients.as_ref().map(|a| a[0])),
-            cell(r.double_double.coefficients.as_ref().map(|a| a[0])),
-            format!("{:.6e}", r.seconds),
-        ])?;
-    }
-    w.flush().map_err(|source| SonineError::Io {
-        path: "<stability>".into(),
-        source,
-    })
 }

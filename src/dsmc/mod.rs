@@ -32,7 +32,7 @@
 //! threads.
 
 mod gas;
-mod output;
+mod histogram;
 
 use crate::error::{Result, SonineError};
 use crate::expansion::derived::{beta_1, collision_prefactor};

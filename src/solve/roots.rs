@@ -12,14 +12,10 @@
 use crate::error::Result;
 use crate::expansion::collision::{CollisionTensor, Scope};
 use crate::expansion::equations::{MomentEquations, Scheme, State};
-#[cfg(feature = "report")]
-use crate::numeric::format::format_float;
 use crate::params::{Dimension, Restitution, Truncation};
 use crate::solve::{Continuation, Expansion, Solution, newton};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-#[cfg(feature = "report")]
-use std::io::Write;
 
 /// How a root relates to the physical branch.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -149,38 +145,6 @@ impl RootSearch {
             branch,
             roots,
             starts,
-        })
-    }
-
-    /// The roots as CSV.
-    #[cfg(feature = "report")]
-    pub fn write<W: Write>(&self, out: W) -> Result<()> {
-        let mut w = csv::Writer::from_writer(out);
-        let mut header: Vec<String> = [
-            "dim", "state", "order", "alpha", "root", "class", "hits", "residual",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        header.extend((2..=self.truncation.order()).map(|p| format!("a{p}")));
-        w.write_record(&header)?;
-        for (i, r) in self.roots.iter().enumerate() {
-            let mut record = vec![
-                self.dim.to_string(),
-                self.state.to_string(),
-                self.truncation.order().to_string(),
-                self.alpha.to_string(),
-                (i + 1).to_string(),
-                r.class.label().to_string(),
-                r.hits.to_string(),
-                format_float(r.residual),
-            ];
-            record.extend(r.x.iter().map(|v| format_float(*v)));
-            w.write_record(record)?;
-        }
-        w.flush().map_err(|source| crate::error::SonineError::Io {
-            path: "<roots>".into(),
-            source,
         })
     }
 }

@@ -26,7 +26,6 @@
 pub mod basis;
 pub mod equations;
 pub mod polynomials;
-pub mod table;
 pub mod tensor;
 pub mod weight;
 

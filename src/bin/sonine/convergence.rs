@@ -112,9 +112,9 @@ pub(crate) fn run(
             ));
         }
         let solutions = tail.solve(&alphas)?;
-        csv_out(&|w| sonine::tail::table::write_orders(w, &tail, &solutions))?;
+        csv_out(&|w| sonine::report::tail::write_orders(w, &tail, &solutions))?;
         if let Some(svg) = &svg_file {
-            sonine::tail::table::plot_orders(svg.temp_path(), &solutions)?;
+            sonine::report::tail::plot_orders(svg.temp_path(), &solutions)?;
         }
         finish(csv_file, svg_file)?;
         return Ok(tail_exit(&solutions));

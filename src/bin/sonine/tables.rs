@@ -16,7 +16,7 @@ pub(crate) fn stability(StabilityArgs { out }: StabilityArgs) -> sonine::Result<
     // the file is checked before the work, written atomically after it
     report::write_file(&out, |file| {
         let rows = sonine::analysis::stability::run(&sonine::analysis::stability::default_cases())?;
-        sonine::analysis::stability::write(&rows, file)
+        sonine::report::stability::write(&rows, file)
     })?;
     eprintln!("wrote {}", out.display());
     Ok(ExitCode::SUCCESS)
@@ -32,7 +32,7 @@ pub(crate) struct FoldsArgs {
 pub(crate) fn folds(FoldsArgs { out }: FoldsArgs) -> sonine::Result<ExitCode> {
     report::write_file(&out, |file| {
         let rows = sonine::analysis::folds::fold_table(&report::fold_dims(), report::FOLD_ORDERS)?;
-        sonine::analysis::folds::write_fold_table(&rows, file)
+        sonine::report::folds::write_fold_table(&rows, file)
     })?;
     eprintln!("wrote {}", out.display());
     Ok(ExitCode::SUCCESS)
@@ -56,7 +56,7 @@ pub(crate) fn paper(PaperArgs { format }: PaperArgs) -> sonine::Result<ExitCode>
             ));
         }
     };
-    sonine::analysis::paper::write_report(
+    sonine::report::paper::write_report(
         &sonine::analysis::paper::report()?,
         csv_format,
         std::io::stdout().lock(),

@@ -4,12 +4,24 @@
 //! the inputs `dim` and `alpha` are echoed in their shortest round-trip form. A cell with no
 //! value (a row that did not converge) is empty, never `NaN`.
 
+mod beyond;
+mod compare;
+mod convergence;
+mod cumulants;
+mod distribution;
+mod dsmc;
+pub mod folds;
+pub mod paper;
+pub mod roots;
+pub mod stability;
+pub mod tail;
+
 use crate::analysis::beyond::Beyond;
-use crate::analysis::convergence;
+use crate::analysis::convergence::{MethodStudy, OrderStudy, default_settings};
 pub use crate::analysis::cumulants::{CumulantTable, TABLE_ORDERS};
 use crate::error::{Result, SonineError};
 use crate::expansion::equations::{Scheme, State};
-use crate::numeric::format::{cell, format_float};
+use crate::numeric::format::format_float;
 use crate::params::{Dimension, Restitution};
 use crate::solve::{Expansion, Solution};
 use crate::tail::TailExpansion;
@@ -130,6 +142,19 @@ pub struct OutputFile {
     path: PathBuf,
     temp: PathBuf,
     committed: bool,
+}
+
+/// The CSV cell of an optional number: empty where there is none.
+pub(crate) fn cell(x: Option<f64>) -> String {
+    x.map(format_float).unwrap_or_default()
+}
+
+/// The error for a failed plot into `path` (plotters reports its errors as text).
+pub(crate) fn plot_error(path: &Path) -> impl Fn(String) -> SonineError + '_ {
+    move |e| SonineError::Io {
+        path: path.display().to_string(),
+        source: std::io::Error::other(e),
+    }
 }
 
 fn io_error(path: &Path) -> impl Fn(std::io::Error) -> SonineError + '_ {
@@ -275,11 +300,8 @@ pub fn beyond_tail(dim: &Dimension, state: State) -> Result<TailExpansion> {
 /// solved once: orders 2..8 ([`TABLE_ORDERS`]) on [`table_alphas`] — the cumulant table — and
 /// the same study on [`order_alphas`] extended to [`ORDER_MAX`] — the truncation-order study,
 /// of which the comparison is a view.
-pub fn table_studies(
-    dim: &Dimension,
-    state: State,
-) -> Result<(convergence::OrderStudy, convergence::OrderStudy)> {
-    let fine = convergence::OrderStudy::run(dim, state, &table_alphas(), *TABLE_ORDERS.end())?;
+pub fn table_studies(dim: &Dimension, state: State) -> Result<(OrderStudy, OrderStudy)> {
+    let fine = OrderStudy::run(dim, state, &table_alphas(), *TABLE_ORDERS.end())?;
     let order = fine
         .restricted(&order_alphas(), *TABLE_ORDERS.end())?
         .extended(ORDER_MAX)?;
@@ -343,8 +365,8 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
         ));
     }
     let (expansion, alpha) = convergence_case();
-    let settings = convergence::default_settings(expansion.truncation(), 1);
-    let study = convergence::MethodStudy::run(&expansion, &alpha, &settings)?;
+    let settings = default_settings(expansion.truncation(), 1);
+    let study = MethodStudy::run(&expansion, &alpha, &settings)?;
     let csv = dir.join(format!("{CONVERGENCE_STEM}.csv"));
     let summary = dir.join(format!("{CONVERGENCE_STEM}_summary.csv"));
     let svg = dir.join(format!("{CONVERGENCE_STEM}.svg"));
@@ -375,13 +397,11 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
     written.push(svg);
     let path = dir.join(FOLD_FILE);
     let folds = crate::analysis::folds::fold_table(&fold_dims(), FOLD_ORDERS)?;
-    write_file(&path, |f| {
-        crate::analysis::folds::write_fold_table(&folds, f)
-    })?;
+    write_file(&path, |f| crate::report::folds::write_fold_table(&folds, f))?;
     written.push(path);
     let path = dir.join(STABILITY_FILE);
     let rows = crate::analysis::stability::run(&crate::analysis::stability::default_cases())?;
-    write_file(&path, |f| crate::analysis::stability::write(&rows, f))?;
+    write_file(&path, |f| crate::report::stability::write(&rows, f))?;
     written.push(path);
     Ok(written.iter().map(|p| p.display().to_string()).collect())
 }

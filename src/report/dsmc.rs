@@ -1,16 +1,8 @@
-//! A run's output: the CSV row of `sonine dsmc` and the histogram of the scaled speed beside
-//! the Maxwellian's.
+//! The CSVs of a DSMC run ([`crate::dsmc::DsmcResult`]): its estimates and its speed histogram.
 
-#[cfg(feature = "report")]
-use super::Estimate;
-use super::{DsmcResult, HISTOGRAM_BINS, HISTOGRAM_MAX};
-#[cfg(feature = "report")]
+use crate::dsmc::{DsmcResult, Estimate};
 use crate::error::{Result, SonineError};
-use crate::expansion::derived::sphere_area;
-#[cfg(feature = "report")]
 use crate::numeric::format::format_float;
-use crate::numeric::gauss::GaussRule;
-#[cfg(feature = "report")]
 use std::io::Write;
 
 impl DsmcResult {
@@ -18,7 +10,6 @@ impl DsmcResult {
     /// (averaged over the bin), the Maxwellian's `Omega_d c^(d-1) pi^(-d/2) exp(-c^2)` averaged
     /// over the same bin (8-point Gauss–Legendre: at small `c` the density `∝ c^(d-1)` is far
     /// from its value at the centre), and their ratio (the departure from the Maxwellian).
-    #[cfg(feature = "report")]
     pub fn write_histogram<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         w.write_record(["c", "density", "maxwell", "ratio"])?;
@@ -40,32 +31,8 @@ impl DsmcResult {
         })
     }
 
-    /// Per bin of the speed histogram: its centre `c`, the measured density of `|c|`, and the
-    /// Maxwellian's averaged over the bin (8-point Gauss–Legendre: at small `c` the density
-    /// `∝ c^(d-1)` is far from its value at the centre).
-    pub fn histogram_bins(&self) -> Vec<(f64, f64, f64)> {
-        let d = self.setup.dim.to_f64();
-        let width = HISTOGRAM_MAX / HISTOGRAM_BINS as f64;
-        let density = |c: f64| {
-            sphere_area(&self.setup.dim)
-                * c.powf(d - 1.0)
-                * std::f64::consts::PI.powf(-d / 2.0)
-                * (-c * c).exp()
-        };
-        let rule = GaussRule::<f64>::legendre(8);
-        self.histogram
-            .iter()
-            .enumerate()
-            .map(|(k, h)| {
-                let c = (k as f64 + 0.5) * width;
-                (c, *h, rule.integrate(|x| density(c + 0.5 * width * x)))
-            })
-            .collect()
-    }
-
     /// CSV like `sonine solve`: one row with `a2, a2_err, a3, a3_err, a4, a4_err`,
     /// `gamma_ratio, gamma_ratio_err`, the heated `<v^2>`, collisions and time.
-    #[cfg(feature = "report")]
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         w.write_record([

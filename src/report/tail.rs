@@ -1,14 +1,12 @@
 //! CSV rows and the order plot of the tail-adapted basis.
 
-use super::{TAIL_SONINE, TailExpansion, TailSolution};
-#[cfg(feature = "report")]
 use crate::error::{Result, SonineError};
 use crate::expansion::derived::temperature_ratio;
 use crate::expansion::equations::State;
-#[cfg(feature = "report")]
-use crate::numeric::format::plot_error;
-use crate::numeric::format::{cell, format_float};
-#[cfg(feature = "report")]
+use crate::numeric::format::format_float;
+use crate::report::cell;
+use crate::report::plot_error;
+use crate::tail::{TAIL_SONINE, TailExpansion, TailSolution};
 use std::io::Write;
 
 fn sonine_names(suffix: &str) -> Vec<String> {
@@ -74,7 +72,6 @@ pub fn solution_record(expansion: &TailExpansion, s: &TailSolution) -> Vec<Strin
     record
 }
 
-#[cfg(feature = "report")]
 fn flush<W: Write>(w: csv::Writer<W>, what: &str) -> Result<()> {
     let mut w = w;
     w.flush().map_err(|source| SonineError::Io {
@@ -84,7 +81,6 @@ fn flush<W: Write>(w: csv::Writer<W>, what: &str) -> Result<()> {
 }
 
 /// Write the rows of `sonine solve --basis tail`.
-#[cfg(feature = "report")]
 pub fn write_solutions<W: Write>(
     out: W,
     expansion: &TailExpansion,
@@ -101,7 +97,6 @@ pub fn write_solutions<W: Write>(
 /// `sonine convergence --over order --basis tail`: one row per (alpha, degree `K`) with
 /// `a_2 .. a_6`, `gamma_ratio`, the change from the previous degree of the same parity, and
 /// the verdict in `K` on `a_2` for that alpha.
-#[cfg(feature = "report")]
 pub fn write_orders<W: Write>(
     out: W,
     expansion: &TailExpansion,
@@ -154,7 +149,6 @@ pub fn write_orders<W: Write>(
 /// SVG: `a_2` against the degree `K` (even and odd degrees as two marker rows), one curve per
 /// alpha, each relative to its value at the highest degree (so that every alpha shows on one
 /// axis: `a_2(K) / a_2(K_max) - 1`, clipped to ±5 %).
-#[cfg(feature = "report")]
 pub fn plot_orders(path: &std::path::Path, solutions: &[TailSolution]) -> Result<()> {
     use plotters::prelude::*;
     let io = plot_error(path);
