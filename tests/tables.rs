@@ -8,9 +8,10 @@
 
 use sonine::analysis::beyond::Beyond;
 use sonine::analysis::convergence::{MethodStudy, OrderStudy, default_settings};
+use sonine::analysis::cumulants::CumulantTable;
 use sonine::report::{
-    CONVERGENCE_STEM, CumulantTable, STABILITY_FILE, beyond_tail, convergence_case, order_stem,
-    table_cases, table_studies,
+    CONVERGENCE_STEM, STABILITY_FILE, beyond_tail, convergence_case, order_stem, table_cases,
+    table_studies,
 };
 use std::path::Path;
 

@@ -1,0 +1,188 @@
+//! The recipe of `tables/`: which cases, grids and studies, and the files they go to.
+
+use crate::analysis::beyond::Beyond;
+use crate::analysis::convergence::{MethodStudy, OrderStudy, default_settings};
+use crate::analysis::cumulants::{CumulantTable, TABLE_ORDERS};
+use crate::error::{Result, SonineError};
+use crate::expansion::equations::{Scheme, State};
+use crate::params::{Dimension, Restitution};
+use crate::report::{plot_file, write_file};
+use crate::solve::Expansion;
+use crate::tail::TailExpansion;
+use std::path::Path;
+
+/// The dimensions and states of `tables/`.
+pub fn table_cases() -> Vec<(Dimension, State)> {
+    let mut cases = Vec::new();
+    for d in [2, 3] {
+        for state in [State::Cooling, State::Heated] {
+            cases.push((
+                Dimension::integer(d).expect("2 and 3 are valid dimensions"),
+                state,
+            ));
+        }
+    }
+    cases
+}
+
+/// The alpha grid of `tables/`: `0:0.01:1`.
+pub fn table_alphas() -> Vec<Restitution> {
+    Restitution::parse_list("0:0.01:1").expect("the table grid is valid")
+}
+
+/// The error-against-time study of `tables/`: d = 3, cooling state, linear scheme, N = 6,
+/// alpha = 0.5, Monte Carlo seed 1.
+pub fn convergence_case() -> (Expansion, Restitution) {
+    (
+        Expansion::exact(
+            &Dimension::integer(3).expect("3 is a valid dimension"),
+            State::Cooling,
+            Scheme::Linear,
+            6,
+        )
+        .expect("6 is a valid order"),
+        Restitution::parse("0.5").expect("0.5 is a valid alpha"),
+    )
+}
+
+/// File stem of the error-against-time study in `tables/`.
+pub const CONVERGENCE_STEM: &str = "convergence_d3_hcs_N6_alpha0.5";
+/// The fold table in `tables/`.
+pub const FOLD_FILE: &str = "folds.csv";
+/// Orders of the fold table.
+pub const FOLD_ORDERS: std::ops::RangeInclusive<usize> = 4..=24;
+
+/// Dimensions of the fold table: 2 and 3.
+pub fn fold_dims() -> Vec<Dimension> {
+    [2, 3]
+        .map(|d| Dimension::integer(d).expect("2 and 3 are valid dimensions"))
+        .to_vec()
+}
+
+/// The figure of the tail basis's distribution in `tables/figures/`.
+pub const TAIL_DISTRIBUTION_FIGURE: &str = "tail_distribution_d3_hcs_alpha0.svg";
+/// The stability report in `tables/`.
+pub const STABILITY_FILE: &str = "stability.csv";
+/// Highest order of the truncation-order studies in `tables/`.
+pub const ORDER_MAX: usize = 12;
+
+/// The alphas of the truncation-order studies in `tables/`: `0:0.1:1`.
+pub fn order_alphas() -> Vec<Restitution> {
+    Restitution::parse_list("0:0.1:1").expect("the grid is valid")
+}
+
+/// The tail basis of `tables/beyond_*.csv`: degree [`crate::analysis::beyond::TAIL_ORDER`], default
+/// tail scale.
+pub fn beyond_tail(dim: &Dimension, state: State) -> Result<TailExpansion> {
+    TailExpansion::new(dim, state, crate::analysis::beyond::TAIL_ORDER)
+}
+
+/// The order studies of `tables/` for `d`, `state`, both schemes, each (scheme, order, alpha)
+/// solved once: orders 2..8 ([`TABLE_ORDERS`]) on [`table_alphas`] — the cumulant table — and
+/// the same study on [`order_alphas`] extended to [`ORDER_MAX`] — the truncation-order study,
+/// of which the comparison is a view.
+pub fn table_studies(dim: &Dimension, state: State) -> Result<(OrderStudy, OrderStudy)> {
+    let fine = OrderStudy::run(dim, state, &table_alphas(), *TABLE_ORDERS.end())?;
+    let order = fine
+        .restricted(&order_alphas(), *TABLE_ORDERS.end())?
+        .extended(ORDER_MAX)?;
+    Ok((fine, order))
+}
+
+/// File stem of a truncation-order study in `tables/`: `convergence_d{d}_{state}`.
+pub fn order_stem(dim: &Dimension, state: State) -> String {
+    format!("convergence_d{dim}_{}", state.name())
+}
+
+/// Compute and write every table into `dir` (and, with `plots`, the figures into
+/// `dir/figures`); returns the paths written.
+pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
+    std::fs::create_dir_all(dir).map_err(|source| SonineError::Io {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let mut written = Vec::new();
+    let figures = dir.join("figures");
+    std::fs::create_dir_all(&figures).map_err(|source| SonineError::Io {
+        path: figures.display().to_string(),
+        source,
+    })?;
+    // per (d, state) the cumulant table's study and the truncation-order study, the
+    // comparison a view of the latter: each (scheme, order, alpha) solved once
+    let mut comparisons = Vec::new();
+    for (dim, state) in table_cases() {
+        let (fine, study) = table_studies(&dim, state)?;
+        let table = CumulantTable::from_study(&fine)?;
+        let path = dir.join(CumulantTable::file_name(&dim, state));
+        write_file(&path, |f| table.write(f))?;
+        written.push(path);
+        if plots {
+            let svg = figures.join(CumulantTable::figure_name(&dim, state));
+            plot_file(&svg, |p| table.plot(&dim, state, p))?;
+            written.push(svg);
+        }
+        let stem = order_stem(&dim, state);
+        let (csv, svg) = (
+            dir.join(format!("{stem}.csv")),
+            dir.join(format!("{stem}.svg")),
+        );
+        write_file(&csv, |f| study.write(f))?;
+        plot_file(&svg, |p| study.plot(p))?;
+        written.extend([csv, svg]);
+        let beyond = Beyond::theory(&study, beyond_tail(&dim, state)?)?
+            .with_dsmc(&crate::analysis::beyond::table_size())?;
+        let stem = Beyond::stem(&dim, state);
+        let (csv, svg) = (
+            dir.join(format!("{stem}.csv")),
+            figures.join(format!("{stem}.svg")),
+        );
+        write_file(&csv, |f| beyond.write(f))?;
+        plot_file(&svg, |p| beyond.plot(p))?;
+        written.extend([csv, svg]);
+        comparisons.push((
+            dim,
+            state,
+            study.restricted(&crate::analysis::compare::table_alphas(), ORDER_MAX)?,
+        ));
+    }
+    let (expansion, alpha) = convergence_case();
+    let settings = default_settings(expansion.truncation(), 1);
+    let study = MethodStudy::run(&expansion, &alpha, &settings)?;
+    let csv = dir.join(format!("{CONVERGENCE_STEM}.csv"));
+    let summary = dir.join(format!("{CONVERGENCE_STEM}_summary.csv"));
+    let svg = dir.join(format!("{CONVERGENCE_STEM}.svg"));
+    write_file(&csv, |f| study.write(f))?;
+    write_file(&summary, |f| study.write_summary(f))?;
+    plot_file(&svg, |p| study.plot(p))?;
+    written.extend([csv, summary, svg]);
+    for (dim, state, study) in comparisons {
+        let comparison = crate::analysis::compare::Comparison::from_study(
+            study,
+            &crate::analysis::compare::table_size(),
+        )?;
+        let path = dir.join(format!("compare_d{dim}_{}.csv", state.name()));
+        write_file(&path, |f| comparison.write(f))?;
+        written.push(path);
+    }
+    // the tail basis's f / phi far out, with a DSMC histogram (d = 3, HCS, alpha = 0)
+    let (dim, alpha) = (
+        Dimension::integer(3).expect("3 is a valid dimension"),
+        Restitution::parse("0").expect("0 is a valid alpha"),
+    );
+    let tail = beyond_tail(&dim, State::Cooling)?;
+    let profile =
+        crate::analysis::distribution::Profile::tail(&tail, &tail.solve_at(&alpha)?, 12.0, 0.05)?;
+    let svg = figures.join(TAIL_DISTRIBUTION_FIGURE);
+    let dsmc = crate::analysis::distribution::histogram_run(&dim, State::Cooling, &alpha)?;
+    plot_file(&svg, |p| profile.plot(p, Some(&dsmc)))?;
+    written.push(svg);
+    let path = dir.join(FOLD_FILE);
+    let folds = crate::analysis::folds::fold_table(&fold_dims(), FOLD_ORDERS)?;
+    write_file(&path, |f| crate::report::folds::write_fold_table(&folds, f))?;
+    written.push(path);
+    let path = dir.join(STABILITY_FILE);
+    let rows = crate::analysis::stability::run(&crate::analysis::stability::default_cases())?;
+    write_file(&path, |f| crate::report::stability::write(&rows, f))?;
+    written.push(path);
+    Ok(written.iter().map(|p| p.display().to_string()).collect())
+}
