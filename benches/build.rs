@@ -64,13 +64,15 @@ fn numerical_builds(c: &mut Criterion) {
                 BenchmarkId::new(format!("quadrature_3N+1/{name}"), order),
                 &order,
                 |b, _| {
-                    b.iter(|| quadrature::moments(&dim, t, scope, &alpha, Method::exact_nodes(t)))
+                    b.iter(|| {
+                        quadrature::moments(&dim, t, scope, &alpha, Method::exact_nodes(t)).unwrap()
+                    })
                 },
             );
             group.bench_with_input(
                 BenchmarkId::new(format!("montecarlo_1e4/{name}"), order),
                 &order,
-                |b, _| b.iter(|| montecarlo::moments(&dim, t, scope, &alpha, 10_000, 1)),
+                |b, _| b.iter(|| montecarlo::moments(&dim, t, scope, &alpha, 10_000, 1).unwrap()),
             );
         }
     }

@@ -117,3 +117,70 @@ fn expansion_builder_checks_its_settings() {
     assert!(Expansion::new(3, State::Heated, 1).is_err());
     assert!(Expansion::new("0", State::Heated, 4).is_err());
 }
+
+/// Every builder of the moments refuses a setting out of range with an error naming it, never
+/// a panic: the builders themselves, the one dispatch `Method::moments`, a solve (which also
+/// needs `MIN_SAMPLES` for its jackknife) and the error-against-time study (which checks every
+/// setting before any work).
+#[test]
+fn method_settings_out_of_range_are_refused_by_every_entry_point() {
+    use sonine::analysis::convergence::MethodStudy;
+    use sonine::expansion::collision::Scope;
+    use sonine::expansion::equations::State;
+    use sonine::method::{Method, montecarlo, quadrature};
+    use sonine::solve::Expansion;
+    let (dim, t) = (Dimension::integer(3).unwrap(), Truncation::new(3).unwrap());
+    let alpha = Restitution::parse("0.5").unwrap();
+    let names = |e: sonine::SonineError| e.to_string().split(':').next().unwrap().to_string();
+    for nodes in [0, quadrature::MAX_NODES + 1] {
+        let err = quadrature::moments(&dim, t, Scope::Linear, &alpha, nodes).unwrap_err();
+        assert_eq!(names(err), "nodes");
+    }
+    for samples in [0, 1, montecarlo::MAX_SAMPLES + 1] {
+        let err = montecarlo::moments(&dim, t, Scope::Linear, &alpha, samples, 1).unwrap_err();
+        assert_eq!(names(err), "samples");
+    }
+    let bad = [
+        Method::Quadrature { nodes: 0 },
+        Method::MonteCarlo {
+            samples: 1,
+            seed: 1,
+        },
+    ];
+    let expansion = Expansion::new(3, State::Cooling, 3).unwrap();
+    for (method, name) in bad.iter().zip(["nodes", "samples"]) {
+        let err = method.moments(&dim, t, Scope::Linear, &alpha).unwrap_err();
+        assert_eq!(names(err), name);
+        let err = expansion
+            .clone()
+            .with_method(method.clone())
+            .solve_at(0.5)
+            .unwrap_err();
+        assert_eq!(names(err), name);
+        let settings = [Method::Exact, method.clone()];
+        let err = MethodStudy::run(&expansion, &alpha, &settings).unwrap_err();
+        assert_eq!(names(err), name);
+    }
+    // a solve also needs its jackknife groups; the study (no jackknife) does not
+    let few = Method::MonteCarlo {
+        samples: 1000,
+        seed: 1,
+    };
+    let err = expansion
+        .clone()
+        .with_method(few.clone())
+        .solve_at(0.5)
+        .unwrap_err();
+    assert!(
+        err.to_string().starts_with("samples: at least 4096"),
+        "{err}"
+    );
+    assert!(MethodStudy::run(&expansion, &alpha, &[Method::Exact, few]).is_ok());
+    // in range, the dispatch gives the builder's numbers
+    let q = Method::Quadrature { nodes: 10 }
+        .moments(&dim, t, Scope::Linear, &alpha)
+        .unwrap();
+    let direct = quadrature::moments(&dim, t, Scope::Linear, &alpha, 10).unwrap();
+    assert_eq!(q.mean().mu, direct.mu);
+    assert!(q.stderr().is_none());
+}

@@ -27,13 +27,10 @@ fn quadrature_with_enough_nodes_equals_exact_to_1e_13_on_every_entry() {
         for alpha in ["0.3", "0.8", "1"] {
             let alpha = Restitution::parse(alpha).unwrap();
             let exact = entries(&tensor.at::<f64>(&alpha));
-            let quad = entries(&quadrature::moments(
-                &dim,
-                t,
-                Scope::Quadratic,
-                &alpha,
-                Method::exact_nodes(t),
-            ));
+            let quad = entries(
+                &quadrature::moments(&dim, t, Scope::Quadratic, &alpha, Method::exact_nodes(t))
+                    .unwrap(),
+            );
             for (k, (q, e)) in quad.iter().zip(&exact).enumerate() {
                 // exact zeros (M_2 at alpha = 1): double-double rounding only
                 let tolerance = if *e == 0.0 { 1e-25 } else { 1e-13 * e.abs() };
@@ -43,7 +40,8 @@ fn quadrature_with_enough_nodes_equals_exact_to_1e_13_on_every_entry() {
                 );
             }
             // too few nodes is visibly wrong: the rules are not silently padded
-            let coarse = entries(&quadrature::moments(&dim, t, Scope::Quadratic, &alpha, 6));
+            let coarse =
+                entries(&quadrature::moments(&dim, t, Scope::Quadratic, &alpha, 6).unwrap());
             let worst = coarse
                 .iter()
                 .zip(&exact)
@@ -61,13 +59,9 @@ fn quadrature_in_real_dimension() {
     let dim = Dimension::parse("5/2").unwrap();
     let alpha = Restitution::parse("0.6").unwrap();
     let exact = entries(&CollisionTensor::build(&dim, t, Scope::Quadratic).at::<f64>(&alpha));
-    let quad = entries(&quadrature::moments(
-        &dim,
-        t,
-        Scope::Quadratic,
-        &alpha,
-        Method::exact_nodes(t),
-    ));
+    let quad = entries(
+        &quadrature::moments(&dim, t, Scope::Quadratic, &alpha, Method::exact_nodes(t)).unwrap(),
+    );
     for (q, e) in quad.iter().zip(&exact) {
         assert!((q - e).abs() <= 1e-13 * e.abs().max(1e-300), "{q} vs {e}");
     }
@@ -80,8 +74,8 @@ fn monte_carlo_is_within_4_standard_errors_and_errors_shrink_as_n_to_the_minus_h
         let dim = Dimension::integer(d).unwrap();
         let alpha = Restitution::parse("0.5").unwrap();
         let exact = entries(&CollisionTensor::build(&dim, t, Scope::Quadratic).at::<f64>(&alpha));
-        let small = montecarlo::moments(&dim, t, Scope::Quadratic, &alpha, 100_000, 7);
-        let large = montecarlo::moments(&dim, t, Scope::Quadratic, &alpha, 400_000, 7);
+        let small = montecarlo::moments(&dim, t, Scope::Quadratic, &alpha, 100_000, 7).unwrap();
+        let large = montecarlo::moments(&dim, t, Scope::Quadratic, &alpha, 400_000, 7).unwrap();
         for mc in [&small, &large] {
             let (mean, err) = (entries(&mc.mean), entries(&mc.stderr));
             for (k, ((m, s), e)) in mean.iter().zip(&err).zip(&exact).enumerate() {
@@ -128,12 +122,12 @@ fn monte_carlo_is_reproducible_on_any_thread_count() {
             .num_threads(threads)
             .build()
             .unwrap()
-            .install(|| montecarlo::moments(&dim, t, Scope::Quadratic, &alpha, 50_000, 42))
+            .install(|| montecarlo::moments(&dim, t, Scope::Quadratic, &alpha, 50_000, 42).unwrap())
     };
     let (one, two) = (run(1), run(2));
     assert_eq!(entries(&one.mean), entries(&two.mean));
     assert_eq!(entries(&one.stderr), entries(&two.stderr));
-    let other_seed = montecarlo::moments(&dim, t, Scope::Quadratic, &alpha, 50_000, 43);
+    let other_seed = montecarlo::moments(&dim, t, Scope::Quadratic, &alpha, 50_000, 43).unwrap();
     assert_ne!(entries(&one.mean), entries(&other_seed.mean));
 }
 
@@ -142,9 +136,11 @@ fn linear_scope_builds_only_the_first_row() {
     let t = Truncation::new(4).unwrap();
     let dim = Dimension::integer(2).unwrap();
     let alpha = Restitution::parse("0.4").unwrap();
-    let full = quadrature::moments(&dim, t, Scope::Quadratic, &alpha, 13);
-    let lin = quadrature::moments(&dim, t, Scope::Linear, &alpha, 13);
-    let mc = montecarlo::moments(&dim, t, Scope::Linear, &alpha, 10_000, 1).mean;
+    let full = quadrature::moments(&dim, t, Scope::Quadratic, &alpha, 13).unwrap();
+    let lin = quadrature::moments(&dim, t, Scope::Linear, &alpha, 13).unwrap();
+    let mc = montecarlo::moments(&dim, t, Scope::Linear, &alpha, 10_000, 1)
+        .unwrap()
+        .mean;
     for m in [&lin, &mc] {
         for q in 0..t.order() {
             for i in 0..t.order() {

@@ -7,11 +7,12 @@ pub mod integrand;
 pub mod montecarlo;
 pub mod quadrature;
 
-use crate::params::Truncation;
+use crate::error::Result;
+use crate::expansion::collision::{CollisionMoments, CollisionTensor, Scope};
+use crate::params::{Dimension, Restitution, Truncation};
+use montecarlo::MonteCarloMoments;
+pub use quadrature::MAX_NODES;
 use std::fmt;
-
-/// Most quadrature nodes per rule (exact from `3N + 1`, so 121 at the largest order).
-pub const MAX_NODES: usize = 200;
 
 /// A builder of the collision-moment tensor `M_p[k][l]` at given `d`, alpha, order and scope.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -53,6 +54,60 @@ impl Method {
         }
     }
 
+    /// Refuse a setting the builder cannot run: outside `1..=MAX_NODES` nodes per rule, or
+    /// `2..=MAX_SAMPLES` samples ([`montecarlo::check_samples`]).
+    ///
+    /// # Errors
+    ///
+    /// [`crate::SonineError::InvalidParameter`] naming `nodes` or `samples`.
+    pub fn check(&self) -> Result<()> {
+        match *self {
+            Method::Exact => Ok(()),
+            Method::Quadrature { nodes } => quadrature::check_nodes(nodes),
+            Method::MonteCarlo { samples, .. } => montecarlo::check_samples(samples),
+        }
+    }
+
+    /// [`Method::check`], and for Monte Carlo the samples a solve's jackknife errors need
+    /// ([`montecarlo::check_jackknife`]).
+    ///
+    /// # Errors
+    ///
+    /// [`crate::SonineError::InvalidParameter`] naming `nodes` or `samples`.
+    pub fn check_solvable(&self) -> Result<()> {
+        match *self {
+            Method::MonteCarlo { samples, .. } => montecarlo::check_jackknife(samples),
+            _ => self.check(),
+        }
+    }
+
+    /// The collision moments at `alpha` by this method: the exact tensor built and evaluated
+    /// (rounded to `f64`), Gauss quadrature, or Monte Carlo with its standard errors. The one
+    /// dispatch every solve and study builds its moments through.
+    ///
+    /// # Errors
+    ///
+    /// As [`Method::check`].
+    pub fn moments(
+        &self,
+        dim: &Dimension,
+        truncation: Truncation,
+        scope: Scope,
+        alpha: &Restitution,
+    ) -> Result<BuiltMoments> {
+        Ok(match *self {
+            Method::Exact => {
+                BuiltMoments::Exact(CollisionTensor::build(dim, truncation, scope).at::<f64>(alpha))
+            }
+            Method::Quadrature { nodes } => {
+                BuiltMoments::Quadrature(quadrature::moments(dim, truncation, scope, alpha, nodes)?)
+            }
+            Method::MonteCarlo { samples, seed } => BuiltMoments::MonteCarlo(montecarlo::moments(
+                dim, truncation, scope, alpha, samples, seed,
+            )?),
+        })
+    }
+
     /// Nodes per rule at which quadrature is exact for order `N`: `3N + 1`.
     pub fn exact_nodes(truncation: Truncation) -> usize {
         3 * truncation.order() + 1
@@ -62,5 +117,35 @@ impl Method {
 impl fmt::Display for Method {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
+    }
+}
+
+/// The collision moments at one alpha, as [`Method::moments`] built them.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub enum BuiltMoments {
+    /// The exact tensor evaluated at alpha (rounded to `f64`).
+    Exact(CollisionMoments<f64>),
+    /// By Gauss quadrature.
+    Quadrature(CollisionMoments<f64>),
+    /// By Monte Carlo, with standard errors and jackknife replicas.
+    MonteCarlo(MonteCarloMoments),
+}
+
+impl BuiltMoments {
+    /// The moments (the Monte Carlo mean).
+    pub fn mean(&self) -> &CollisionMoments<f64> {
+        match self {
+            BuiltMoments::Exact(m) | BuiltMoments::Quadrature(m) => m,
+            BuiltMoments::MonteCarlo(mc) => &mc.mean,
+        }
+    }
+
+    /// The standard error of every entry (Monte Carlo only).
+    pub fn stderr(&self) -> Option<&CollisionMoments<f64>> {
+        match self {
+            BuiltMoments::MonteCarlo(mc) => Some(&mc.stderr),
+            _ => None,
+        }
     }
 }

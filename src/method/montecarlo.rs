@@ -16,6 +16,7 @@
 //! between entries and the nonlinearity of the solve. Fewer than [`MIN_SAMPLES`] samples are
 //! refused: with fewer than 16 groups the jackknife had no error or one 10× too small.
 
+use crate::error::{Result, SonineError};
 use crate::expansion::basis::SonineBasis;
 use crate::expansion::collision::{CollisionMoments, Scope};
 use crate::method::integrand::{CollisionIntegrand, ParticleValues};
@@ -29,7 +30,7 @@ use rayon::prelude::*;
 /// Samples per chunk (the unit of parallel work and of reproducibility).
 pub(crate) const CHUNK: u64 = 4096;
 /// Jackknife groups.
-pub(crate) const GROUPS: usize = 16;
+pub const GROUPS: usize = 16;
 /// The fewest samples that give every jackknife group [`MIN_SAMPLES`]` / GROUPS` samples.
 pub const MIN_SAMPLES: u64 = 4096;
 /// The most samples of one run (about a minute at N = 6 here).
@@ -74,7 +75,47 @@ struct ChunkSums {
     count: u64,
 }
 
+/// Refuse a number of samples outside `2..=MAX_SAMPLES` (a standard error needs two).
+///
+/// # Errors
+///
+/// [`SonineError::InvalidParameter`] naming `samples`.
+pub fn check_samples(samples: u64) -> Result<()> {
+    if (2..=MAX_SAMPLES).contains(&samples) {
+        Ok(())
+    } else {
+        Err(SonineError::invalid(
+            "samples",
+            format!("2..={MAX_SAMPLES} samples (a standard error needs two), got {samples}"),
+        ))
+    }
+}
+
+/// Refuse fewer than [`MIN_SAMPLES`] samples for a solve: its errors come from the jackknife
+/// over [`GROUPS`] groups, each of which needs `MIN_SAMPLES / GROUPS` samples.
+///
+/// # Errors
+///
+/// [`SonineError::InvalidParameter`] naming `samples`.
+pub fn check_jackknife(samples: u64) -> Result<()> {
+    check_samples(samples)?;
+    if samples < MIN_SAMPLES {
+        return Err(SonineError::invalid(
+            "samples",
+            format!(
+                "at least {MIN_SAMPLES} samples (one jackknife group of {} per {GROUPS} groups), got {samples}",
+                MIN_SAMPLES / GROUPS as u64
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Estimate the collision moments at `alpha` from `samples` samples with `seed`.
+///
+/// # Errors
+///
+/// [`SonineError::InvalidParameter`] if `samples` is outside `2..=MAX_SAMPLES`.
 pub fn moments(
     dim: &Dimension,
     truncation: Truncation,
@@ -82,7 +123,8 @@ pub fn moments(
     alpha: &Restitution,
     samples: u64,
     seed: u64,
-) -> MonteCarloMoments {
+) -> Result<MonteCarloMoments> {
+    check_samples(samples)?;
     let basis = SonineBasis::new(dim, truncation);
     let integrand = CollisionIntegrand::<f64>::new(&basis, alpha.value());
     let (positions, order) = (integrand.positions(), integrand.order());
@@ -210,10 +252,10 @@ pub fn moments(
             assemble(&flat)
         })
         .collect();
-    MonteCarloMoments {
+    Ok(MonteCarloMoments {
         mean: assemble(&mean),
         stderr: assemble(&stderr),
         jackknife,
         samples,
-    }
+    })
 }

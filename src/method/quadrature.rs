@@ -16,6 +16,7 @@
 //! `N^3` outer products, but the `K^3 N^2` sums over the first particle are the same: it saves
 //! about half, not an order (unlike the exact and Monte Carlo builders).
 
+use crate::error::{Result, SonineError};
 use crate::expansion::basis::SonineBasis;
 use crate::expansion::collision::{CollisionMoments, Scope};
 use crate::method::integrand::{CollisionIntegrand, ParticleValues};
@@ -135,16 +136,40 @@ pub(crate) fn set_symmetric(m: &mut [Vec<f64>], i: usize, j: usize, value: f64) 
     m[j][i] = value;
 }
 
+/// Most quadrature nodes per rule (exact from `3N + 1`, so 121 at the largest order).
+pub const MAX_NODES: usize = 200;
+
+/// Refuse a number of nodes per rule outside `1..=MAX_NODES`.
+///
+/// # Errors
+///
+/// [`SonineError::InvalidParameter`] naming `nodes`.
+pub fn check_nodes(nodes: usize) -> Result<()> {
+    if (1..=MAX_NODES).contains(&nodes) {
+        Ok(())
+    } else {
+        Err(SonineError::invalid(
+            "nodes",
+            format!("quadrature takes 1..={MAX_NODES} nodes per rule, got {nodes}"),
+        ))
+    }
+}
+
 /// The collision moments at `alpha` by Gauss quadrature with `nodes` nodes per rule, summed
 /// in double-double ([`faer::fx128`]) so that every entry, however small against the terms
 /// that cancel into it, is right to `f64` rounding once the rules are exact.
+///
+/// # Errors
+///
+/// [`SonineError::InvalidParameter`] if `nodes` is outside `1..=MAX_NODES`.
 pub fn moments(
     dim: &Dimension,
     truncation: Truncation,
     scope: Scope,
     alpha: &Restitution,
     nodes: usize,
-) -> CollisionMoments<f64> {
+) -> Result<CollisionMoments<f64>> {
+    check_nodes(nodes)?;
     type R = faer::fx128;
     let basis = SonineBasis::new(dim, truncation);
     let integrand = CollisionIntegrand::<R>::new(&basis, alpha.value());
@@ -198,5 +223,5 @@ pub fn moments(
         set_symmetric(&mut out.cooling, i, j, 0.5 * cooling_sums[e].to_f64());
         set_symmetric(&mut out.frequency, i, j, frequency_sums[e].to_f64());
     }
-    out
+    Ok(out)
 }

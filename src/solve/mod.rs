@@ -17,9 +17,9 @@
 use crate::error::{Result, SonineError};
 use crate::expansion::collision::CollisionTensor;
 use crate::expansion::equations::{MomentEquations, Scheme, State};
-use crate::method::Method;
+use crate::method::{BuiltMoments, Method};
 use crate::params::{Dimension, Restitution, Truncation};
-use crate::{method::montecarlo, method::quadrature};
+
 use faer::fx128;
 
 mod assess;
@@ -177,24 +177,17 @@ impl Expansion {
     /// linear scheme) by its method, and solve at every alpha, in the order given.
     pub fn solve(&self, alphas: &[Restitution]) -> Result<Vec<Solution>> {
         let scope = self.scheme.scope();
-        match self.method {
+        match &self.method {
             Method::Exact => {
                 let tensor = CollisionTensor::build(&self.dim, self.truncation, scope);
                 self.solve_with(&tensor, alphas)
             }
-            Method::Quadrature { nodes } if !(1..=crate::method::MAX_NODES).contains(&nodes) => {
-                Err(SonineError::invalid(
-                    "nodes",
-                    format!(
-                        "quadrature takes 1..={} nodes per rule, got {nodes}",
-                        crate::method::MAX_NODES
-                    ),
-                ))
-            }
-            Method::Quadrature { nodes } => {
+            approximate => {
+                approximate.check_solvable()?;
                 // digits of a quadrature row: measured against the exact equations
-                let exact = CollisionTensor::build(&self.dim, self.truncation, scope);
-                let branch = self.exact_branch(Some(&exact), alphas)?;
+                let exact = matches!(approximate, Method::Quadrature { .. })
+                    .then(|| CollisionTensor::build(&self.dim, self.truncation, scope));
+                let branch = self.exact_branch(exact.as_ref(), alphas)?;
                 alphas
                     .iter()
                     .zip(&branch)
@@ -203,72 +196,19 @@ impl Expansion {
                             Err(lost) => return Ok(lost.clone()),
                             Ok(start) => start.as_deref(),
                         };
-                        let moments =
-                            quadrature::moments(&self.dim, self.truncation, scope, a, nodes);
+                        let built = approximate.moments(&self.dim, self.truncation, scope, a)?;
                         let mut solution = solve_moments_from(
-                            &moments,
+                            built.mean(),
                             &self.dim,
                             self.state,
                             self.scheme,
                             a,
                             start,
                         )?;
-                        if let Some(x) = &solution.coefficients {
-                            let checked = MomentEquations::<fx128>::exact(
-                                &exact,
-                                self.state,
-                                self.scheme,
-                                a,
-                            )?;
-                            let assessed = assess(&checked, a, x, 106, false)?;
-                            solution.digits = Some(assessed.digits);
-                            solution.errors = Some(assessed.errors);
-                            if let Some(unresolved) = unresolved(&solution, a) {
-                                return Ok(unresolved);
-                            }
-                        }
-                        Ok(solution)
-                    })
-                    .collect()
-            }
-            Method::MonteCarlo { samples, .. } if samples < montecarlo::MIN_SAMPLES => {
-                Err(SonineError::invalid(
-                    "samples",
-                    format!(
-                        "at least {} samples (one jackknife group of {} per {} groups), got {samples}",
-                        montecarlo::MIN_SAMPLES,
-                        montecarlo::MIN_SAMPLES / montecarlo::GROUPS as u64,
-                        montecarlo::GROUPS
-                    ),
-                ))
-            }
-            Method::MonteCarlo { samples, seed } => {
-                let branch = self.exact_branch(None, alphas)?;
-                alphas
-                    .iter()
-                    .zip(&branch)
-                    .map(|(a, branch)| {
-                        let start = match branch {
-                            Err(lost) => return Ok(lost.clone()),
-                            Ok(start) => start.as_deref(),
+                        let Some(x) = solution.coefficients.clone() else {
+                            return Ok(solution);
                         };
-                        let mc = montecarlo::moments(
-                            &self.dim,
-                            self.truncation,
-                            scope,
-                            a,
-                            samples,
-                            seed,
-                        );
-                        let mut solution = solve_moments_from(
-                            &mc.mean,
-                            &self.dim,
-                            self.state,
-                            self.scheme,
-                            a,
-                            start,
-                        )?;
-                        if solution.converged() {
+                        if let BuiltMoments::MonteCarlo(mc) = &built {
                             solution.errors = jackknife_errors(
                                 &mc.jackknife,
                                 &self.dim,
@@ -278,15 +218,16 @@ impl Expansion {
                                 start,
                             )?;
                             // statistical digits: the fewest over the coefficients
-                            solution.digits = match (&solution.errors, &solution.coefficients) {
-                                (Some(e), Some(x)) => Some(fewest_digits(e, x)),
-                                _ => None,
-                            };
-                            if let Some(unresolved) = unresolved(&solution, a) {
-                                return Ok(unresolved);
-                            }
+                            solution.digits =
+                                solution.errors.as_ref().map(|e| fewest_digits(e, &x));
+                        } else if let Some(exact) = &exact {
+                            let checked =
+                                MomentEquations::<fx128>::exact(exact, self.state, self.scheme, a)?;
+                            let assessed = assess(&checked, a, &x, 106, false)?;
+                            solution.digits = Some(assessed.digits);
+                            solution.errors = Some(assessed.errors);
                         }
-                        Ok(solution)
+                        Ok(unresolved(&solution, a).unwrap_or(solution))
                     })
                     .collect()
             }

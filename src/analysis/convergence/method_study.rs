@@ -5,7 +5,7 @@ use crate::expansion::collision::{CollisionMoments, CollisionTensor};
 use crate::method::Method;
 use crate::params::{Restitution, Truncation};
 use crate::solve::{Expansion, Precision, Solution, solve_moments};
-use crate::{method::montecarlo, method::quadrature};
+
 use std::time::Instant;
 
 /// Smallest Monte Carlo run included in the fitted slopes.
@@ -142,40 +142,37 @@ impl MethodStudy {
                 ),
             )
         })?;
+        for method in settings {
+            method.check()?;
+        }
         let mut points = Vec::with_capacity(settings.len());
         for method in settings {
-            let point = match *method {
-                Method::Exact => MethodPoint {
+            let point = if *method == Method::Exact {
+                MethodPoint {
                     method: method.clone(),
                     seconds: exact_seconds,
                     tensor_error: 0.0,
                     tensor_stderr: None,
                     coefficient_errors: Some(vec![0.0; exact_a.len()]),
-                },
-                Method::Quadrature { nodes } => {
-                    let (m, seconds) =
-                        timed(|| quadrature::moments(dim, truncation, scope, alpha, nodes));
-                    let s = solve_moments(&m, dim, expansion.state(), expansion.scheme(), alpha)?;
-                    MethodPoint {
-                        method: method.clone(),
-                        seconds,
-                        tensor_error: tensor_error(&m, &exact_moments),
-                        tensor_stderr: None,
-                        coefficient_errors: coefficient_errors(&s, &exact_a),
-                    }
                 }
-                Method::MonteCarlo { samples, seed } => {
-                    let (mc, seconds) =
-                        timed(|| montecarlo::moments(dim, truncation, scope, alpha, samples, seed));
-                    let s =
-                        solve_moments(&mc.mean, dim, expansion.state(), expansion.scheme(), alpha)?;
-                    MethodPoint {
-                        method: method.clone(),
-                        seconds,
-                        tensor_error: tensor_error(&mc.mean, &exact_moments),
-                        tensor_stderr: Some(normalized_stderr(&mc.stderr, &exact_moments)),
-                        coefficient_errors: coefficient_errors(&s, &exact_a),
-                    }
+            } else {
+                let (built, seconds) = timed(|| method.moments(dim, truncation, scope, alpha));
+                let built = built?;
+                let s = solve_moments(
+                    built.mean(),
+                    dim,
+                    expansion.state(),
+                    expansion.scheme(),
+                    alpha,
+                )?;
+                MethodPoint {
+                    method: method.clone(),
+                    seconds,
+                    tensor_error: tensor_error(built.mean(), &exact_moments),
+                    tensor_stderr: built
+                        .stderr()
+                        .map(|stderr| normalized_stderr(stderr, &exact_moments)),
+                    coefficient_errors: coefficient_errors(&s, &exact_a),
                 }
             };
             points.push(point);
