@@ -1,33 +1,42 @@
-//! Typed errors of the library. Every failure the CLI can meet is one of these variants; the
-//! binary prints the message on one line and exits non-zero (never a panic, never a NaN).
+//! Typed errors, one type per layer, and [`SonineError`], the crate's error, which holds any of
+//! them. A function that can only fail in its own layer's way returns that layer's type (the
+//! parameters: [`ParameterError`]; a tensor entry: [`TensorError`]); the rest return
+//! [`SonineError`], into which every layer's error converts with `?`. The command line prints
+//! the message on one line and exits non-zero (never a panic, never a NaN).
+//!
+//! No error names a command-line flag: a wrong parameter displays as `alpha: ...`; the command
+//! line and the Python module print it as `--alpha: ...`.
 
 use thiserror::Error;
 
-/// Everything that can go wrong in `sonine`.
-#[derive(Debug, Error)]
-pub enum SonineError {
-    /// A parameter is out of its domain (the command line prints it as `--{flag}: ...`).
-    #[error("{flag}: {message}")]
-    InvalidParameter {
-        /// The name of the parameter that is wrong (the command line's flag without `--`).
-        flag: &'static str,
-        /// What is wrong with it.
-        message: String,
-    },
+/// A parameter out of its domain (bottom layer: [`crate::params`], and every setting checked
+/// where it is used).
+#[derive(Clone, Debug, Error, PartialEq, Eq)]
+#[error("{parameter}: {message}")]
+#[non_exhaustive]
+pub struct ParameterError {
+    /// The name of the parameter that is wrong (`alpha`, `dim`, `order`, `nodes`, ...).
+    pub parameter: &'static str,
+    /// What is wrong with it.
+    pub message: String,
+}
 
-    /// The linear system of the truncated moment equations is singular at this alpha.
-    #[error(
-        "the linearized moment equations are singular at alpha = {alpha} (order {order}): the truncated Sonine system has no unique linear solution here"
-    )]
-    SingularLinearSystem {
-        /// Coefficient of restitution.
-        alpha: f64,
-        /// Truncation order.
-        order: usize,
-    },
+impl ParameterError {
+    /// `parameter` is wrong: `message`.
+    pub fn new(parameter: &'static str, message: impl Into<String>) -> Self {
+        ParameterError {
+            parameter,
+            message: message.into(),
+        }
+    }
+}
 
-    /// The requested tensor entry was not built for this scope (e.g. a quadratic entry of a
-    /// tensor built for the linear scheme).
+/// A failure of the collision tensor ([`crate::expansion::collision`]).
+#[derive(Clone, Debug, Error, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum TensorError {
+    /// The requested entry was not built for this scope (e.g. a quadratic entry of a tensor
+    /// built for the linear scheme).
     #[error(
         "collision tensor entry M_{p}[{k}][{l}] was not built (the tensor was built for the linear scheme only)"
     )]
@@ -39,25 +48,68 @@ pub enum SonineError {
         /// Sonine index of particle 2.
         l: usize,
     },
+    /// The requested entry is outside the tensor: `p` odd or outside `2..=2N`, or an index
+    /// outside `{0, 2, .., N}`.
+    #[error("entry: M_{p}[{k}][{l}] is outside the tensor of order {order}")]
+    OutsideTensor {
+        /// Power of `c` of the test function.
+        p: usize,
+        /// Sonine index of particle 1.
+        k: usize,
+        /// Sonine index of particle 2.
+        l: usize,
+        /// The tensor's truncation order.
+        order: usize,
+    },
+}
 
-    /// Newton's method failed in a way argmin reported.
+/// A failure of a solve ([`crate::solve`], [`crate::tail`]) that no parameter explains.
+#[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
+pub enum SolveError {
+    /// Newton's method failed (in extended precision, where there is no fallback).
     #[error("Newton iteration failed: {0}")]
     Newton(String),
+    /// A numerical step failed: an SVD that did not converge, a branch that was lost.
+    #[error("numerical failure: {0}")]
+    Numerical(String),
+}
 
-    /// Writing a table failed.
+/// A failure to write output (the `report` layer).
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum OutputError {
+    /// Reading or writing a file failed.
     #[error("I/O error on {path}: {source}")]
     Io {
-        /// The file.
+        /// The file (or the table, for a writer that has no path).
         path: String,
         /// The cause.
         #[source]
         source: std::io::Error,
     },
-
     /// Writing CSV failed.
-    #[error("CSV error: {0}")]
     #[cfg(feature = "report")]
+    #[error("CSV error: {0}")]
     Csv(#[from] csv::Error),
+}
+
+/// Everything that can go wrong in `sonine`: one layer's error.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum SonineError {
+    /// A parameter is out of its domain.
+    #[error(transparent)]
+    InvalidParameter(#[from] ParameterError),
+    /// The collision tensor cannot give what was asked of it.
+    #[error(transparent)]
+    Tensor(#[from] TensorError),
+    /// A solve failed.
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+    /// Output could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
 }
 
 /// Shorthand for results of this crate.
@@ -70,12 +122,65 @@ impl From<std::convert::Infallible> for SonineError {
     }
 }
 
+#[cfg(feature = "report")]
+impl From<csv::Error> for SonineError {
+    fn from(error: csv::Error) -> Self {
+        SonineError::Output(OutputError::Csv(error))
+    }
+}
+
 impl SonineError {
-    /// An [`SonineError::InvalidParameter`] for `flag`.
-    pub fn invalid(flag: &'static str, message: impl Into<String>) -> Self {
-        SonineError::InvalidParameter {
-            flag,
-            message: message.into(),
+    /// A [`ParameterError`]: `parameter` is wrong, `message`.
+    pub fn invalid(parameter: &'static str, message: impl Into<String>) -> Self {
+        ParameterError::new(parameter, message).into()
+    }
+
+    /// An [`OutputError::Io`] on `path`.
+    pub fn io(path: impl Into<String>, source: std::io::Error) -> Self {
+        OutputError::Io {
+            path: path.into(),
+            source,
         }
+        .into()
+    }
+
+    /// The [`ParameterError`], if this is one.
+    pub fn parameter(&self) -> Option<&ParameterError> {
+        match self {
+            SonineError::InvalidParameter(p) => Some(p),
+            _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each layer's error displays as itself through `SonineError` (the command line prints
+    /// these messages), and converts with `?`.
+    #[test]
+    fn layer_errors_display_through_the_crate_error() {
+        let p: SonineError = ParameterError::new("alpha", "must be in [0, 1]").into();
+        assert_eq!(p.to_string(), "alpha: must be in [0, 1]");
+        assert_eq!(p.parameter().map(|p| p.parameter), Some("alpha"));
+        let t: SonineError = TensorError::MissingEntry { p: 4, k: 1, l: 2 }.into();
+        assert!(
+            t.to_string()
+                .starts_with("collision tensor entry M_4[1][2]")
+        );
+        assert!(t.parameter().is_none());
+        let s: SonineError = SolveError::Numerical("SVD failed".into()).into();
+        assert_eq!(s.to_string(), "numerical failure: SVD failed");
+        let io = SonineError::io("x.csv", std::io::Error::other("disk full"));
+        assert_eq!(io.to_string(), "I/O error on x.csv: disk full");
+        fn parse() -> std::result::Result<(), ParameterError> {
+            Err(ParameterError::new("order", "at least 2"))
+        }
+        fn solve() -> Result<()> {
+            parse()?;
+            Ok(())
+        }
+        assert!(matches!(solve(), Err(SonineError::InvalidParameter(_))));
     }
 }

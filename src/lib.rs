@@ -85,7 +85,7 @@ pub use error::{Result, SonineError};
 
 /// The types a solve needs: `use sonine::prelude::*;`.
 pub mod prelude {
-    pub use crate::error::{Result, SonineError};
+    pub use crate::error::{ParameterError, Result, SonineError};
     pub use crate::expansion::equations::{Scheme, State};
     pub use crate::method::Method;
     pub use crate::params::{Dimension, Restitution, Truncation};

@@ -5,7 +5,10 @@
 //! is the rational it spells (`37/100`), not the nearest binary float, so that the linear
 //! scheme can be solved exactly and an alpha grid `0:0.01:1` hits `1` exactly.
 
-use crate::error::{Result, SonineError};
+use crate::error::ParameterError;
+
+/// Results of the parameter layer: a wrong parameter is a [`ParameterError`].
+type Result<T> = std::result::Result<T, ParameterError>;
 use dashu::integer::IBig;
 use dashu::rational::RBig;
 use std::fmt;
@@ -87,7 +90,7 @@ impl Dimension {
     /// A dimension, checked to be `>= 1`.
     pub fn new(d: RBig) -> Result<Self> {
         if d < RBig::ONE || d > RBig::from(MAX_DIMENSION) {
-            return Err(SonineError::invalid(
+            return Err(ParameterError::new(
                 "dim",
                 format!(
                     "the dimension must lie in [1, {MAX_DIMENSION}], got {}",
@@ -106,7 +109,7 @@ impl Dimension {
     /// Parse `2`, `3`, `2.5`, `5/2`.
     pub fn parse(text: &str) -> Result<Self> {
         let d = parse_rational(text).ok_or_else(|| {
-            SonineError::invalid(
+            ParameterError::new(
                 "dim",
                 format!("'{text}' is not a number (expected e.g. 2, 3, 2.5)"),
             )
@@ -139,7 +142,7 @@ impl Restitution {
     /// An alpha, checked to lie in `[0, 1]`.
     pub fn new(alpha: RBig) -> Result<Self> {
         if alpha < RBig::ZERO || alpha > RBig::ONE {
-            return Err(SonineError::invalid(
+            return Err(ParameterError::new(
                 "alpha",
                 format!("alpha must lie in [0, 1], got {}", to_f64(&alpha)),
             ));
@@ -150,7 +153,7 @@ impl Restitution {
     /// An alpha from a float (every finite `f64` is an exact binary rational).
     pub fn from_f64(alpha: f64) -> Result<Self> {
         let exact = RBig::try_from(alpha).map_err(|_| {
-            SonineError::invalid("alpha", format!("alpha must be a number, got {alpha}"))
+            ParameterError::new("alpha", format!("alpha must be a number, got {alpha}"))
         })?;
         Self::new(exact)
     }
@@ -158,7 +161,7 @@ impl Restitution {
     /// Parse one value: a decimal or a fraction.
     pub fn parse(text: &str) -> Result<Self> {
         let a = parse_rational(text).ok_or_else(|| {
-            SonineError::invalid("alpha", format!("'{text}' is not a number in [0, 1]"))
+            ParameterError::new("alpha", format!("'{text}' is not a number in [0, 1]"))
         })?;
         Self::new(a)
     }
@@ -173,16 +176,16 @@ impl Restitution {
                 let start = Self::parse(parts[0])?.0;
                 let stop = Self::parse(parts[2])?.0;
                 let step = parse_rational(parts[1]).ok_or_else(|| {
-                    SonineError::invalid(
+                    ParameterError::new(
                         "alpha",
                         format!("range step '{}' is not a number", parts[1]),
                     )
                 })?;
                 if step <= RBig::ZERO {
-                    return Err(SonineError::invalid("alpha", "range step must be positive"));
+                    return Err(ParameterError::new("alpha", "range step must be positive"));
                 }
                 if start > stop {
-                    return Err(SonineError::invalid(
+                    return Err(ParameterError::new(
                         "alpha",
                         "range start must not exceed stop",
                     ));
@@ -197,7 +200,7 @@ impl Restitution {
                     values.push(Restitution(a));
                     k += 1;
                     if k > 1_000_000 {
-                        return Err(SonineError::invalid(
+                        return Err(ParameterError::new(
                             "alpha",
                             "range has more than 10^6 points",
                         ));
@@ -205,7 +208,7 @@ impl Restitution {
                 }
                 Ok(values)
             }
-            _ => Err(SonineError::invalid(
+            _ => Err(ParameterError::new(
                 "alpha",
                 format!("'{text}' is neither a comma list nor start:step:stop"),
             )),
@@ -244,7 +247,7 @@ impl Truncation {
     /// A truncation, checked to be `>= 2` (there is no unknown below `a_2`).
     pub fn new(order: usize) -> Result<Self> {
         if !(2..=MAX_ORDER).contains(&order) {
-            return Err(SonineError::invalid(
+            return Err(ParameterError::new(
                 "order",
                 format!(
                     "the truncation order must lie in 2..={MAX_ORDER} (a_2 is the first unknown), got {order}"
@@ -300,7 +303,7 @@ mod tests {
 }
 
 impl TryFrom<u32> for Dimension {
-    type Error = SonineError;
+    type Error = ParameterError;
     /// A whole dimension ([`Dimension::integer`]).
     fn try_from(d: u32) -> Result<Self> {
         Dimension::integer(d)
@@ -308,7 +311,7 @@ impl TryFrom<u32> for Dimension {
 }
 
 impl std::str::FromStr for Dimension {
-    type Err = SonineError;
+    type Err = ParameterError;
     /// `3`, `2`, `5/2`, ... ([`Dimension::parse`]).
     fn from_str(text: &str) -> Result<Self> {
         Dimension::parse(text)
@@ -316,14 +319,14 @@ impl std::str::FromStr for Dimension {
 }
 
 impl TryFrom<&str> for Dimension {
-    type Error = SonineError;
+    type Error = ParameterError;
     fn try_from(text: &str) -> Result<Self> {
         Dimension::parse(text)
     }
 }
 
 impl TryFrom<f64> for Restitution {
-    type Error = SonineError;
+    type Error = ParameterError;
     /// The exact binary value of the `f64` ([`Restitution::from_f64`]; `0.5` is 1/2, but `0.3`
     /// is the double nearest 3/10 — pass `"0.3"` for the decimal).
     fn try_from(alpha: f64) -> Result<Self> {
@@ -332,7 +335,7 @@ impl TryFrom<f64> for Restitution {
 }
 
 impl std::str::FromStr for Restitution {
-    type Err = SonineError;
+    type Err = ParameterError;
     /// A decimal or a fraction in `[0, 1]` ([`Restitution::parse`]).
     fn from_str(text: &str) -> Result<Self> {
         Restitution::parse(text)
@@ -340,7 +343,7 @@ impl std::str::FromStr for Restitution {
 }
 
 impl TryFrom<&str> for Restitution {
-    type Error = SonineError;
+    type Error = ParameterError;
     fn try_from(text: &str) -> Result<Self> {
         Restitution::parse(text)
     }

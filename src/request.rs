@@ -37,7 +37,7 @@ pub fn order(text: &str) -> Result<Truncation> {
     let order: usize = text.trim().parse().map_err(|_| {
         SonineError::invalid("order", format!("'{text}' is not a whole number >= 2"))
     })?;
-    Truncation::new(order)
+    Ok(Truncation::new(order)?)
 }
 
 /// The method named `name` with its settings; a setting of another method is an error, not

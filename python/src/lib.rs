@@ -10,11 +10,11 @@ use sonine::request::{SolveRequest, SolveRows};
 use sonine::{Dimension, Restitution, SonineError};
 
 fn to_py(error: SonineError) -> PyErr {
-    match error {
-        SonineError::Io { .. } => PyIOError::new_err(error.to_string()),
+    match &error {
+        SonineError::Output(_) => PyIOError::new_err(error.to_string()),
         // the command line's message, flag included
-        SonineError::InvalidParameter { flag, message } => {
-            PyValueError::new_err(format!("--{flag}: {message}"))
+        SonineError::InvalidParameter(p) => {
+            PyValueError::new_err(format!("--{}: {}", p.parameter, p.message))
         }
         other => PyValueError::new_err(other.to_string()),
     }

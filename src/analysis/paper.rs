@@ -209,7 +209,7 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
             .remove(0);
         let d = s
             .derived
-            .ok_or_else(|| crate::error::SonineError::Newton("heated branch lost".into()))?;
+            .ok_or_else(|| crate::error::SolveError::Numerical("heated branch lost".into()))?;
         Ok((d.gamma_ratio, d.omega_ratio))
     };
     let point8 = Restitution::parse("0.8")?;

@@ -2,7 +2,7 @@
 //! with the condition number of the Newton Jacobian, the residual, the estimated digits and the
 //! measured difference between the two precisions.
 
-use crate::error::{Result, SonineError};
+use crate::error::Result;
 use crate::expansion::collision::CollisionTensor;
 use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::params::{Dimension, Restitution};
@@ -109,7 +109,7 @@ fn condition(
     let n = j.len();
     let sv = Mat::from_fn(n, n, |a, b| j[a][b])
         .singular_values()
-        .map_err(|err| SonineError::Newton(format!("SVD failed: {err:?}")))?;
+        .map_err(|err| crate::error::SolveError::Numerical(format!("SVD failed: {err:?}")))?;
     let (max, min) = sv.iter().fold((0.0f64, f64::INFINITY), |(hi, lo), v| {
         (hi.max(*v), lo.min(*v))
     });

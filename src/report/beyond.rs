@@ -2,9 +2,10 @@
 
 use crate::analysis::beyond::{Beyond, agrees};
 use crate::dsmc::Estimate;
-use crate::error::{Result, SonineError};
+use crate::error::Result;
 use crate::numeric::format::format_float;
 use crate::report::cell;
+use crate::report::flush;
 use crate::report::plot_error;
 use std::io::Write;
 
@@ -40,10 +41,7 @@ impl Beyond {
             });
             w.write_record(record)?;
         }
-        w.flush().map_err(|source| SonineError::Io {
-            path: "<beyond>".into(),
-            source,
-        })
+        flush(w, "<beyond>")
     }
 
     /// SVG: `a_2(alpha)` and `a_3(alpha)`: the tail basis and the paper as curves, the best

@@ -1,10 +1,11 @@
 //! The CSV of [`crate::analysis::compare`] (`tables/compare_*.csv`).
 
 use crate::analysis::compare::Comparison;
-use crate::error::{Result, SonineError};
+use crate::error::Result;
 use crate::expansion::equations::Scheme;
 use crate::numeric::format::format_float;
 use crate::report::cell;
+use crate::report::flush;
 use std::io::Write;
 
 impl Comparison {
@@ -32,9 +33,6 @@ impl Comparison {
             record.extend(v.cells());
             w.write_record(record)?;
         }
-        w.flush().map_err(|source| SonineError::Io {
-            path: "<compare>".into(),
-            source,
-        })
+        flush(w, "<compare>")
     }
 }

@@ -2,11 +2,12 @@
 //! (`tables/convergence_*`) and the truncation-order study (`tables/orders_*`).
 
 use crate::analysis::convergence::{MethodPoint, MethodStudy, OrderStudy, STUDY_COEFFICIENTS};
-use crate::error::{Result, SonineError};
+use crate::error::Result;
 use crate::expansion::equations::Scheme;
 use crate::method::Method;
 use crate::numeric::format::format_float;
 use crate::report::cell;
+use crate::report::flush;
 use crate::report::plot_error;
 use crate::solve::Solution;
 use std::io::Write;
@@ -45,10 +46,7 @@ impl MethodStudy {
             }
             w.write_record(record)?;
         }
-        w.flush().map_err(|source| SonineError::Io {
-            path: "<convergence>".into(),
-            source,
-        })
+        flush(w, "<convergence>")
     }
 
     /// The summary as CSV: per method the cheapest setting reaching `1e-6`, `1e-9`, `1e-12` on
@@ -108,10 +106,7 @@ impl MethodStudy {
                 .map(|p| format!("{:.6e}", p.seconds))
                 .unwrap_or_default(),
         ])?;
-        w.flush().map_err(|source| SonineError::Io {
-            path: "<summary>".into(),
-            source,
-        })
+        flush(w, "<summary>")
     }
 
     /// SVG plot: worst `a_p` error and tensor error against build time, log-log (errors that
@@ -296,10 +291,7 @@ impl OrderStudy {
                 }
             }
         }
-        w.flush().map_err(|source| SonineError::Io {
-            path: "<convergence>".into(),
-            source,
-        })
+        flush(w, "<convergence>")
     }
 
     /// SVG: `a_2` against `N`, one curve per alpha, linear and nonlinear side by side (the

@@ -1,10 +1,11 @@
 //! The CSV and figure of [`crate::analysis::cumulants`] (`tables/cumulants_*`).
 
 use crate::analysis::cumulants::{CumulantTable, TABLE_ORDERS};
-use crate::error::{Result, SonineError};
+use crate::error::Result;
 use crate::expansion::equations::State;
 use crate::params::Dimension;
 use crate::report::cell;
+use crate::report::flush;
 use crate::report::plot_error;
 use std::io::Write;
 use std::path::Path;
@@ -19,10 +20,7 @@ impl CumulantTable {
             record.extend(cells.iter().map(|c| cell(*c)));
             writer.write_record(record)?;
         }
-        writer.flush().map_err(|source| SonineError::Io {
-            path: "<table>".into(),
-            source,
-        })
+        flush(writer, "<table>")
     }
 
     /// The paper's Fig. 1 (cooling) or Fig. 2 (heated) extended: `a_2` against alpha, the

@@ -2,8 +2,9 @@
 
 use crate::analysis::distribution::Profile;
 use crate::dsmc::DsmcResult;
-use crate::error::{Result, SonineError};
+use crate::error::Result;
 use crate::numeric::format::format_float;
+use crate::report::flush;
 use crate::report::plot_error;
 use std::io::Write;
 
@@ -34,10 +35,7 @@ impl Profile {
                 self.tail_log(*c).map(format_float).unwrap_or_default(),
             ])?;
         }
-        w.flush().map_err(|source| SonineError::Io {
-            path: "<stdout>".into(),
-            source,
-        })
+        flush(w, "<stdout>")
     }
 
     /// SVG: `f / phi` on a log scale against `c`, the bulk and the onset of the tail

@@ -1,8 +1,9 @@
 //! The CSVs of a DSMC run ([`crate::dsmc::DsmcResult`]): its estimates and its speed histogram.
 
 use crate::dsmc::{DsmcResult, Estimate};
-use crate::error::{Result, SonineError};
+use crate::error::Result;
 use crate::numeric::format::format_float;
+use crate::report::flush;
 use std::io::Write;
 
 impl DsmcResult {
@@ -25,10 +26,7 @@ impl DsmcResult {
                 },
             ])?;
         }
-        w.flush().map_err(|source| SonineError::Io {
-            path: "<histogram>".into(),
-            source,
-        })
+        flush(w, "<histogram>")
     }
 
     /// CSV like `sonine solve`: one row with `a2, a2_err, a3, a3_err, a4, a4_err`,
@@ -80,9 +78,6 @@ impl DsmcResult {
         record.push(self.collisions.to_string());
         record.push(format!("{:.3}", self.seconds));
         w.write_record(record)?;
-        w.flush().map_err(|source| SonineError::Io {
-            path: "<stdout>".into(),
-            source,
-        })
+        flush(w, "<stdout>")
     }
 }

@@ -15,17 +15,14 @@ pub struct OutputFile {
 }
 
 fn io_error(path: &Path) -> impl Fn(std::io::Error) -> SonineError + '_ {
-    move |source| SonineError::Io {
-        path: path.display().to_string(),
-        source,
-    }
+    move |source| SonineError::io(path.display().to_string(), source)
 }
 
 impl OutputFile {
     /// Check that `path` can be written by creating its temporary file now.
     ///
     /// # Errors
-    /// [`SonineError::Io`] naming `path` if it is a directory or its directory cannot be
+    /// [`crate::error::OutputError::Io`] naming `path` if it is a directory or its directory cannot be
     /// written.
     pub fn prepare(path: &Path) -> Result<Self> {
         let io = io_error(path);

@@ -2,6 +2,7 @@
 
 use crate::analysis::folds::FoldRow;
 use crate::error::Result;
+use crate::report::flush;
 
 /// CSV: `dim, state, order, fold_alpha, outcome` (`fold_alpha` to 10 decimals, empty where no
 /// fold was located).
@@ -23,8 +24,5 @@ pub fn write_fold_table<W: std::io::Write>(rows: &[FoldRow], out: W) -> Result<(
             outcome,
         ])?;
     }
-    w.flush().map_err(|source| crate::error::SonineError::Io {
-        path: "<folds>".into(),
-        source,
-    })
+    flush(w, "<folds>")
 }

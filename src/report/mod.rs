@@ -19,7 +19,7 @@ pub mod stability;
 mod tables;
 pub mod tail;
 
-use crate::error::SonineError;
+use crate::error::{Result, SonineError};
 use crate::numeric::format::format_float;
 use std::path::Path;
 
@@ -36,10 +36,12 @@ pub(crate) fn cell(x: Option<f64>) -> String {
     x.map(format_float).unwrap_or_default()
 }
 
+/// Flush a CSV writer; a failure names `what` (the table: the writer does not know its path).
+pub(crate) fn flush<W: std::io::Write>(mut w: csv::Writer<W>, what: &str) -> Result<()> {
+    w.flush().map_err(|source| SonineError::io(what, source))
+}
+
 /// The error for a failed plot into `path` (plotters reports its errors as text).
 pub(crate) fn plot_error(path: &Path) -> impl Fn(String) -> SonineError + '_ {
-    move |e| SonineError::Io {
-        path: path.display().to_string(),
-        source: std::io::Error::other(e),
-    }
+    move |e| SonineError::io(path.display().to_string(), std::io::Error::other(e))
 }

@@ -9,10 +9,7 @@ pub fn write_report<W: std::io::Write>(
     csv_format: bool,
     mut out: W,
 ) -> crate::error::Result<()> {
-    let io = |source| crate::error::SonineError::Io {
-        path: "<stdout>".into(),
-        source,
-    };
+    let io = |source| crate::error::SonineError::io("<stdout>", source);
     if csv_format {
         let mut w = csv::Writer::from_writer(out);
         w.write_record([

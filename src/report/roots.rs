@@ -2,6 +2,7 @@
 
 use crate::error::Result;
 use crate::numeric::format::format_float;
+use crate::report::flush;
 use crate::solve::roots::RootSearch;
 use std::io::Write;
 
@@ -31,9 +32,6 @@ impl RootSearch {
             record.extend(r.x.iter().map(|v| format_float(*v)));
             w.write_record(record)?;
         }
-        w.flush().map_err(|source| crate::error::SonineError::Io {
-            path: "<roots>".into(),
-            source,
-        })
+        flush(w, "<roots>")
     }
 }

@@ -1,8 +1,9 @@
 //! The rows of `sonine solve`: one CSV record per solved alpha, with its provenance.
 
-use crate::error::{Result, SonineError};
+use crate::error::Result;
 use crate::numeric::format::format_float;
 use crate::report::cell;
+use crate::report::flush;
 use crate::solve::{Expansion, Solution};
 use std::io::Write;
 
@@ -86,8 +87,5 @@ pub fn write_solutions<W: Write>(
     for s in solutions {
         writer.write_record(solution_record(expansion, s))?;
     }
-    writer.flush().map_err(|source| SonineError::Io {
-        path: "<stdout>".into(),
-        source,
-    })
+    flush(writer, "<stdout>")
 }

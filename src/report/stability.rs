@@ -1,8 +1,9 @@
 //! The CSV of [`crate::analysis::stability`] (`tables/stability.csv`).
 
 use crate::analysis::stability::StabilityRow;
-use crate::error::{Result, SonineError};
+use crate::error::Result;
 use crate::report::cell;
+use crate::report::flush;
 use std::io::Write;
 
 /// The report as CSV.
@@ -48,8 +49,5 @@ pub fn write<W: Write>(rows: &[StabilityRow], out: W) -> Result<()> {
             format!("{:.6e}", r.seconds),
         ])?;
     }
-    w.flush().map_err(|source| SonineError::Io {
-        path: "<stability>".into(),
-        source,
-    })
+    flush(w, "<stability>")
 }

@@ -97,16 +97,12 @@ pub fn order_stem(dim: &Dimension, state: State) -> String {
 /// Compute and write every table into `dir` (and, with `plots`, the figures into
 /// `dir/figures`); returns the paths written.
 pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
-    std::fs::create_dir_all(dir).map_err(|source| SonineError::Io {
-        path: dir.display().to_string(),
-        source,
-    })?;
+    std::fs::create_dir_all(dir)
+        .map_err(|source| SonineError::io(dir.display().to_string(), source))?;
     let mut written = Vec::new();
     let figures = dir.join("figures");
-    std::fs::create_dir_all(&figures).map_err(|source| SonineError::Io {
-        path: figures.display().to_string(),
-        source,
-    })?;
+    std::fs::create_dir_all(&figures)
+        .map_err(|source| SonineError::io(figures.display().to_string(), source))?;
     // per (d, state) the cumulant table's study and the truncation-order study, the
     // comparison a view of the latter: each (scheme, order, alpha) solved once
     let mut comparisons = Vec::new();

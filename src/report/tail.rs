@@ -1,10 +1,11 @@
 //! CSV rows and the order plot of the tail-adapted basis.
 
-use crate::error::{Result, SonineError};
+use crate::error::Result;
 use crate::expansion::derived::temperature_ratio;
 use crate::expansion::equations::State;
 use crate::numeric::format::format_float;
 use crate::report::cell;
+use crate::report::flush;
 use crate::report::plot_error;
 use crate::tail::{TAIL_SONINE, TailExpansion, TailSolution};
 use std::io::Write;
@@ -70,14 +71,6 @@ pub fn solution_record(expansion: &TailExpansion, s: &TailSolution) -> Vec<Strin
     record.push(cell(expansion.tail_coefficient(s)));
     record.extend(values(s.errors().as_deref()));
     record
-}
-
-fn flush<W: Write>(w: csv::Writer<W>, what: &str) -> Result<()> {
-    let mut w = w;
-    w.flush().map_err(|source| SonineError::Io {
-        path: what.into(),
-        source,
-    })
 }
 
 /// Write the rows of `sonine solve --basis tail`.

@@ -3,7 +3,7 @@
 //! the adaptive choice of that arithmetic.
 
 use super::*;
-use crate::error::{Result, SonineError};
+use crate::error::{Result, SolveError, SonineError};
 use crate::expansion::equations::MomentEquations;
 use crate::numeric::dense::Lu;
 use crate::numeric::poly::Scalar;
@@ -127,9 +127,9 @@ pub(super) fn assess<T: Scalar>(
     let from_f64 = |v: f64| T::from_rational(&RBig::try_from(v).unwrap_or(RBig::ZERO));
     let mut xd: Vec<T> = x.iter().map(|v| from_f64(*v)).collect();
     let singular = || {
-        SonineError::Newton(format!(
+        SonineError::from(SolveError::Newton(format!(
             "singular Jacobian in extended precision at alpha = {alpha}"
-        ))
+        )))
     };
     let step = |xd: &[T]| -> Result<(Vec<T>, Lu<T>)> {
         let lu = Lu::factor(eq.jacobian(xd)).ok_or_else(singular)?;
@@ -149,9 +149,10 @@ pub(super) fn assess<T: Scalar>(
             }
             iterations += 1;
             if !largest.is_finite() {
-                return Err(SonineError::Newton(format!(
+                return Err(SolveError::Newton(format!(
                     "Newton in extended precision diverged at alpha = {alpha}"
-                )));
+                ))
+                .into());
             }
             let scale = xd.iter().map(Scalar::magnitude).fold(0.0, f64::max);
             // converged, or at the rounding floor (steps no longer shrink)

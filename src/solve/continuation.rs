@@ -2,7 +2,7 @@
 //! `alpha = 1` down, and the row of each requested alpha.
 
 use super::*;
-use crate::error::{Result, SonineError};
+use crate::error::{Result, SolveError};
 use crate::expansion::collision::{CollisionMoments, CollisionTensor};
 use crate::expansion::derived::Derived;
 use crate::expansion::equations::{MomentEquations, RightHandSides, Scheme, State};
@@ -295,7 +295,9 @@ impl Continuation {
             });
         }
         out.into_iter()
-            .map(|s| s.ok_or_else(|| SonineError::Newton("continuation skipped a point".into())))
+            .map(|s| {
+                s.ok_or_else(|| SolveError::Numerical("continuation skipped a point".into()).into())
+            })
             .collect()
     }
 }

@@ -14,7 +14,7 @@
 //! argmin has no Newton method for square systems (its Gauss–Newton forms `J^T J`, squaring
 //! the condition number), hence `NewtonRaphson` here.
 
-use crate::error::{Result, SonineError};
+use crate::error::{Result, SolveError, SonineError};
 use crate::expansion::collision::CollisionTensor;
 use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::method::{BuiltMoments, Method};
@@ -158,7 +158,7 @@ impl Expansion {
     {
         let mut rows = self.solve(&[alpha.try_into()?])?;
         rows.pop()
-            .ok_or_else(|| SonineError::Newton("no row was produced".into()))
+            .ok_or_else(|| SolveError::Numerical("no row was produced".into()).into())
     }
 
     /// The expansion of order `order` with the exact method in `f64` (the default setting).

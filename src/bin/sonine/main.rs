@@ -3,9 +3,9 @@
 //! and empty coefficients in those rows); 1 anything else (I/O).
 
 use clap::{Parser, Subcommand};
+use sonine::Dimension;
 use sonine::expansion::equations::State;
 use sonine::tail::TailExpansion;
-use sonine::{Dimension, SonineError};
 use std::process::ExitCode;
 
 mod compare;
@@ -153,17 +153,15 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
 fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(code) => code,
-        Err(error) => {
-            match &error {
-                SonineError::InvalidParameter { flag, message } => {
-                    eprintln!("sonine: --{flag}: {message}")
-                }
-                other => eprintln!("sonine: {other}"),
+        Err(error) => match error.parameter() {
+            Some(p) => {
+                eprintln!("sonine: --{}: {}", p.parameter, p.message);
+                ExitCode::from(2)
             }
-            match error {
-                SonineError::InvalidParameter { .. } => ExitCode::from(2),
-                _ => ExitCode::FAILURE,
+            None => {
+                eprintln!("sonine: {error}");
+                ExitCode::FAILURE
             }
-        }
+        },
     }
 }

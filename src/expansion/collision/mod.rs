@@ -41,7 +41,7 @@
 
 mod gaussian;
 
-use crate::error::{Result, SonineError};
+use crate::error::TensorError;
 use crate::expansion::basis::SonineBasis;
 use crate::numeric::pochhammer::factorial;
 use crate::numeric::poly::{AlphaPoly, AlphaPowers, Scalar};
@@ -317,28 +317,34 @@ impl CollisionTensor {
 
     /// `M_p[k][l] / K_d` as a polynomial in alpha, for even `p` in `2..=2N` and `k, l` in
     /// `{0, 2, .., N}`.
-    pub fn entry(&self, p: usize, k: usize, l: usize) -> Result<&AlphaPoly> {
+    ///
+    /// # Errors
+    ///
+    /// [`TensorError::OutsideTensor`] for indices outside the tensor,
+    /// [`TensorError::MissingEntry`] for an entry its scope did not build.
+    pub fn entry(&self, p: usize, k: usize, l: usize) -> Result<&AlphaPoly, TensorError> {
         let order = self.truncation.order();
         let valid = |x: usize| x == 0 || (2..=order).contains(&x);
         if p % 2 == 1 || p < 2 || p > 2 * order || !valid(k) || !valid(l) {
-            return Err(SonineError::invalid(
-                "entry",
-                format!("M_{p}[{k}][{l}] is outside the tensor of order {order}"),
-            ));
+            return Err(TensorError::OutsideTensor { p, k, l, order });
         }
         let n = self.truncation.unknowns() + 1;
         self.entries[p / 2 - 1][position(k) * n + position(l)]
             .as_ref()
-            .ok_or(SonineError::MissingEntry { p, k, l })
+            .ok_or(TensorError::MissingEntry { p, k, l })
     }
 
     /// `M_2[k][l] / (K_d (1 - alpha^2))`.
-    pub fn cooling_entry(&self, k: usize, l: usize) -> Result<&AlphaPoly> {
+    ///
+    /// # Errors
+    ///
+    /// As [`CollisionTensor::entry`].
+    pub fn cooling_entry(&self, k: usize, l: usize) -> Result<&AlphaPoly, TensorError> {
         self.entry(2, k, l)?;
         let n = self.truncation.unknowns() + 1;
         self.cooling[position(k) * n + position(l)]
             .as_ref()
-            .ok_or(SonineError::MissingEntry { p: 2, k, l })
+            .ok_or(TensorError::MissingEntry { p: 2, k, l })
     }
 
     /// The tensor at one alpha, every entry evaluated exactly and converted to `T` once.
