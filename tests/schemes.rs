@@ -320,3 +320,28 @@ fn folds_are_located_exactly_and_independently_of_the_grid() {
         );
     }
 }
+
+/// A Newton solve that fails says why (argmin's error or the iteration limit), where the CSV
+/// keeps its label: N = 8 from a 2-node quadrature tensor (far from exact, no root near the
+/// linear start) at alpha = 0.
+#[test]
+fn a_failed_newton_solve_keeps_its_reason() {
+    use sonine::method::quadrature;
+    let dim = Dimension::integer(3).unwrap();
+    let alpha = Restitution::parse("0").unwrap();
+    let t = sonine::Truncation::new(8).unwrap();
+    let m = quadrature::moments(&dim, t, Scope::Quadratic, &alpha, 2).unwrap();
+    let s =
+        sonine::solve::solve_moments(&m, &dim, State::Cooling, Scheme::Nonlinear, &alpha).unwrap();
+    match &s.status {
+        Status::NotConverged { reason } => {
+            assert!(
+                reason.starts_with("no convergence in 40 iterations (residual "),
+                "{reason}"
+            )
+        }
+        other => panic!("expected a Newton failure, got {other:?}"),
+    }
+    assert_eq!(s.status.label(), "newton-failed");
+    assert!(s.coefficients().is_none() && s.digits().is_none());
+}

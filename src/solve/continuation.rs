@@ -233,7 +233,7 @@ impl Continuation {
                     self.max_iters,
                 );
                 let mut sign = None;
-                if !outcome.converged {
+                if !outcome.converged() {
                     // the f64 residual's rounding floor can lie above the tolerance at high
                     // order, or f64 Newton fail altogether (N >= 35): Newton in double-double
                     // from where f64 stalled (or from the prediction), accepted only near its
@@ -246,7 +246,7 @@ impl Continuation {
                     };
                     let dd = branch.double_double(&next)?;
                     outcome = double_double_newton(&dd, &next, start);
-                    if outcome.converged {
+                    if outcome.converged() {
                         sign = double_double_sign(&dd, &outcome.x);
                     }
                 }
@@ -254,7 +254,7 @@ impl Continuation {
                     Some(sign) => sign,
                     None => branch.determinant_sign(&equations, &next, &outcome.x)?,
                 };
-                if outcome.converged && sign == current.det_sign {
+                if outcome.converged() && sign == current.det_sign {
                     iterations = outcome.iterations;
                     previous = Some(std::mem::replace(
                         &mut current,
@@ -270,6 +270,10 @@ impl Continuation {
                 } else {
                     step = &h / RBig::from(2);
                     if step < self.min_step {
+                        let why = match &outcome.failure {
+                            Some(failure) => failure.clone(),
+                            None => "the Jacobian's determinant changed sign".to_string(),
+                        };
                         // a fold is claimed only where it is located: by Newton on the
                         // extended system (in double-double), within 0.05 below the last
                         // point followed — the same fold for every alpha grid; otherwise the
@@ -283,7 +287,11 @@ impl Continuation {
                                 .filter(|a| *a <= last + 1e-9 && *a >= last - 0.05);
                         lost = Some(match located {
                             Some(at) => Status::BranchLost { at },
-                            None => Status::NotConverged,
+                            None => Status::NotConverged {
+                                reason: format!(
+                                    "the continuation stopped below alpha = {last} ({why}) with no fold located within 0.05 below it"
+                                ),
+                            },
                         });
                         break;
                     }
@@ -316,17 +324,24 @@ pub(super) fn double_double_newton(
                 && relative_difference(&row.x, &guess) < DOUBLE_DOUBLE_NEWTON_REACH =>
         {
             NewtonOutcome {
-                converged: true,
                 iterations: row.iterations,
                 residual: 0.0,
                 x: row.x,
+                failure: None,
             }
         }
-        _ => NewtonOutcome {
+        outcome => NewtonOutcome {
             x: guess,
-            converged: false,
             iterations: 0,
             residual: f64::INFINITY,
+            failure: Some(match outcome {
+                Ok(row) if row.digits < DOUBLE_DOUBLE_NEWTON_DIGITS => format!(
+                    "double-double Newton left {:.1} digits (needs {DOUBLE_DOUBLE_NEWTON_DIGITS})",
+                    row.digits
+                ),
+                Ok(_) => "double-double Newton went to another root".to_string(),
+                Err(error) => error.to_string(),
+            }),
         },
     }
 }
@@ -373,7 +388,11 @@ pub(super) fn predict(
 /// followed (`newton-failed`).
 pub(super) fn beyond_reach(status: &Status, target: &Restitution) -> Status {
     match status {
-        Status::BranchLost { at } if target.to_f64() >= *at => Status::NotConverged,
+        Status::BranchLost { at } if target.to_f64() >= *at => Status::NotConverged {
+            reason: format!(
+                "the branch exists here (its fold is at alpha = {at:.10}) but the continuation did not follow it this far"
+            ),
+        },
         other => other.clone(),
     }
 }

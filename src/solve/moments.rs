@@ -57,10 +57,10 @@ pub(super) fn solve_moments_from(
                 Continuation::default().tolerance,
                 Continuation::default().max_iters,
             );
-            if !outcome.converged {
+            if let Some(reason) = outcome.failure {
                 return Ok(Solution::failed(
                     alpha,
-                    Status::NotConverged,
+                    Status::NotConverged { reason },
                     outcome.iterations,
                 ));
             }

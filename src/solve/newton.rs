@@ -210,12 +210,20 @@ where
 pub struct NewtonOutcome {
     /// Final iterate.
     pub x: Vec<f64>,
-    /// Whether the residual tolerance was reached.
-    pub converged: bool,
     /// Iterations taken.
     pub iterations: u64,
     /// Final max-norm of the scaled residual.
     pub residual: f64,
+    /// Why the iteration stopped short of the tolerance (`None`: converged): the iteration
+    /// limit, or argmin's error (a singular Jacobian, a residual that is not finite, ...).
+    pub failure: Option<String>,
+}
+
+impl NewtonOutcome {
+    /// Whether the residual tolerance was reached.
+    pub fn converged(&self) -> bool {
+        self.failure.is_none()
+    }
 }
 
 /// Run [`NewtonRaphson`] on `equations` from `start`.
@@ -248,18 +256,21 @@ pub fn newton_to_floor<S: SquareSystem + ?Sized>(
                 state.get_termination_reason(),
                 Some(TerminationReason::SolverConverged)
             );
+            let (iterations, residual) = (state.get_iter(), state.get_cost());
             NewtonOutcome {
                 x: state.get_param().cloned().unwrap_or(start),
-                converged,
-                iterations: state.get_iter(),
-                residual: state.get_cost(),
+                iterations,
+                residual,
+                failure: (!converged).then(|| {
+                    format!("no convergence in {iterations} iterations (residual {residual:.1e})")
+                }),
             }
         }
-        Err(_) => NewtonOutcome {
+        Err(error) => NewtonOutcome {
             x: start,
-            converged: false,
             iterations: 0,
             residual: f64::INFINITY,
+            failure: Some(error.to_string()),
         },
     }
 }

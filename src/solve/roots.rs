@@ -115,7 +115,7 @@ impl RootSearch {
         let mut roots: Vec<Root> = Vec::new();
         for start in guesses {
             let outcome = newton(&equations, start, settings.tolerance, 100);
-            if !outcome.converged {
+            if !outcome.converged() {
                 continue;
             }
             match roots.iter_mut().find(|r| distance(&r.x, &outcome.x) < 1e-8) {

@@ -12,7 +12,11 @@ pub enum Status {
     /// The linear system is singular at this alpha.
     Singular,
     /// Newton's method did not reach the tolerance.
-    NotConverged,
+    NotConverged {
+        /// Why: the iteration limit, argmin's error (a singular Jacobian, ...), or where the
+        /// continuation stopped.
+        reason: String,
+    },
     /// Continuation lost the physical branch at this alpha (above the requested one).
     BranchLost {
         /// The last alpha at which the branch was still followed.
@@ -31,7 +35,7 @@ impl Status {
         match self {
             Status::Converged => "ok".into(),
             Status::Singular => "singular".into(),
-            Status::NotConverged => "newton-failed".into(),
+            Status::NotConverged { .. } => "newton-failed".into(),
             Status::BranchLost { at } => format!("branch-lost-below-alpha={at:.10}"),
             Status::Unresolved { digits } => format!("unresolved-digits={digits:.1}"),
         }

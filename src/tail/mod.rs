@@ -301,7 +301,7 @@ impl TailExpansion {
         for order in 2..=self.order {
             let equations = TailEquations::new(self.state, &basis, &tensor, a, order, &start);
             let outcome = newton_to_floor(&equations, start.clone(), TOLERANCE, FLOOR, 60);
-            if !outcome.converged {
+            if !outcome.converged() {
                 status = Some(TailStatus::NewtonFailed { order });
                 break;
             }

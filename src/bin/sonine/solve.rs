@@ -80,7 +80,7 @@ pub(crate) fn run(
     if seen(|s| matches!(s, sonine::solve::Status::Unresolved { .. })) {
         remedies.push("an unresolved row needs a wider --precision (e.g. 256), a lower order, or (Monte Carlo) more --samples");
     }
-    if seen(|s| matches!(s, sonine::solve::Status::NotConverged)) {
+    if seen(|s| matches!(s, sonine::solve::Status::NotConverged { .. })) {
         remedies.push("newton-failed: a smaller --alpha spacing or --precision 106");
     }
     if seen(|s| matches!(s, sonine::solve::Status::Singular)) {
