@@ -92,3 +92,9 @@ pub mod prelude {
     pub use crate::solve::{Expansion, Precision, Solution, Status};
 }
 pub use params::{Dimension, Restitution, Truncation};
+
+/// The exact rationals of the API ([`dashu::rational::RBig`]: alpha, the dimension, the exact
+/// coefficients of the linear scheme), re-exported so that a caller needs no version of its own.
+pub use dashu;
+/// The double-double type of the API ([`faer::fx128`]: [`expansion::collision::CollisionTensor::at_double_double`]).
+pub use faer;
