@@ -23,7 +23,7 @@ fn run(d: u32, state: State, alpha: &str, seed: u64) -> DsmcResult {
 }
 
 fn sonine(d: u32, state: State, alpha: &str) -> Vec<f64> {
-    Expansion::exact(&Dimension::integer(d).unwrap(), state, Scheme::Nonlinear, 8)
+    Expansion::double(&Dimension::integer(d).unwrap(), state, Scheme::Nonlinear, 8)
         .unwrap()
         .solve(&[Restitution::parse(alpha).unwrap()])
         .unwrap()
@@ -81,7 +81,7 @@ fn agrees_with_the_converged_sonine_solution_at_alpha_0_9() {
             // the cooling rate of the truncated distribution
             let g = r.gamma_ratio.unwrap();
             let tensor_gamma =
-                Expansion::exact(&Dimension::integer(d).unwrap(), state, Scheme::Nonlinear, 8)
+                Expansion::double(&Dimension::integer(d).unwrap(), state, Scheme::Nonlinear, 8)
                     .unwrap()
                     .solve(&[Restitution::parse("0.9").unwrap()])
                     .unwrap()[0]
@@ -101,7 +101,7 @@ fn agrees_with_the_converged_sonine_solution_at_alpha_0_9() {
 fn heated_temperature_reaches_the_stationary_value() {
     let dim = Dimension::integer(3).unwrap();
     let r = run(3, State::Heated, "0.8", 7);
-    let gamma = Expansion::exact(&dim, State::Heated, Scheme::Nonlinear, 8)
+    let gamma = Expansion::double(&dim, State::Heated, Scheme::Nonlinear, 8)
         .unwrap()
         .solve(&[Restitution::parse("0.8").unwrap()])
         .unwrap()[0]

@@ -45,7 +45,7 @@ fn order_two_linear_is_the_paper_exactly() {
                     assert_eq!(s.status, Status::Singular);
                     continue;
                 }
-                let exact = s.exact.as_ref().expect("linear solutions are exact");
+                let exact = s.rational().expect("linear solutions are exact");
                 assert_eq!(
                     exact[0],
                     closed_forms::a2(state, dim, &s.alpha),
@@ -101,7 +101,7 @@ fn cooling_state_bounds() {
     let d3 = Dimension::integer(3).unwrap();
     let d2 = Dimension::integer(2).unwrap();
     let at_zero = linear2(&d3, State::Cooling).solve(&alphas("0")).unwrap();
-    assert_eq!(at_zero[0].exact.as_ref().unwrap()[0], r(16, 81));
+    assert_eq!(at_zero[0].rational().unwrap()[0], r(16, 81));
     let (max3, at) = max_abs_a2(&d3, State::Cooling, "0:0.001:1");
     assert!(max3 <= 0.2 && max3 > 0.19, "max |a_2| = {max3} at {at}");
     let gs_max = alphas("0:0.001:1")
@@ -124,7 +124,7 @@ fn heated_state_bounds() {
     for (d, exact, text) in [(2, r(16, 185), 0.086), (3, r(16, 241), 0.067)] {
         let dim = Dimension::integer(d).unwrap();
         let s = linear2(&dim, State::Heated).solve(&alphas("0")).unwrap();
-        assert_eq!(s[0].exact.as_ref().unwrap()[0], exact);
+        assert_eq!(s[0].rational().unwrap()[0], exact);
         let (max, at) = max_abs_a2(&dim, State::Heated, "0:0.001:1");
         assert_eq!(at, 0.0);
         assert!(

@@ -16,7 +16,8 @@ fn cubic(d: u32, state: State, alpha: &Restitution) -> [RBig; 4] {
         Truncation::new(2).unwrap(),
         Scope::Quadratic,
     );
-    let eq = MomentEquations::<RBig>::exact(&tensor, state, Scheme::Nonlinear, alpha).unwrap();
+    let eq =
+        MomentEquations::<RBig>::from_tensor(&tensor, state, Scheme::Nonlinear, alpha).unwrap();
     let value = |x: i64| eq.residual(&[RBig::from(x)])[0].clone();
     let (m1, z, p1, p2) = (value(-1), value(0), value(1), value(2));
     let c2 = (&p1 + &m1) / RBig::from(2) - &z;

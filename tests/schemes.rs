@@ -44,9 +44,13 @@ fn nonlinear_residuals_are_below_1e_12_exactly() {
                         );
                     }
                     let Some(x) = &s.coefficients else { continue };
-                    let exact =
-                        MomentEquations::<RBig>::exact(&tensor, state, Scheme::Nonlinear, &s.alpha)
-                            .unwrap();
+                    let exact = MomentEquations::<RBig>::from_tensor(
+                        &tensor,
+                        state,
+                        Scheme::Nonlinear,
+                        &s.alpha,
+                    )
+                    .unwrap();
                     let x_exact: Vec<RBig> =
                         x.iter().map(|v| RBig::try_from(*v).unwrap()).collect();
                     for r in exact.residual(&x_exact) {
@@ -123,7 +127,8 @@ fn exact_linear_solve_matches_faer() {
                     .unwrap()
                     .remove(0);
                 let eq =
-                    MomentEquations::<f64>::exact(&tensor, state, Scheme::Linear, &alpha).unwrap();
+                    MomentEquations::<f64>::from_tensor(&tensor, state, Scheme::Linear, &alpha)
+                        .unwrap();
                 let (r0, j0) = eq.linearization();
                 let n = r0.len();
                 let j = Mat::from_fn(n, n, |i, k| j0[i][k]);
@@ -158,8 +163,9 @@ fn order_two_nonlinear_is_the_physical_root_of_the_cubic() {
                     .solve_with(&tensor, std::slice::from_ref(&alpha))
                     .unwrap()
                     .remove(0);
-                let eq = MomentEquations::<RBig>::exact(&tensor, state, Scheme::Nonlinear, &alpha)
-                    .unwrap();
+                let eq =
+                    MomentEquations::<RBig>::from_tensor(&tensor, state, Scheme::Nonlinear, &alpha)
+                        .unwrap();
                 let value = |x: i64| eq.residual(&[RBig::from(x)])[0].clone();
                 let (m1, z, p1, p2) = (value(-1), value(0), value(1), value(2));
                 let six = RBig::from(6);
@@ -258,7 +264,8 @@ fn cooling_branch_loss_is_reported_and_is_a_fold() {
             .remove(0);
         let x = s.coefficients.expect("on the branch above the fold");
         let eq =
-            MomentEquations::<f64>::exact(&tensor, State::Cooling, Scheme::Nonlinear, &a).unwrap();
+            MomentEquations::<f64>::from_tensor(&tensor, State::Cooling, Scheme::Nonlinear, &a)
+                .unwrap();
         let j = eq.jacobian(&x);
         let n = j.len();
         let m = Mat::from_fn(n, n, |i, k| j[i][k]);
@@ -286,7 +293,7 @@ fn cooling_branch_loss_is_reported_and_is_a_fold() {
 fn folds_are_located_exactly_and_independently_of_the_grid() {
     for (d, order) in [(3u32, 6usize), (2, 8)] {
         let dim = Dimension::integer(d).unwrap();
-        let e = Expansion::exact(&dim, State::Cooling, Scheme::Nonlinear, order).unwrap();
+        let e = Expansion::double(&dim, State::Cooling, Scheme::Nonlinear, order).unwrap();
         let fold = |grid: &str| match e.solve(&Restitution::parse_list(grid).unwrap()).unwrap()[0]
             .status
         {
@@ -302,9 +309,10 @@ fn folds_are_located_exactly_and_independently_of_the_grid() {
                 .coefficients
                 .clone()
                 .unwrap();
-            let j = MomentEquations::<f64>::exact(&tensor, State::Cooling, Scheme::Nonlinear, &r)
-                .unwrap()
-                .jacobian(&x);
+            let j =
+                MomentEquations::<f64>::from_tensor(&tensor, State::Cooling, Scheme::Nonlinear, &r)
+                    .unwrap()
+                    .jacobian(&x);
             let n = j.len();
             let s = faer::Mat::from_fn(n, n, |i, k| j[i][k])
                 .singular_values()

@@ -104,7 +104,7 @@ fn perfectly_inelastic() {
         .solve(std::slice::from_ref(&zero))
         .unwrap();
     assert_eq!(
-        lin[0].exact.as_ref().unwrap()[0],
+        lin[0].rational().unwrap()[0],
         RBig::from_parts(16.into(), 241u8.into())
     );
     for order in [2, 5, 8] {
@@ -140,7 +140,7 @@ fn hard_rods() {
         .unwrap();
     assert_eq!(lin[2].status, Status::Singular);
     assert_eq!(
-        lin[0].exact.as_ref().unwrap()[0],
+        lin[0].rational().unwrap()[0],
         closed_forms::a2(State::Cooling, &rods, &grid[0])
     );
     assert!((lin[1].coefficients.as_ref().unwrap()[0] + 16.0 / 63.0).abs() < 1e-5);
@@ -150,9 +150,13 @@ fn hard_rods() {
     for s in &non {
         assert!(s.converged(), "{:?}", s.status);
         let tensor = CollisionTensor::build(&rods, Truncation::new(3).unwrap(), Scope::Quadratic);
-        let eq =
-            MomentEquations::<RBig>::exact(&tensor, State::Cooling, Scheme::Nonlinear, &s.alpha)
-                .unwrap();
+        let eq = MomentEquations::<RBig>::from_tensor(
+            &tensor,
+            State::Cooling,
+            Scheme::Nonlinear,
+            &s.alpha,
+        )
+        .unwrap();
         let x: Vec<RBig> = s
             .coefficients
             .as_ref()
@@ -177,7 +181,7 @@ fn large_dimension() {
         .solve(std::slice::from_ref(&half))
         .unwrap();
     assert_eq!(
-        lin[0].exact.as_ref().unwrap()[0],
+        lin[0].rational().unwrap()[0],
         closed_forms::a2(State::Cooling, &d20, &half)
     );
     for state in [State::Cooling, State::Heated] {

@@ -68,7 +68,7 @@ fn solve(
             SolveRows::Sonine(_, solutions) => solutions
                 .iter()
                 .map(|s| {
-                    s.exact.as_ref().map(|a| {
+                    s.rational().map(|a| {
                         a.iter()
                             .map(|r| (r.numerator().to_string(), r.denominator().to_string()))
                             .collect()

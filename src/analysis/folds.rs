@@ -27,7 +27,7 @@ pub fn fold_table(
     let mut rows = Vec::new();
     for dim in dims {
         for order in orders.clone() {
-            let e = crate::solve::Expansion::exact(dim, State::Cooling, Scheme::Nonlinear, order)?;
+            let e = crate::solve::Expansion::double(dim, State::Cooling, Scheme::Nonlinear, order)?;
             let status = e.solve(&zero)?.remove(0).status;
             rows.push(FoldRow {
                 dim: dim.clone(),

@@ -83,7 +83,7 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
         };
         Ok((v.estimate, how))
     };
-    let expansion = Expansion::exact;
+    let expansion = Expansion::double;
     let fixed = |n: usize| move |x: f64| format!("{x:.n$}");
     let mut lines = Vec::new();
 

@@ -48,7 +48,7 @@ fn case(
 ) -> StabilityCase {
     StabilityCase {
         name,
-        expansion: Expansion::exact(
+        expansion: Expansion::double(
             &Dimension::parse(d).expect("case dimension"),
             state,
             scheme,
@@ -104,7 +104,7 @@ fn condition(
     let Some(x) = &s.coefficients else {
         return Ok(None);
     };
-    let eq = MomentEquations::<f64>::exact(tensor, e.state(), e.scheme(), alpha)?;
+    let eq = MomentEquations::<f64>::from_tensor(tensor, e.state(), e.scheme(), alpha)?;
     let j = eq.jacobian(x);
     let n = j.len();
     let sv = Mat::from_fn(n, n, |a, b| j[a][b])

@@ -172,7 +172,7 @@ impl RightHandSides {
 
 impl<T: Scalar> MomentEquations<T> {
     /// The equations of `state` in `scheme` from the exact tensor evaluated at `alpha`.
-    pub fn exact(
+    pub fn from_tensor(
         tensor: &CollisionTensor,
         state: State,
         scheme: Scheme,

@@ -34,7 +34,7 @@ pub fn table_alphas() -> Vec<Restitution> {
 /// alpha = 0.5, Monte Carlo seed 1.
 pub fn convergence_case() -> (Expansion, Restitution) {
     (
-        Expansion::exact(
+        Expansion::double(
             &Dimension::integer(3).expect("3 is a valid dimension"),
             State::Cooling,
             Scheme::Linear,

@@ -85,7 +85,7 @@ impl Continuation {
             )),
             residual: Some(max_norm(&equations.residual(&assessed.x))),
             coefficients: Some(assessed.x),
-            exact: None,
+            rational: None,
             iterations: iterations + assessed.iterations,
             errors: Some(assessed.errors),
             digits: Some(assessed.digits),

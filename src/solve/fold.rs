@@ -41,7 +41,7 @@ fn equations<T: Scalar>(
     state: State,
     alpha: f64,
 ) -> Result<MomentEquations<T>> {
-    MomentEquations::<T>::exact(
+    MomentEquations::<T>::from_tensor(
         tensor,
         state,
         Scheme::Nonlinear,

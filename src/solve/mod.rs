@@ -161,8 +161,9 @@ impl Expansion {
             .ok_or_else(|| SolveError::Numerical("no row was produced".into()).into())
     }
 
-    /// The expansion of order `order` with the exact method in `f64` (the default setting).
-    pub fn exact(dim: &Dimension, state: State, scheme: Scheme, order: usize) -> Result<Self> {
+    /// The expansion of order `order` in `scheme` with the exact tensor, solved in `f64`
+    /// ([`Precision::Double`]; [`Expansion::new`] defaults to the adaptive precision).
+    pub fn double(dim: &Dimension, state: State, scheme: Scheme, order: usize) -> Result<Self> {
         Ok(Expansion {
             dim: dim.clone(),
             state,
@@ -221,8 +222,12 @@ impl Expansion {
                             solution.digits =
                                 solution.errors.as_ref().map(|e| fewest_digits(e, &x));
                         } else if let Some(exact) = &exact {
-                            let checked =
-                                MomentEquations::<fx128>::exact(exact, self.state, self.scheme, a)?;
+                            let checked = MomentEquations::<fx128>::from_tensor(
+                                exact,
+                                self.state,
+                                self.scheme,
+                                a,
+                            )?;
                             let assessed = assess(&checked, a, &x, 106, false)?;
                             solution.digits = Some(assessed.digits);
                             solution.errors = Some(assessed.errors);

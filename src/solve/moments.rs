@@ -73,7 +73,7 @@ pub(super) fn solve_moments_from(
         residual: Some(max_norm(&equations.residual(&x))),
         derived: Some(Derived::of(&equations, &x, dim, alpha)),
         coefficients: Some(x),
-        exact: None,
+        rational: None,
         iterations,
         errors: None,
         digits: None,
@@ -119,7 +119,7 @@ pub fn solve_linear(
     state: State,
     alpha: &Restitution,
 ) -> Result<Solution> {
-    let exact_eq = MomentEquations::<RBig>::exact(tensor, state, Scheme::Linear, alpha)?;
+    let exact_eq = MomentEquations::<RBig>::from_tensor(tensor, state, Scheme::Linear, alpha)?;
     let (r0, j0) = exact_eq.linearization();
     let rhs: Vec<RBig> = r0.into_iter().map(|r| -r).collect();
     let Some(exact) = solve_dense(j0, rhs) else {
@@ -133,12 +133,12 @@ pub fn solve_linear(
         to_f64(&exact_eq.gamma_ratio(&exact)),
         to_f64(&exact_eq.omega_ratio(&exact)),
     );
-    let float_eq = MomentEquations::<f64>::exact(tensor, state, Scheme::Linear, alpha)?;
+    let float_eq = MomentEquations::<f64>::from_tensor(tensor, state, Scheme::Linear, alpha)?;
     let residual = max_norm(&float_eq.residual(&coefficients));
     Ok(Solution {
         alpha: alpha.clone(),
         status: Status::Converged,
-        exact: Some(exact),
+        rational: Some(exact),
         derived: Some(derived),
         iterations: 0,
         residual: Some(residual),

@@ -87,11 +87,12 @@ impl RootSearch {
         seed: u64,
     ) -> Result<Self> {
         let tensor = CollisionTensor::build(dim, truncation, Scope::Quadratic);
-        let expansion = Expansion::exact(dim, state, Scheme::Nonlinear, truncation.order())?;
+        let expansion = Expansion::double(dim, state, Scheme::Nonlinear, truncation.order())?;
         let branch = expansion
             .solve_with(&tensor, std::slice::from_ref(alpha))?
             .remove(0);
-        let equations = MomentEquations::<f64>::exact(&tensor, state, Scheme::Nonlinear, alpha)?;
+        let equations =
+            MomentEquations::<f64>::from_tensor(&tensor, state, Scheme::Nonlinear, alpha)?;
         let linear = expansion_linear(&expansion)
             .solve_with(&tensor, std::slice::from_ref(alpha))?
             .remove(0);

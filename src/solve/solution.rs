@@ -51,8 +51,8 @@ pub struct Solution {
     pub status: Status,
     /// `a_2 .. a_N` (present only when converged).
     pub coefficients: Option<Vec<f64>>,
-    /// The exact rational `a_2 .. a_N` (linear scheme only).
-    pub exact: Option<Vec<RBig>>,
+    /// `a_2 .. a_N` as exact rationals (the linear scheme with the exact tensor only).
+    pub rational: Option<Vec<RBig>>,
     /// `gamma / gamma_0`, `omega / omega_0`, temperature ratio and tail coefficient, in the
     /// scheme's convention (present only when converged).
     pub derived: Option<Derived>,
@@ -83,6 +83,11 @@ impl Solution {
         self.coefficients.as_deref()
     }
 
+    /// `a_2 .. a_N` as exact rationals, for the linear scheme with the exact tensor.
+    pub fn rational(&self) -> Option<&[RBig]> {
+        self.rational.as_deref()
+    }
+
     /// The fewest correct significant digits over the coefficients, when converged.
     pub fn digits(&self) -> Option<f64> {
         self.digits
@@ -108,7 +113,7 @@ impl Solution {
             alpha: alpha.clone(),
             status,
             coefficients: None,
-            exact: None,
+            rational: None,
             derived: None,
             iterations,
             residual: None,

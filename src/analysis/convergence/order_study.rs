@@ -53,7 +53,7 @@ impl OrderStudy {
                 if order <= self.max_order {
                     rows.push(old.next().expect("a study holds every (scheme, order)"));
                 } else {
-                    let expansion = Expansion::exact(&self.dim, self.state, scheme, order)?;
+                    let expansion = Expansion::double(&self.dim, self.state, scheme, order)?;
                     rows.push((scheme, order, expansion.solve(&self.alphas)?));
                 }
             }
