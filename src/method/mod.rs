@@ -1,9 +1,9 @@
 //! How the collision moments are built, at given `d`, alpha, order and scope: exactly (the
 //! tensor of [`crate::expansion::collision`], evaluated at alpha), by Gauss quadrature
 //! ([`quadrature`]) or by Monte Carlo ([`montecarlo`]), chosen by a [`Method`]; both
-//! approximate builders integrate the same integrand of the collision frame ([`integrand`]).
+//! approximate builders integrate the same integrand of the collision frame (`integrand`).
 
-pub mod integrand;
+pub(crate) mod integrand;
 pub mod montecarlo;
 pub mod quadrature;
 

@@ -1,7 +1,7 @@
 //! The collision moments by Monte Carlo, with a standard error for every entry.
 //!
 //! Sampling `c1, c2` from the Maxwellian and `s` from the hemisphere with density `∝ g.s` (the
-//! collision rate) is, in the collision frame of [`crate::method::integrand`], sampling
+//! collision rate) is, in the collision frame of `method::integrand`, sampling
 //! `u = sqrt(E)` with `E ~ Exp(1)` (density `|u| e^{-u^2}` after the antithetic `±u` below),
 //! `v ~ N(0, 1/2)` and the perpendicular squared speeds `P1, P2 ~ Gamma((d-1)/2)` — the rate
 //! weight is absorbed exactly, so every sample's weight is one and any real `d >= 1` works.

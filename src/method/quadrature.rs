@@ -1,6 +1,6 @@
-//! The collision moments by Gauss quadrature (the rules: [`crate::numeric::gauss`]).
+//! The collision moments by Gauss quadrature (the rules: `numeric::gauss`).
 //!
-//! In the collision frame ([`crate::method::integrand`]) every average is a product of one-dimensional
+//! In the collision frame (`method::integrand`) every average is a product of one-dimensional
 //! Gaussian-type integrals, and the integrand is a polynomial in `u^2`, `v`, `P1`, `P2`
 //! (odd powers of `u` cancel between `±u`):
 //!
@@ -26,7 +26,7 @@ use crate::params::{Dimension, Restitution, Truncation};
 
 /// The three rules of the collision frame (probability measures).
 #[derive(Clone, Debug)]
-pub struct FrameRules<R> {
+pub(crate) struct FrameRules<R> {
     /// `u` with density `|u| e^{-u^2}` (signed nodes `±√t`).
     pub u: GaussRule<R>,
     /// `v` with density `e^{-v^2} / sqrt(pi)`.

@@ -1,14 +1,14 @@
 //! The numbers under everything, with no physics in them: the floating-point types
-//! ([`real`]: `f64`, double-double; `wide`: any binary width), exact rings (`scaled`:
+//! (`real`: `f64`, double-double; `wide`: any binary width), exact rings (`scaled`:
 //! `Z[1/(2m)]`; `pochhammer`: rising factorials), polynomials in alpha ([`poly`]), dense
-//! elimination in any of them (`dense`), Gauss rules accurate in the tails ([`gauss`]) and how
+//! elimination in any of them (`dense`), Gauss rules accurate in the tails (`gauss`) and how
 //! a computed number is printed (`format`).
 
 pub(crate) mod dense;
 pub(crate) mod format;
-pub mod gauss;
+pub(crate) mod gauss;
 pub(crate) mod pochhammer;
 pub mod poly;
-pub mod real;
+pub(crate) mod real;
 pub(crate) mod scaled;
 pub(crate) mod wide;

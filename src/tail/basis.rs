@@ -49,13 +49,9 @@ pub(crate) fn sonine_norm(d: f64, k: usize) -> f64 {
 
 impl TailBasis {
     /// The degree-`degree` basis of `state` with tail scale `scale` (`None`: Gaussian) in
-    /// dimension `dim >= 1`, with quadrature reaching far enough for every tensor entry.
-    pub fn new(dim: f64, state: State, scale: Option<f64>, degree: usize) -> Self {
-        Self::with_points(dim, state, scale, degree, PANEL_POINTS)
-    }
-
-    /// As [`TailBasis::new`] with `points` Gauss points per panel (the default is
-    /// [`PANEL_POINTS`]; more, to check the quadrature).
+    /// dimension `dim >= 1`, with `points` Gauss points per panel (the default is
+    /// [`PANEL_POINTS`]; more, to check the quadrature) and quadrature reaching far enough for
+    /// every tensor entry.
     pub fn with_points(
         dim: f64,
         state: State,
@@ -111,11 +107,6 @@ impl TailBasis {
     /// The degree `K`.
     pub fn degree(&self) -> usize {
         self.poly.degree()
-    }
-
-    /// The tail scale `k` of the weight (`None`: Gaussian).
-    pub fn scale(&self) -> Option<f64> {
-        self.weight.scale()
     }
 
     /// The collision moments `T_{2q}`, `q = 1..=K`, at `alpha`.
@@ -176,7 +167,7 @@ mod tests {
     #[test]
     fn the_basis_is_orthonormal() {
         for (state, scale) in [(State::Cooling, Some(5.0)), (State::Heated, Some(2.5))] {
-            let basis = TailBasis::new(3.0, state, scale, 16);
+            let basis = TailBasis::with_points(3.0, state, scale, 16, PANEL_POINTS);
             // a finer, longer rule than the one the basis was built on
             let rule = PanelRule::half_line(basis.c_max * 1.2, 2.0, 24);
             let k1 = 17;
@@ -208,7 +199,7 @@ mod tests {
     fn sonine_functionals_of_the_maxwellian() {
         // f = phi: <1> = 1, <c^2> = d/2, <c^4> = d(d+2)/4, a_k = 0
         for d in [2.0, 3.0] {
-            let basis = TailBasis::new(d, State::Cooling, Some(4.0), 12);
+            let basis = TailBasis::with_points(d, State::Cooling, Some(4.0), 12, PANEL_POINTS);
             let b = basis.maxwellian();
             let moment =
                 |n: usize| -> f64 { basis.moments[n].iter().zip(&b).map(|(m, v)| m * v).sum() };

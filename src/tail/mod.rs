@@ -9,10 +9,10 @@
 //!    w(c) = \exp\!\Big(-\frac{c^2}{(1 + c^2/c_t^2)^{(2-\gamma)/2}}\Big), $$
 //!
 //! Gaussian in the bulk and $e^{-k c^\gamma}$ far out ($\gamma = 1$ cooling, $3/2$ heated,
-//! $k = c_t^{2-\gamma}$; [`weight`]), with $P_j$ orthonormal for $w(c) c^{d-1} dc$
-//! ([`polynomials`]). The `K + 1` equations ([`equations`]) are normalization, temperature and
+//! $k = c_t^{2-\gamma}$; `weight`), with $P_j$ orthonormal for $w(c) c^{d-1} dc$
+//! (`polynomials`). The `K + 1` equations (`equations`) are normalization, temperature and
 //! the exact moment relations `eq:mu2` / `eq:rec1` for $p = 4, .., 2K$, with the collision
-//! moments $\mu_p = b^T T_p b$ by quadrature in the collision frame ([`tensor`]); Newton
+//! moments $\mu_p = b^T T_p b$ by quadrature in the collision frame (`tensor`); Newton
 //! (`solve::newton`) solves degree `K` from degree `K - 1` padded with a zero, degree 2
 //! from the Maxwellian's projection. The answer is reported as the Sonine coefficients of the
 //! computed `f`, $a_k = \langle S_k(c^2) \rangle / N_k$ (what DSMC measures), with an error
@@ -23,16 +23,15 @@
 //! coefficient of the paper's `N = 2` solution (`eq:a2`, `eq:a2h`, `eq:gamma2`), which differs
 //! from the converged one by under 1 %. At `alpha = 1` there is no tail and `w = e^{-c^2}`.
 
-pub mod basis;
-pub mod equations;
-pub mod polynomials;
-pub mod tensor;
-pub mod weight;
+mod basis;
+mod equations;
+mod polynomials;
+mod tensor;
+mod weight;
 
-pub use basis::{TAIL_SONINE, TailBasis};
-pub use equations::TailEquations;
-pub use tensor::TailTensor;
-pub use weight::TailWeight;
+use basis::TailBasis;
+pub use basis::{PANEL_POINTS, TAIL_SONINE};
+use equations::TailEquations;
 
 use crate::error::{Result, SonineError};
 use crate::expansion::derived::tail_coefficient;
@@ -227,7 +226,7 @@ impl TailExpansion {
     }
 
     /// The same with `points` Gauss points per panel of every quadrature (`4..=64`; the
-    /// default [`basis::PANEL_POINTS`]), to check that the quadrature is converged.
+    /// default [`PANEL_POINTS`]), to check that the quadrature is converged.
     ///
     /// # Errors
     /// [`SonineError::InvalidParameter`] outside `4..=64`.
@@ -279,7 +278,7 @@ impl TailExpansion {
     }
 
     /// The basis (weight, polynomials, functionals) used at `alpha`.
-    pub fn basis_at(&self, alpha: &Restitution) -> TailBasis {
+    pub(crate) fn basis_at(&self, alpha: &Restitution) -> TailBasis {
         TailBasis::with_points(
             self.dim.to_f64(),
             self.state,
@@ -347,3 +346,6 @@ impl TailExpansion {
             .and_then(|g| tail_coefficient(self.state, &self.dim, &solution.alpha, g))
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -40,11 +40,6 @@ impl TailWeight {
         }
     }
 
-    /// The tail scale `k` (`None`: Gaussian).
-    pub fn scale(&self) -> Option<f64> {
-        self.scale
-    }
-
     /// `ln w` at `x = c^2`.
     pub fn ln_w(&self, x: f64) -> f64 {
         match self.crossover {
@@ -87,8 +82,6 @@ pub struct PanelRule {
     pub nodes: Vec<f64>,
     /// Weights (with the power of `c` folded in).
     pub weights: Vec<f64>,
-    /// Panel breakpoints `0 = t_0 < t_1 < .. = c_max`.
-    pub breaks: Vec<f64>,
 }
 
 /// Panel breakpoints on `[0, c_max]`: width 0.5 up to 3, then growing by 1.25 per panel (the
@@ -135,11 +128,7 @@ impl PanelRule {
                 }
             }
         }
-        PanelRule {
-            nodes,
-            weights,
-            breaks,
-        }
+        PanelRule { nodes, weights }
     }
 
     /// `∫ g` over one panel `[lo, hi]` by `m`-point Gauss–Legendre: `(nodes, weights)`.
