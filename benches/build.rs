@@ -150,6 +150,32 @@ fn solves(c: &mut Criterion) {
     group.finish();
 }
 
+/// Beyond the build (issue 12): the N = 20 tensor at one alpha evaluated exactly into
+/// double-double (what every printed nonlinear row costs), and the nonlinear heated sweep of
+/// 101 alphas (`0:0.01:1`) and of one alpha from a tensor built once, d = 3.
+fn continuation(c: &mut Criterion) {
+    let dim = Dimension::integer(3).unwrap();
+    let expansion = Expansion::new(dim.clone(), State::Heated, 20)
+        .unwrap()
+        .with_scheme(Scheme::Nonlinear);
+    let tensor = CollisionTensor::build(&dim, expansion.truncation(), Scheme::Nonlinear.scope());
+    let mut group = c.benchmark_group("continuation_N20_d3_heated");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(20));
+    let half = Restitution::parse("0.5").unwrap();
+    group.bench_function("exact_evaluation_one_alpha", |b| {
+        b.iter(|| black_box(&tensor).at::<sonine::faer::fx128>(&half))
+    });
+    for (name, grid) in [("one_alpha_0.5", "0.5"), ("sweep_101_alphas", "0:0.01:1")] {
+        let alphas = Restitution::parse_list(grid).unwrap();
+        group.bench_function(name, |b| {
+            b.iter(|| expansion.solve_with(black_box(&tensor), &alphas).unwrap())
+        });
+    }
+    group.finish();
+}
+
 /// The tail-adapted basis: one converged row (degree 20, every degree 2..20 solved, one tensor
 /// build), and a 101-alpha sweep (`0:0.01:1`), d = 3, cooling state.
 fn tail(c: &mut Criterion) {
@@ -213,6 +239,7 @@ criterion_group!(
     high_order_build,
     numerical_builds,
     solves,
+    continuation,
     dsmc,
     table
 );

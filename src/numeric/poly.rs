@@ -8,9 +8,10 @@
 //! exactly where the equations are delicate.) No polynomial crate offers exact rational
 //! coefficients with this evaluation, hence this small module.
 
-use dashu::base::Gcd;
+use crate::numeric::real::Real;
+use dashu::base::{Gcd, UnsignedAbs};
 use dashu::integer::{IBig, UBig};
-use dashu::rational::RBig;
+use dashu::rational::{RBig, Relaxed};
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// `p(alpha) = sum_n numerators[n] alpha^n / denominator`.
@@ -20,12 +21,15 @@ pub struct AlphaPoly {
     denominator: UBig,
 }
 
-/// Powers of a rational alpha `= num/den`, shared by all the polynomials evaluated at it.
+/// Powers of a rational alpha `= num/den`, shared by all the polynomials evaluated at it, and
+/// per degree `D` the weights `num^n den^(D-n)` of a degree-`D` polynomial's numerators (made
+/// once, on first use: one big multiplication per term instead of two).
 #[derive(Clone, Debug)]
 pub struct AlphaPowers {
     alpha: RBig,
     num_powers: Vec<IBig>,
     den_powers: Vec<IBig>,
+    weights: Vec<std::sync::OnceLock<Vec<IBig>>>,
 }
 
 impl AlphaPowers {
@@ -45,7 +49,17 @@ impl AlphaPowers {
             alpha: alpha.clone(),
             num_powers,
             den_powers,
+            weights: (0..=max_degree).map(|_| std::sync::OnceLock::new()).collect(),
         }
+    }
+
+    /// `num^n den^(top-n)`, `n = 0..=top`.
+    fn weights(&self, top: usize) -> &[IBig] {
+        self.weights[top].get_or_init(|| {
+            (0..=top)
+                .map(|n| &self.num_powers[n] * &self.den_powers[top - n])
+                .collect()
+        })
     }
 
     /// The alpha these are powers of.
@@ -88,6 +102,15 @@ impl AlphaPoly {
             .collect()
     }
 
+    /// The coefficients in increasing powers of alpha, each the nearest `T`
+    /// ([`Scalar::from_ratio`], without reducing the fractions).
+    pub fn coefficients_in<T: Scalar>(&self) -> Vec<T> {
+        self.numerators
+            .iter()
+            .map(|n| T::from_ratio(n.clone(), self.denominator.clone()))
+            .collect()
+    }
+
     /// Degree (0 for constants and for the zero polynomial).
     pub fn degree(&self) -> usize {
         self.numerators.len().saturating_sub(1)
@@ -100,16 +123,27 @@ impl AlphaPoly {
 
     /// Exact value at the alpha of `powers` (which must reach this degree).
     pub fn eval(&self, powers: &AlphaPowers) -> RBig {
+        let (numerator, denominator) = self.ratio(powers);
+        RBig::from_parts(numerator, denominator)
+    }
+
+    /// The value at the alpha of `powers` in `T`: the nearest `T` to the exact value
+    /// ([`Scalar::from_ratio`]: for `f64` and double-double without reducing the fraction).
+    pub fn value<T: Scalar>(&self, powers: &AlphaPowers) -> T {
+        let (numerator, denominator) = self.ratio(powers);
+        T::from_ratio(numerator, denominator)
+    }
+
+    /// The exact value as an unreduced fraction.
+    fn ratio(&self, powers: &AlphaPowers) -> (IBig, UBig) {
         let top = self.degree();
-        let sum = self
-            .numerators
-            .iter()
-            .enumerate()
-            .fold(IBig::ZERO, |acc, (n, c)| {
-                acc + c * &powers.num_powers[n] * &powers.den_powers[top - n]
-            });
-        let den = IBig::from(self.denominator.clone()) * &powers.den_powers[top];
-        RBig::from_parts_signed(sum, den)
+        let weights = powers.weights(top);
+        let mut sum = IBig::ZERO;
+        for (c, w) in self.numerators.iter().zip(weights) {
+            sum += c * w;
+        }
+        let den = &self.denominator * (&powers.den_powers[top]).unsigned_abs();
+        (sum, den)
     }
 
     /// Exact quotient by `1 - alpha^2`, or `None` when it does not divide.
@@ -152,6 +186,10 @@ pub trait Scalar:
     fn zero() -> Self;
     /// The nearest value of an exact rational.
     fn from_rational(x: &RBig) -> Self;
+    /// The nearest value of `numerator / denominator` (not necessarily in lowest terms).
+    fn from_ratio(numerator: IBig, denominator: UBig) -> Self {
+        Self::from_rational(&RBig::from_parts(numerator, denominator))
+    }
     /// The nearest `f64`.
     fn to_f64(&self) -> f64;
     /// `|x|` as `f64`, for choosing pivots.
@@ -167,6 +205,9 @@ impl Scalar for f64 {
     fn from_rational(x: &RBig) -> Self {
         x.to_f64().value()
     }
+    fn from_ratio(numerator: IBig, denominator: UBig) -> Self {
+        Relaxed::from_parts(numerator, denominator).to_f64().value()
+    }
     fn to_f64(&self) -> f64 {
         *self
     }
@@ -178,6 +219,17 @@ impl Scalar for faer::fx128 {
     }
     fn from_rational(x: &RBig) -> Self {
         crate::numeric::real::from_rational(x)
+    }
+    fn from_ratio(numerator: IBig, denominator: UBig) -> Self {
+        // the leading part is the value rounded to f64, the trailing part the remainder
+        // `(numerator - hi denominator) / denominator` rounded: as `from_rational`, without a gcd
+        let x = Relaxed::from_parts(numerator, denominator);
+        let hi = x.to_f64().value();
+        let rest = match Relaxed::try_from(hi) {
+            Ok(h) => (x - h).to_f64().value(),
+            Err(_) => hi,
+        };
+        <faer::fx128 as Real>::from_f64(hi) + <faer::fx128 as Real>::from_f64(rest)
     }
     fn to_f64(&self) -> f64 {
         self.0 + self.1
@@ -221,5 +273,37 @@ mod tests {
         assert_eq!(q.coefficients(), vec![r(2, 1), r(3, 1)]);
         let not = AlphaPoly::from_coefficients(&[r(1, 1), r(0, 1), r(1, 1)]);
         assert!(not.div_one_minus_alpha_squared().is_none());
+    }
+
+    /// The unreduced conversion gives the same `f64` and double-double as rounding the reduced
+    /// exact value (`from_rational`), on alternating coefficients whose terms cancel, at alphas
+    /// with a decimal, a binary and a zero numerator, and for the zero polynomial.
+    #[test]
+    fn value_is_the_exact_value_rounded() {
+        let coefficients: Vec<RBig> = (0..=24)
+            .map(|n| {
+                let sign = if n % 2 == 0 { 1 } else { -1 };
+                r(sign * (1i64 << 40) * (n as i64 + 1) + 7, 3u64.pow(n % 13) * 5)
+            })
+            .collect();
+        for p in [
+            AlphaPoly::from_coefficients(&coefficients),
+            AlphaPoly::from_coefficients(&[r(1, 3)]),
+            AlphaPoly::from_coefficients(&[]),
+        ] {
+            for alpha in [r(37, 100), r(999, 1000), r(3, 8), r(0, 1), r(1, 1)] {
+                let powers = AlphaPowers::new(&alpha, 24);
+                let exact = p.eval(&powers);
+                assert_eq!(p.value::<f64>(&powers), exact.to_f64().value());
+                let dd: faer::fx128 = p.value(&powers);
+                let reference = crate::numeric::real::from_rational::<faer::fx128>(&exact);
+                assert_eq!((dd.0, dd.1), (reference.0, reference.1), "alpha = {alpha}");
+                assert_eq!(p.value::<RBig>(&powers), exact);
+            }
+            for (c, dd) in p.coefficients().iter().zip(p.coefficients_in::<faer::fx128>()) {
+                let reference = crate::numeric::real::from_rational::<faer::fx128>(c);
+                assert_eq!((dd.0, dd.1), (reference.0, reference.1));
+            }
+        }
     }
 }

@@ -55,7 +55,7 @@ impl CollisionTensor {
         let powers = AlphaPowers::new(alpha.value(), self.max_degree());
         let n = self.truncation.unknowns() + 1;
         let evaluate = |entries: &[Option<AlphaPoly>]| {
-            matrix(n, entries, |p| T::from_rational(&p.eval(&powers)))
+            matrix(n, entries, |p| p.value::<T>(&powers))
         };
         CollisionMoments {
             truncation: self.truncation,
@@ -92,12 +92,7 @@ impl CollisionTensor {
                 entries
                     .iter()
                     .map(|e| {
-                        e.as_ref().map(|p| {
-                            p.coefficients()
-                                .iter()
-                                .map(crate::numeric::real::from_rational)
-                                .collect()
-                        })
+                        e.as_ref().map(AlphaPoly::coefficients_in::<fx128>)
                     })
                     .collect()
             };
