@@ -327,3 +327,30 @@ fn rounded_evaluation_is_the_exact_one_rounded() {
         }
     }
 }
+
+/// An entry outside the tensor, or one its scope did not build, is a typed error naming it,
+/// never a panic or a zero.
+#[test]
+fn entries_outside_the_tensor_or_its_scope_are_refused() {
+    use sonine::error::{SonineError, TensorError};
+    let dim = Dimension::integer(3).unwrap();
+    let t = Truncation::new(4).unwrap();
+    let linear = CollisionTensor::build(&dim, t, Scope::Linear);
+    for (p, k, l) in [(3, 0, 0), (0, 0, 0), (10, 0, 0), (4, 1, 0), (4, 0, 5)] {
+        assert_eq!(
+            linear.entry(p, k, l).unwrap_err(),
+            TensorError::OutsideTensor { p, k, l, order: 4 }
+        );
+    }
+    // the linear scope builds k = 0 or l = 0 only
+    assert!(linear.entry(4, 0, 2).is_ok() && linear.cooling_entry(2, 0).is_ok());
+    let missing = linear.entry(4, 2, 2).unwrap_err();
+    assert_eq!(missing, TensorError::MissingEntry { p: 4, k: 2, l: 2 });
+    let message = SonineError::from(missing).to_string();
+    assert!(
+        message.starts_with("collision tensor entry M_4[2][2] was not built"),
+        "{message}"
+    );
+    let quadratic = CollisionTensor::build(&dim, t, Scope::Quadratic);
+    assert!(quadratic.entry(4, 2, 2).is_ok());
+}

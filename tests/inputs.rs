@@ -184,3 +184,36 @@ fn method_settings_out_of_range_are_refused_by_every_entry_point() {
     assert_eq!(q.mean().mu, direct.mu);
     assert!(q.stderr().is_none());
 }
+
+/// Inputs that used to run for hours are refused at once, naming the setting: a root search
+/// with 10^9 random starts (each a Newton solve), from the library and from the command line.
+#[test]
+fn a_search_too_long_to_finish_is_refused() {
+    use sonine::expansion::equations::State;
+    use sonine::solve::roots::{MAX_STARTS, RootSearch};
+    let (dim, t) = (Dimension::integer(3).unwrap(), Truncation::new(4).unwrap());
+    let alpha = Restitution::parse("0.5").unwrap();
+    let err = RootSearch::run(&dim, State::Cooling, t, &alpha, 1_000_000_000, 1).unwrap_err();
+    assert!(
+        err.to_string().starts_with("starts: at most 100000"),
+        "{err}"
+    );
+    assert!(RootSearch::run(&dim, State::Cooling, t, &alpha, 3, 1).is_ok());
+    assert_eq!(MAX_STARTS, 100_000);
+    let out = sonine(&[
+        "roots",
+        "--dim",
+        "3",
+        "--state",
+        "hcs",
+        "--order",
+        "4",
+        "--alpha",
+        "0.5",
+        "--starts",
+        "1000000000",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("--starts: at most 100000"), "{stderr}");
+}

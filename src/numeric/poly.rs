@@ -49,7 +49,9 @@ impl AlphaPowers {
             alpha: alpha.clone(),
             num_powers,
             den_powers,
-            weights: (0..=max_degree).map(|_| std::sync::OnceLock::new()).collect(),
+            weights: (0..=max_degree)
+                .map(|_| std::sync::OnceLock::new())
+                .collect(),
         }
     }
 
@@ -283,7 +285,10 @@ mod tests {
         let coefficients: Vec<RBig> = (0..=24)
             .map(|n| {
                 let sign = if n % 2 == 0 { 1 } else { -1 };
-                r(sign * (1i64 << 40) * (n as i64 + 1) + 7, 3u64.pow(n % 13) * 5)
+                r(
+                    sign * (1i64 << 40) * (n as i64 + 1) + 7,
+                    3u64.pow(n % 13) * 5,
+                )
             })
             .collect();
         for p in [
@@ -300,7 +305,11 @@ mod tests {
                 assert_eq!((dd.0, dd.1), (reference.0, reference.1), "alpha = {alpha}");
                 assert_eq!(p.value::<RBig>(&powers), exact);
             }
-            for (c, dd) in p.coefficients().iter().zip(p.coefficients_in::<faer::fx128>()) {
+            for (c, dd) in p
+                .coefficients()
+                .iter()
+                .zip(p.coefficients_in::<faer::fx128>())
+            {
                 let reference = crate::numeric::real::from_rational::<faer::fx128>(c);
                 assert_eq!((dd.0, dd.1), (reference.0, reference.1));
             }

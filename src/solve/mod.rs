@@ -19,7 +19,6 @@ use crate::expansion::collision::CollisionTensor;
 use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::method::{BuiltMoments, Method};
 use crate::params::{Dimension, Restitution, Truncation};
-
 use faer::fx128;
 
 mod assess;

@@ -9,7 +9,7 @@
 //! search is not a proof of completeness; at `N = 2` the count is checked against the cubic's
 //! discriminant in the tests.
 
-use crate::error::Result;
+use crate::error::{Result, SonineError};
 use crate::expansion::collision::{CollisionTensor, Scope};
 use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::params::{Dimension, Restitution, Truncation};
@@ -76,8 +76,16 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
         / scale
 }
 
+/// Most random starts of one search (each is a Newton solve; more would run for hours).
+pub const MAX_STARTS: usize = 100_000;
+
 impl RootSearch {
     /// Search with `starts` random starts from `seed`.
+    ///
+    /// # Errors
+    ///
+    /// [`crate::error::ParameterError`] naming `starts` above [`MAX_STARTS`]; as
+    /// [`Expansion::solve`] otherwise.
     pub fn run(
         dim: &Dimension,
         state: State,
@@ -86,6 +94,12 @@ impl RootSearch {
         starts: usize,
         seed: u64,
     ) -> Result<Self> {
+        if starts > MAX_STARTS {
+            return Err(SonineError::invalid(
+                "starts",
+                format!("at most {MAX_STARTS} random starts, got {starts}"),
+            ));
+        }
         let tensor = CollisionTensor::build(dim, truncation, Scope::Quadratic);
         let expansion = Expansion::double(dim, state, Scheme::Nonlinear, truncation.order())?;
         let branch = expansion

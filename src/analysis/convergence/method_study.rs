@@ -5,7 +5,6 @@ use crate::expansion::collision::{CollisionMoments, CollisionTensor};
 use crate::method::Method;
 use crate::params::{Restitution, Truncation};
 use crate::solve::{Expansion, Precision, Solution, solve_moments};
-
 use std::time::Instant;
 
 /// Smallest Monte Carlo run included in the fitted slopes.

@@ -54,9 +54,8 @@ impl CollisionTensor {
     pub fn at<T: Scalar>(&self, alpha: &Restitution) -> CollisionMoments<T> {
         let powers = AlphaPowers::new(alpha.value(), self.max_degree());
         let n = self.truncation.unknowns() + 1;
-        let evaluate = |entries: &[Option<AlphaPoly>]| {
-            matrix(n, entries, |p| p.value::<T>(&powers))
-        };
+        let evaluate =
+            |entries: &[Option<AlphaPoly>]| matrix(n, entries, |p| p.value::<T>(&powers));
         CollisionMoments {
             truncation: self.truncation,
             scope: self.scope,
@@ -91,9 +90,7 @@ impl CollisionTensor {
             let convert = |entries: &[Option<AlphaPoly>]| -> Vec<Option<Vec<fx128>>> {
                 entries
                     .iter()
-                    .map(|e| {
-                        e.as_ref().map(AlphaPoly::coefficients_in::<fx128>)
-                    })
+                    .map(|e| e.as_ref().map(AlphaPoly::coefficients_in::<fx128>))
                     .collect()
             };
             RoundedEntries {
