@@ -6,6 +6,7 @@ use crate::error::Result;
 use crate::numeric::format::format_float;
 use crate::report::cell;
 use crate::report::flush;
+use crate::report::legend;
 use crate::report::plot_error;
 use std::io::Write;
 
@@ -155,17 +156,16 @@ impl Beyond {
                         .map(|(a, e)| Circle::new((*a, e.value), 3, green.filled())),
                 )
                 .map_err(|e| io(e.to_string()))?;
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(if k == 0 {
+            legend(
+                &mut chart,
+                if k == 0 {
                     SeriesLabelPosition::UpperRight
                 } else {
                     SeriesLabelPosition::LowerRight
-                })
-                .draw()
-                .map_err(|e| io(e.to_string()))?;
+                },
+                0.85,
+            )
+            .map_err(&io)?;
         }
         root.present().map_err(|e| io(e.to_string()))?;
         Ok(())

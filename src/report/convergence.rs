@@ -8,6 +8,7 @@ use crate::method::Method;
 use crate::numeric::format::format_float;
 use crate::report::cell;
 use crate::report::flush;
+use crate::report::legend;
 use crate::report::plot_error;
 use crate::solve::Solution;
 use std::io::Write;
@@ -210,13 +211,7 @@ impl MethodStudy {
                     PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1))
                 });
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::LowerRight)
-            .draw()
-            .map_err(|e| io(e.to_string()))?;
+        legend(&mut chart, SeriesLabelPosition::LowerRight, 0.8).map_err(&io)?;
         root.present().map_err(|e| io(e.to_string()))?;
         Ok(())
     }
@@ -358,13 +353,7 @@ impl OrderStudy {
                     .draw_series(data.into_iter().map(|p| Circle::new(p, 3, color.filled())))
                     .map_err(|e| io(e.to_string()))?;
             }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(|e| io(e.to_string()))?;
+            legend(&mut chart, SeriesLabelPosition::UpperRight, 0.85).map_err(&io)?;
         }
         root.present().map_err(|e| io(e.to_string()))?;
         Ok(())

@@ -6,6 +6,7 @@ use crate::expansion::equations::State;
 use crate::params::Dimension;
 use crate::report::cell;
 use crate::report::flush;
+use crate::report::legend;
 use crate::report::plot_error;
 use std::io::Write;
 use std::path::Path;
@@ -105,13 +106,7 @@ impl CumulantTable {
                 }
             }
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(|e| io(e.to_string()))?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight, 0.85).map_err(&io)?;
         root.present().map_err(|e| io(e.to_string()))?;
         Ok(())
     }

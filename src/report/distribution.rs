@@ -5,6 +5,7 @@ use crate::dsmc::DsmcResult;
 use crate::error::Result;
 use crate::numeric::format::format_float;
 use crate::report::flush;
+use crate::report::legend;
 use crate::report::plot_error;
 use std::io::Write;
 
@@ -116,13 +117,7 @@ impl Profile {
                     .label("DSMC histogram / Maxwellian")
                     .legend(move |(x, y)| Circle::new((x + 10, y), 3, green.filled()));
             }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperLeft)
-                .draw()
-                .map_err(|e| io(e.to_string()))?;
+            legend(&mut chart, SeriesLabelPosition::UpperLeft, 0.85).map_err(&io)?;
         }
         root.present().map_err(|e| io(e.to_string()))?;
         Ok(())

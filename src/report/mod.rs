@@ -45,3 +45,24 @@ pub(crate) fn flush<W: std::io::Write>(mut w: csv::Writer<W>, what: &str) -> Res
 pub(crate) fn plot_error(path: &Path) -> impl Fn(String) -> SonineError + '_ {
     move |e| SonineError::io(path.display().to_string(), std::io::Error::other(e))
 }
+
+/// Draw `chart`'s legend at `position`, on a white box of opacity `opacity` with a black border
+/// (every figure's legend; plotters reports its errors as text).
+pub(crate) fn legend<'a, DB, CT>(
+    chart: &mut plotters::chart::ChartContext<'a, DB, CT>,
+    position: plotters::chart::SeriesLabelPosition,
+    opacity: f64,
+) -> std::result::Result<(), String>
+where
+    DB: plotters::prelude::DrawingBackend + 'a,
+    CT: plotters::coord::CoordTranslate,
+{
+    use plotters::style::{BLACK, Color, WHITE};
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(opacity))
+        .border_style(BLACK)
+        .position(position)
+        .draw()
+        .map_err(|e| e.to_string())
+}

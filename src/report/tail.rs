@@ -6,6 +6,7 @@ use crate::expansion::equations::State;
 use crate::numeric::format::format_float;
 use crate::report::cell;
 use crate::report::flush;
+use crate::report::legend;
 use crate::report::plot_error;
 use crate::tail::{TAIL_SONINE, TailExpansion, TailSolution};
 use std::io::Write;
@@ -192,13 +193,7 @@ pub fn plot_orders(path: &std::path::Path, solutions: &[TailSolution]) -> Result
             .draw_series(points.iter().map(|p| Circle::new(*p, 3, color.filled())))
             .map_err(|e| io(e.to_string()))?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()
-        .map_err(|e| io(e.to_string()))?;
+    legend(&mut chart, SeriesLabelPosition::LowerRight, 0.8).map_err(&io)?;
     root.present().map_err(|e| io(e.to_string()))?;
     Ok(())
 }
