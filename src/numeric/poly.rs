@@ -176,6 +176,7 @@ impl AlphaPoly {
 /// at rational alpha), `f64` (Newton's method) and double-double `fx128` (refinement).
 pub trait Scalar:
     Clone
+    + Send
     + PartialEq
     + std::fmt::Debug
     + Add<Output = Self>
@@ -186,6 +187,9 @@ pub trait Scalar:
 {
     /// Zero.
     fn zero() -> Self;
+    /// Whether values may be made on any thread (false for a type whose precision is set per
+    /// thread, as [`crate::numeric::wide`]'s width).
+    const ANY_THREAD: bool = true;
     /// The nearest value of an exact rational.
     fn from_rational(x: &RBig) -> Self;
     /// The nearest value of `numerator / denominator` (not necessarily in lowest terms).

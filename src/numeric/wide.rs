@@ -45,6 +45,8 @@ fn width() -> usize {
 }
 
 impl Scalar for Wide {
+    // the width is thread-local (`at_width`)
+    const ANY_THREAD: bool = false;
     fn zero() -> Self {
         // unlimited precision: sums take the width of their other operand
         Wide(Float::ZERO)

@@ -7,6 +7,7 @@ use super::{CollisionTensor, Scope};
 use crate::numeric::poly::{AlphaPoly, AlphaPowers, Scalar};
 use crate::params::{Restitution, Truncation};
 use faer::fx128;
+use rayon::prelude::*;
 
 /// The collision moments at one alpha, in units of `K_d`, indexed by position
 /// ([`super::position`]) in `{0, 2, .., N}`: what the moment equations are assembled from, whichever
@@ -59,7 +60,13 @@ impl CollisionTensor {
         CollisionMoments {
             truncation: self.truncation,
             scope: self.scope,
-            mu: self.entries.iter().map(|row| evaluate(row)).collect(),
+            // the moments p = 2q are independent: one task each (rayon), unless the type's
+            // precision is set per thread
+            mu: if T::ANY_THREAD {
+                self.entries.par_iter().map(|row| evaluate(row)).collect()
+            } else {
+                self.entries.iter().map(|row| evaluate(row)).collect()
+            },
             cooling: evaluate(&self.cooling),
             frequency: evaluate(&self.frequency),
         }
@@ -84,7 +91,7 @@ impl CollisionTensor {
     fn horner<T: Scalar>(
         &self,
         alpha: &Restitution,
-        out: impl Fn(fx128) -> T,
+        out: impl Fn(fx128) -> T + Sync,
     ) -> CollisionMoments<T> {
         let rounded = self.rounded.get_or_init(|| {
             let convert = |entries: &[Option<AlphaPoly>]| -> Vec<Option<Vec<fx128>>> {
@@ -109,7 +116,7 @@ impl CollisionTensor {
             scope: self.scope,
             mu: rounded
                 .entries
-                .iter()
+                .par_iter()
                 .map(|row| matrix(n, row, horner))
                 .collect(),
             cooling: matrix(n, &rounded.cooling, horner),
