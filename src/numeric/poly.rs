@@ -188,7 +188,7 @@ pub trait Scalar:
     /// Zero.
     fn zero() -> Self;
     /// Whether values may be made on any thread (false for a type whose precision is set per
-    /// thread, as [`crate::numeric::wide`]'s width).
+    /// thread, as the binary width of the solves in more than 106 bits).
     const ANY_THREAD: bool = true;
     /// The nearest value of an exact rational.
     fn from_rational(x: &RBig) -> Self;
