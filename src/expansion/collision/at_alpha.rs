@@ -4,6 +4,7 @@
 //! from.
 
 use super::{CollisionTensor, Scope};
+use crate::numeric::horner::Packed;
 use crate::numeric::poly::{AlphaPoly, AlphaPowers, Scalar};
 use crate::params::{Restitution, Truncation};
 use faer::fx128;
@@ -26,12 +27,48 @@ pub struct CollisionMoments<T> {
     pub frequency: Vec<Vec<T>>,
 }
 
-/// Every entry's coefficients in double-double, `entries[q-1][i]` as in [`CollisionTensor`].
+/// Every entry's coefficients in double-double, packed for Horner's rule per moment (`entries[q-1]`
+/// as in [`CollisionTensor`]).
 #[derive(Clone, Debug)]
 pub(super) struct RoundedEntries {
-    entries: Vec<Vec<Option<Vec<fx128>>>>,
-    cooling: Vec<Option<Vec<fx128>>>,
-    frequency: Vec<Option<Vec<fx128>>>,
+    entries: Vec<RoundedMatrix>,
+    cooling: RoundedMatrix,
+    frequency: RoundedMatrix,
+}
+
+/// The built entries of one symmetric matrix (upper triangle, row-major positions) and their
+/// polynomials.
+#[derive(Clone, Debug)]
+struct RoundedMatrix {
+    positions: Vec<usize>,
+    polynomials: Packed,
+}
+
+impl RoundedMatrix {
+    fn new(n: usize, entries: &[Option<AlphaPoly>]) -> Self {
+        let (positions, polynomials): (Vec<usize>, Vec<Vec<fx128>>) = entries
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| k % n >= k / n)
+            .filter_map(|(k, e)| e.as_ref().map(|p| (k, p.coefficients_in::<fx128>())))
+            .unzip();
+        RoundedMatrix {
+            positions,
+            polynomials: Packed::new(&polynomials),
+        }
+    }
+
+    /// The `n × n` matrix at `x` (zero where not built).
+    fn at<T: Scalar>(&self, n: usize, x: fx128, out: impl Fn(fx128) -> T) -> Vec<Vec<T>> {
+        let mut m = vec![vec![T::zero(); n]; n];
+        for (&k, v) in self.positions.iter().zip(self.polynomials.at(x)) {
+            let (i, j) = (k / n, k % n);
+            let v = out(v);
+            m[j][i] = v.clone();
+            m[i][j] = v;
+        }
+        m
+    }
 }
 
 /// The symmetric `n × n` matrices of `entries` (upper triangle stored, row-major), evaluated
@@ -93,34 +130,27 @@ impl CollisionTensor {
         alpha: &Restitution,
         out: impl Fn(fx128) -> T + Sync,
     ) -> CollisionMoments<T> {
-        let rounded = self.rounded.get_or_init(|| {
-            let convert = |entries: &[Option<AlphaPoly>]| -> Vec<Option<Vec<fx128>>> {
-                entries
-                    .iter()
-                    .map(|e| e.as_ref().map(AlphaPoly::coefficients_in::<fx128>))
-                    .collect()
-            };
-            RoundedEntries {
-                entries: self.entries.iter().map(|row| convert(row)).collect(),
-                cooling: convert(&self.cooling),
-                frequency: convert(&self.frequency),
-            }
+        let n = self.truncation.unknowns() + 1;
+        let rounded = self.rounded.get_or_init(|| RoundedEntries {
+            entries: self
+                .entries
+                .par_iter()
+                .map(|row| RoundedMatrix::new(n, row))
+                .collect(),
+            cooling: RoundedMatrix::new(n, &self.cooling),
+            frequency: RoundedMatrix::new(n, &self.frequency),
         });
         let x: fx128 = crate::numeric::real::from_rational(alpha.value());
-        let horner = |c: &Vec<fx128>| -> T {
-            out(c.iter().rev().fold(fx128::ZERO, |acc, ck| acc * x + *ck))
-        };
-        let n = self.truncation.unknowns() + 1;
         CollisionMoments {
             truncation: self.truncation,
             scope: self.scope,
             mu: rounded
                 .entries
                 .par_iter()
-                .map(|row| matrix(n, row, horner))
+                .map(|row| row.at(n, x, &out))
                 .collect(),
-            cooling: matrix(n, &rounded.cooling, horner),
-            frequency: matrix(n, &rounded.frequency, horner),
+            cooling: rounded.cooling.at(n, x, &out),
+            frequency: rounded.frequency.at(n, x, &out),
         }
     }
 }

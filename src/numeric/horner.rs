@@ -1,0 +1,177 @@
+//! Horner's rule in double-double, for the thousands of polynomials in alpha that a
+//! continuation step evaluates at one alpha.
+//!
+//! `p(x) = (..((c_D x + c_{D-1}) x + ..) x + c_0`, each step one double-double product and one
+//! sum with exactly the operations of faer's [`faer::fx128`] (the `qd` crate's `mul`, and
+//! `add_estimate` behind `+`), so the value is the same bit for bit. They are written out here
+//! because `qd`'s are out-of-line calls, each product calling the C library's `fma` three
+//! times, and each polynomial's chain of dependent steps leaves the CPU idle: 60 % of a
+//! continuation step at N = 20. Here they inline, eight polynomials run side by side, and on a
+//! CPU with AVX2 and fused multiply-add (detected at run time) each `fma` is one vector
+//! instruction; elsewhere the same code calls the library's `fma` (the same correctly rounded
+//! result). No crate offers a double-double Horner kernel.
+
+use faer::fx128;
+
+/// Lanes evaluated side by side: independent Horner chains, so that the long dependency chain
+/// of each double-double step (about fifteen dependent operations) overlaps with the others'
+/// and the lanes fill the CPU's vector registers (two of four doubles with AVX2).
+const LANES: usize = 8;
+
+/// Many polynomials, packed for evaluation at one `x` at a time: sorted by degree into groups of
+/// [`LANES`], each group's coefficients stored from the top, lane by lane (a shorter polynomial
+/// padded with leading zeros, which leave Horner's `0` exactly `+0`: the same value bit for bit
+/// as its own evaluation).
+#[derive(Clone, Debug)]
+pub(crate) struct Packed {
+    /// `order[g * LANES + l]`: the polynomial in lane `l` of group `g` (`None`: an empty lane).
+    order: Vec<Option<usize>>,
+    /// Per group, its coefficients from the top degree down, leading and trailing parts.
+    groups: Vec<Vec<([f64; LANES], [f64; LANES])>>,
+    len: usize,
+}
+
+impl Packed {
+    /// Pack `polynomials` (coefficients in increasing powers of `x`).
+    pub(crate) fn new(polynomials: &[Vec<fx128>]) -> Self {
+        let mut by_degree: Vec<usize> = (0..polynomials.len()).collect();
+        by_degree.sort_by_key(|&k| polynomials[k].len());
+        let mut order = Vec::new();
+        let mut groups = Vec::new();
+        for chunk in by_degree.chunks(LANES) {
+            let top = chunk.iter().map(|&k| polynomials[k].len()).max().unwrap_or(0);
+            let mut group = vec![([0.0; LANES], [0.0; LANES]); top];
+            for (lane, &k) in chunk.iter().enumerate() {
+                let p = &polynomials[k];
+                for (power, c) in p.iter().enumerate() {
+                    let row = &mut group[top - 1 - power];
+                    (row.0[lane], row.1[lane]) = (c.0, c.1);
+                }
+            }
+            order.extend((0..LANES).map(|lane| chunk.get(lane).copied()));
+            groups.push(group);
+        }
+        Packed {
+            order,
+            groups,
+            len: polynomials.len(),
+        }
+    }
+
+    /// Every polynomial at `x`, in the order given to [`Packed::new`]: Horner's rule in
+    /// double-double with the operations of faer's `fx128`.
+    pub(crate) fn at(&self, x: fx128) -> Vec<fx128> {
+        let mut out = vec![qd::Quad(0.0, 0.0); self.len];
+        for (g, group) in self.groups.iter().enumerate() {
+            let (hi, lo) = horner_group(group, (x.0, x.1));
+            for lane in 0..LANES {
+                if let Some(k) = self.order[g * LANES + lane] {
+                    out[k] = qd::Quad(hi[lane], lo[lane]);
+                }
+            }
+        }
+        out
+    }
+}
+
+type Lanes = ([f64; LANES], [f64; LANES]);
+
+fn horner_group(group: &[Lanes], x: (f64, f64)) -> Lanes {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    {
+        // SAFETY: the CPU has the `avx2` and `fma` instructions (checked just above)
+        return unsafe { horner_group_avx2(group, x) };
+    }
+    horner_body(group, x)
+}
+
+/// [`horner_body`] compiled with the `avx2` and `fma` instructions.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn horner_group_avx2(group: &[Lanes], x: (f64, f64)) -> Lanes {
+    horner_body(group, x)
+}
+
+#[inline(always)]
+fn horner_body(group: &[Lanes], x: (f64, f64)) -> Lanes {
+    let (mut hi, mut lo) = ([0.0f64; LANES], [0.0f64; LANES]);
+    for (c_hi, c_lo) in group {
+        for lane in 0..LANES {
+            let product = mul((hi[lane], lo[lane]), x);
+            (hi[lane], lo[lane]) = add(product, (c_hi[lane], c_lo[lane]));
+        }
+    }
+    (hi, lo)
+}
+
+/// `qd`'s double-double product: `a.0 b.0` exactly as a pair, the cross terms by `fma`.
+#[inline(always)]
+fn mul(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    let p = a.0 * b.0;
+    let e = a.0.mul_add(b.0, -p);
+    let e = a.0.mul_add(b.1, e);
+    let e = a.1.mul_add(b.0, e);
+    quick_two_sum(p, e)
+}
+
+/// `qd`'s `add_estimate`: the leading parts summed exactly, the trailing parts added to the
+/// error.
+#[inline(always)]
+fn add(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    let (large, small) = if a.0.abs() > b.0.abs() {
+        (a.0, b.0)
+    } else {
+        (b.0, a.0)
+    };
+    let (s, e) = quick_two_sum(large, small);
+    quick_two_sum(s, e + (a.1 + b.1))
+}
+
+#[inline(always)]
+fn quick_two_sum(large: f64, small: f64) -> (f64, f64) {
+    let s = large + small;
+    (s, small - (s - large))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The same values, bit for bit, as faer's `fx128` arithmetic, on polynomials of mixed
+    /// degrees (a group padded, an empty one, a last group not full) whose terms cancel.
+    #[test]
+    fn packed_horner_is_fx128_arithmetic_bit_for_bit() {
+        let mut state = 0x9e3779b97f4a7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let polynomials: Vec<Vec<fx128>> = (0..203)
+            .map(|p| {
+                (0..(p * 7) % 41)
+                    .map(|k| {
+                        let big = next() * 10f64.powi(k as i32 % 9);
+                        qd::Quad(big, big * next() * 1e-17)
+                    })
+                    .collect()
+            })
+            .collect();
+        let packed = Packed::new(&polynomials);
+        for _ in 0..20 {
+            let x = qd::Quad(next() + 0.5, next() * 1e-17);
+            let values = packed.at(x);
+            assert_eq!(values.len(), polynomials.len());
+            for (p, value) in polynomials.iter().zip(values) {
+                let reference = p.iter().rev().fold(fx128::ZERO, |acc, c| acc * x + *c);
+                assert_eq!(
+                    (value.0.to_bits(), value.1.to_bits()),
+                    (reference.0.to_bits(), reference.1.to_bits())
+                );
+            }
+        }
+        assert!(Packed::new(&[]).at(qd::Quad(0.3, 0.0)).is_empty());
+    }
+}
