@@ -161,3 +161,18 @@ fn widths_parse_and_are_bounded() {
         assert!(e.contains("54 to 4096"), "{bad}: {e}");
     }
 }
+
+/// A printed `f64` row is at the rounding floor of `f64`, not at the continuation's tolerance:
+/// d = 2 HCS, N = 3, alpha = 0.99 was printed with 8.9 digits (Newton stopped at a residual of
+/// 7e-14); now at least 13, each coefficient within its error bar of the double-double row.
+#[test]
+fn an_f64_row_is_taken_to_the_floor_of_f64() {
+    let plain = solve(2, State::Cooling, 3, "0.99", Precision::Double);
+    let refined = solve(2, State::Cooling, 3, "0.99", Precision::DoubleDouble);
+    assert!(plain.digits.unwrap() >= 13.0, "{:?}", plain.digits);
+    let (x, y) = (plain.coefficients.unwrap(), refined.coefficients.unwrap());
+    for ((a, b), e) in x.iter().zip(&y).zip(plain.errors.unwrap()) {
+        assert!((a - b).abs() <= e, "{a} vs {b}: error bar {e}");
+        assert!((a - b).abs() <= 1e-13 * b.abs(), "{a} vs {b}");
+    }
+}

@@ -353,3 +353,35 @@ fn a_failed_newton_solve_keeps_its_reason() {
     assert_eq!(s.status.label(), "newton-failed");
     assert!(s.coefficients().is_none() && s.digits().is_none());
 }
+
+/// A row does not depend on the other alphas solved with it: the branch is followed on steps
+/// of its own, and each requested alpha solved from the branch point above it — the same
+/// coefficients, error bars and digits bit for bit alone and among other alphas (before, a
+/// requested alpha cut the continuation's steps, and so moved the last bits of the rows below
+/// it), in both precisions and past a fold.
+#[test]
+fn a_row_is_the_same_whichever_alphas_are_solved_with_it() {
+    for (state, precision) in [
+        (State::Heated, Precision::Double),
+        (State::Cooling, Precision::Adaptive),
+    ] {
+        let e = expansion(3, state, Scheme::Nonlinear, 8)
+            .with_precision(precision)
+            .unwrap();
+        let tensor = CollisionTensor::build(&e.dim(), e.truncation(), Scope::Quadratic);
+        let alone = e.solve_with(&tensor, &alphas("0.5")).unwrap().remove(0);
+        let among = e
+            .solve_with(&tensor, &alphas("0.2,0.505,0.37,0.5,0.5037,0.9"))
+            .unwrap();
+        let row = &among[3];
+        assert_eq!(row.alpha, alone.alpha);
+        assert!(alone.converged() && row.converged());
+        assert_eq!(row.coefficients, alone.coefficients);
+        assert_eq!(row.errors, alone.errors);
+        assert_eq!(row.digits, alone.digits);
+        // the cooling branch at N = 8 ends in its fold at 0.286: the row at 0.2 says so
+        if state == State::Cooling {
+            assert!(matches!(among[0].status, Status::BranchLost { at } if (at - 0.28596104).abs() < 1e-8));
+        }
+    }
+}

@@ -39,7 +39,11 @@ impl Packed {
         let mut order = Vec::new();
         let mut groups = Vec::new();
         for chunk in by_degree.chunks(LANES) {
-            let top = chunk.iter().map(|&k| polynomials[k].len()).max().unwrap_or(0);
+            let top = chunk
+                .iter()
+                .map(|&k| polynomials[k].len())
+                .max()
+                .unwrap_or(0);
             let mut group = vec![([0.0; LANES], [0.0; LANES]); top];
             for (lane, &k) in chunk.iter().enumerate() {
                 let p = &polynomials[k];
@@ -78,8 +82,7 @@ type Lanes = ([f64; LANES], [f64; LANES]);
 
 fn horner_group(group: &[Lanes], x: (f64, f64)) -> Lanes {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-    {
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
         // SAFETY: the CPU has the `avx2` and `fma` instructions (checked just above)
         return unsafe { horner_group_avx2(group, x) };
     }

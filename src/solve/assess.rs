@@ -16,6 +16,9 @@ pub(super) struct Assessed {
     pub(super) errors: Vec<f64>,
     pub(super) digits: f64,
     pub(super) iterations: u64,
+    /// The digits that the bound on the equations' own errors (`entry_errors` of [`assess`])
+    /// cost: `digits` without it, less `digits`.
+    pub(super) entry_cost: f64,
 }
 
 pub(super) fn norm(v: &[f64]) -> f64 {
@@ -116,13 +119,16 @@ pub(super) const DOUBLE_DOUBLE_DIGITS: f64 = 32.0;
 /// ρ_j` with `ρ_j = 2^{5-bits}` times the size of the terms summed into `R_j`
 /// ([`MomentEquations::residual_terms`]), plus the rounding of the printed `f64`. At the
 /// rounding floor (condition times `2^-bits` near one) the correction is itself mostly rounding,
-/// and the second term is what keeps the bar honest.
+/// and the second term is what keeps the bar honest. Where the equations' entries are not the
+/// exact ones rounded but carry errors of their own, `entry_errors` holds equations whose
+/// entries are bounds on those errors, and `ρ_j` gains their terms at the final point.
 pub(super) fn assess<T: Scalar>(
     eq: &MomentEquations<T>,
     alpha: &Restitution,
     x: &[f64],
     bits: usize,
     refine: bool,
+    entry_errors: Option<&MomentEquations<f64>>,
 ) -> Result<Assessed> {
     let from_f64 = |v: f64| T::from_rational(&RBig::try_from(v).unwrap_or(RBig::ZERO));
     let mut xd: Vec<T> = x.iter().map(|v| from_f64(*v)).collect();
@@ -164,35 +170,48 @@ pub(super) fn assess<T: Scalar>(
     }
     let out: Vec<f64> = xd.iter().map(Scalar::to_f64).collect();
     let (delta, lu) = step(&xd)?;
-    // the rounding of the residual, carried through |J^{-1}|
+    // the rounding of the residual, and the bound on the entries' errors, carried through
+    // |J^{-1}|
     let rounding: Vec<f64> = eq
         .residual_terms(&xd)
         .iter()
         .map(|t| 32.0 * epsilon * t)
         .collect();
     let n = xd.len();
-    let mut floor = vec![0.0f64; n];
-    for (j, rho) in rounding.iter().enumerate() {
+    let entries: Vec<f64> = match entry_errors {
+        Some(bounds) => bounds.residual_terms(&out),
+        None => vec![0.0; n],
+    };
+    let (mut floor, mut entry_floor) = (vec![0.0f64; n], vec![0.0f64; n]);
+    for (j, (rho, e)) in rounding.iter().zip(&entries).enumerate() {
         let mut unit = vec![T::zero(); n];
         unit[j] = T::from_rational(&RBig::ONE);
-        for (f, column) in floor.iter_mut().zip(lu.solve(&unit)) {
+        for ((f, g), column) in floor.iter_mut().zip(&mut entry_floor).zip(lu.solve(&unit)) {
             *f += column.magnitude() * rho;
+            *g += column.magnitude() * e;
         }
     }
     // the printed f64 differs from xd by its rounding; xd from the root by about δ
-    let newton: Vec<f64> = delta
+    let without_entries: Vec<f64> = delta
         .iter()
         .zip(&floor)
         .map(|(d, f)| 2.0 * d.magnitude() + f)
+        .collect();
+    let newton: Vec<f64> = without_entries
+        .iter()
+        .zip(&entry_floor)
+        .map(|(w, g)| w + g)
         .collect();
     let errors: Vec<f64> = newton
         .iter()
         .zip(xd.iter().zip(&out))
         .map(|(n, (full, printed))| n + (full.clone() - from_f64(*printed)).magnitude())
         .collect();
+    let digits = fewest_digits(&newton, &out);
     Ok(Assessed {
         // the rounding to f64 is the floor `fewest_digits` adds itself
-        digits: fewest_digits(&newton, &out),
+        digits,
+        entry_cost: fewest_digits(&without_entries, &out) - digits,
         errors,
         x: out,
         iterations,

@@ -1,6 +1,7 @@
 //! Continuation in alpha along the physical branch of the nonlinear equations, from
 //! `alpha = 1` down, and the row of each requested alpha.
 
+use super::assess::norm;
 use super::*;
 use crate::error::{Result, SolveError};
 use crate::expansion::collision::{CollisionMoments, CollisionTensor};
@@ -15,7 +16,7 @@ use faer::fx128;
 /// Continuation in alpha along the physical branch, from `alpha = 1` downwards.
 #[derive(Clone, Debug)]
 pub struct Continuation {
-    /// Largest alpha step.
+    /// Largest alpha step: the step doubles after each accepted one, up to this.
     pub max_step: RBig,
     /// Smallest alpha step before the branch is declared lost.
     pub min_step: RBig,
@@ -30,7 +31,7 @@ pub struct Continuation {
 impl Default for Continuation {
     fn default() -> Self {
         Continuation {
-            max_step: RBig::from_parts(1.into(), 100u8.into()),
+            max_step: RBig::from_parts(1.into(), 10u8.into()),
             min_step: RBig::from_parts(1.into(), 100_000u32.into()),
             tolerance: 1e-13,
             max_iters: 40,
@@ -40,11 +41,17 @@ impl Default for Continuation {
 }
 
 impl Continuation {
-    /// The row for a converged `x` at `alpha`: assessed (and, in double-double or where the
-    /// adaptive precision asks for it, refined) on the exact tensor. A row whose largest error
-    /// bar exceeds a tenth of the size of the solution, `max(max_k |a_k|, 1e-4 (1 - alpha))`, is
-    /// [`Status::Unresolved`], without coefficients: judged on absolute errors against the size
-    /// of the solution, so that a coefficient crossing zero (`a_2` near `1/sqrt 2`) is printed.
+    /// The row for a converged `x` at `alpha`: taken on by `f64` Newton to its residual's
+    /// rounding floor (the continuation's tolerance, 1e-13, left ill-conditioned rows up to five
+    /// digits short of what `f64` holds: d = 2 HCS, N = 3, alpha = 0.99 had 8.9 digits, now
+    /// 14.1), then assessed (and, in double-double or where the adaptive precision asks for it,
+    /// refined) in double-double on the tensor evaluated by Horner with a bound on each entry's
+    /// error, or, where that bound would cost the row more than [`HORNER_COST_DIGITS`] digits,
+    /// on the exact tensor (near alpha = 1, where the entries' polynomials cancel). A row whose
+    /// largest error bar exceeds a tenth of the size of the solution, `max(max_k |a_k|, 1e-4 (1
+    /// - alpha))`, is [`Status::Unresolved`], without coefficients: judged on absolute errors
+    /// against the size of the solution, so that a coefficient crossing zero (`a_2` near
+    /// `1/sqrt 2`) is printed.
     fn finish(
         &self,
         branch: &Branch,
@@ -52,28 +59,56 @@ impl Continuation {
         x: &[f64],
         iterations: u64,
     ) -> Result<Solution> {
-        // one exact evaluation: in double-double for the check, its leading parts the f64
-        // equations (each the correctly rounded entry)
-        let exact = branch.tensor.at::<fx128>(alpha);
-        let checked = MomentEquations::assemble(&exact, &branch.sides, Scheme::Nonlinear)?;
+        // the tensor by double-double Horner with a bound on each entry's error: its leading
+        // parts the f64 equations, and the check in double-double where that bound costs the
+        // assessment no digits ([`HORNER_COST_DIGITS`]); elsewhere the exact evaluation
+        let (horner, bounds) = branch.tensor.at_double_double_bounded(alpha);
+        let approximate = MomentEquations::assemble(&horner, &branch.sides, Scheme::Nonlinear)?;
+        let entry_errors = MomentEquations::assemble(&bounds, &branch.sides, Scheme::Nonlinear)?;
+        let equations =
+            MomentEquations::assemble(&leading_parts(&horner), &branch.sides, Scheme::Nonlinear)?;
+        let exact = std::cell::OnceCell::new();
+        let checked = || -> Result<&MomentEquations<fx128>> {
+            if let Some(checked) = exact.get() {
+                return Ok(checked);
+            }
+            let checked = MomentEquations::assemble(
+                &branch.tensor.at::<fx128>(alpha),
+                &branch.sides,
+                Scheme::Nonlinear,
+            )?;
+            Ok(exact.get_or_init(|| checked))
+        };
+        // the continuation's tolerance is the branch's; a printed row is taken on to the
+        // rounding floor of the f64 residual (Newton until a step no longer halves it)
+        let polished = newton_to_floor(&equations, x.to_vec(), 0.0, 1e-11, self.max_iters);
+        let (x, iterations) = match polished.failure {
+            None => (polished.x.as_slice(), iterations + polished.iterations),
+            Some(_) => (x, iterations),
+        };
         let at = |bits: usize| match bits {
-            53 => assess(&checked, alpha, x, 106, false),
-            106 => assess(&checked, alpha, x, 106, true),
+            53 | 106 => {
+                let refine = bits == 106;
+                let row = assess(&approximate, alpha, x, 106, refine, Some(&entry_errors))?;
+                if row.entry_cost <= HORNER_COST_DIGITS {
+                    Ok(row)
+                } else {
+                    assess(checked()?, alpha, x, 106, refine, None)
+                }
+            }
             _ => wide::at_width(bits, || {
                 let wide = MomentEquations::<Wide>::assemble(
                     &branch.tensor.at(alpha),
                     &branch.sides,
                     Scheme::Nonlinear,
                 )?;
-                assess(&wide, alpha, x, bits, true)
+                assess(&wide, alpha, x, bits, true, None)
             }),
         };
         let (assessed, bits) = match self.precision.bits() {
             Some(bits) => (at(bits)?, bits),
             None => adaptive(at)?,
         };
-        let equations =
-            MomentEquations::assemble(&leading_parts(&exact), &branch.sides, Scheme::Nonlinear)?;
         let solution = Solution {
             alpha: alpha.clone(),
             status: Status::Converged,
@@ -137,6 +172,10 @@ impl Branch<'_> {
     }
 }
 
+/// The digits a printed row's assessment may lose to the bound on double-double Horner's
+/// error before the tensor is evaluated exactly there instead.
+pub(super) const HORNER_COST_DIGITS: f64 = 0.05;
+
 /// The smallest ratio of `f64` LU pivots at which the determinant's sign is taken from them.
 pub(super) const F64_SIGN_PIVOTS: f64 = 1e-8;
 
@@ -158,15 +197,100 @@ pub(super) fn leading_parts(moments: &CollisionMoments<fx128>) -> CollisionMomen
 }
 
 /// A point accepted on the branch.
+#[derive(Clone)]
 pub(super) struct BranchPoint {
     alpha: RBig,
     x: Vec<f64>,
     det_sign: f64,
+    /// Newton's iterations to reach it.
+    iterations: u64,
+}
+
+/// The result of one predicted Newton step along the branch.
+enum Step {
+    /// Accepted.
+    Accepted(BranchPoint),
+    /// Rejected, and why.
+    Rejected(String),
 }
 
 impl Continuation {
+    /// One step from `current` (and `previous`, for the secant predictor) to `alpha`: Newton
+    /// in `f64` from the prediction (polished in double-double where `f64` stalls), accepted
+    /// where it converged near the prediction with the Jacobian determinant's sign unchanged.
+    fn step(
+        &self,
+        branch: &Branch,
+        current: &BranchPoint,
+        previous: Option<&BranchPoint>,
+        alpha: &RBig,
+    ) -> Result<Step> {
+        let next = Restitution::new(alpha.clone())?;
+        let equations = branch.equations(&next)?;
+        let guess = predict(current, previous, alpha);
+        let mut outcome = newton_to_floor(
+            &equations,
+            guess.clone(),
+            self.tolerance,
+            1e-11,
+            self.max_iters,
+        );
+        let mut sign = None;
+        if !outcome.converged() {
+            // the f64 residual's rounding floor can lie above the tolerance at high order, or
+            // f64 Newton fail altogether (N >= 35): Newton in double-double from where f64
+            // stalled (or from the prediction), accepted only near its start (never a jump to
+            // another root), its determinant's sign taken in double-double too
+            let start = if outcome.residual < STALL_RESIDUAL {
+                outcome.x
+            } else {
+                guess.clone()
+            };
+            let dd = branch.double_double(&next)?;
+            outcome = double_double_newton(&dd, &next, start);
+            if outcome.converged() {
+                sign = double_double_sign(&dd, &outcome.x);
+            }
+        }
+        if let Some(failure) = outcome.failure {
+            return Ok(Step::Rejected(failure));
+        }
+        // Newton near the secant prediction: long steps only where the branch is nearly
+        // straight, and never far enough to reach another root
+        if previous.is_some()
+            && distance(&outcome.x, &guess)
+                > PREDICTION_REACH * norm(&outcome.x).max(norm(&current.x))
+        {
+            return Ok(Step::Rejected(
+                "Newton's root lay far from the predicted one".to_string(),
+            ));
+        }
+        let sign = match sign {
+            Some(sign) => sign,
+            None => branch.determinant_sign(&equations, &next, &outcome.x)?,
+        };
+        if sign != current.det_sign {
+            return Ok(Step::Rejected(
+                "the Jacobian's determinant changed sign".to_string(),
+            ));
+        }
+        Ok(Step::Accepted(BranchPoint {
+            alpha: alpha.clone(),
+            x: outcome.x,
+            det_sign: sign,
+            iterations: outcome.iterations,
+        }))
+    }
+
     /// Follow the physical branch of the nonlinear equations and return the solutions at
     /// `alphas` (in the order given).
+    ///
+    /// The branch is followed on steps of its own, from `alpha = 1` down: each doubled after
+    /// an accepted step up to [`Continuation::max_step`], halved after a rejected one, and
+    /// independent of the alphas asked for. Each requested alpha is then solved from the
+    /// branch point just above it (the secant through the two above predicting it), so that a
+    /// row is the same, bit for bit, whichever other alphas are solved with it; where that one
+    /// step is rejected, it is taken in halves.
     pub fn follow(
         &self,
         tensor: &CollisionTensor,
@@ -201,105 +325,73 @@ impl Continuation {
                 })
                 .collect();
         }
-        let mut current = BranchPoint {
+        // the last three branch points, newest last
+        let mut points = vec![BranchPoint {
             alpha: RBig::ONE,
             det_sign,
             x: origin,
-        };
-        let mut previous: Option<BranchPoint> = None;
+            iterations: 0,
+        }];
         // where the branch ends, and whether it ends in a located fold
         let mut lost: Option<Status> = None;
         let mut step = self.max_step.clone();
 
         for &index in &order {
             let target = &alphas[index];
-            if let Some(status) = &lost {
-                out[index] = Some(Solution::failed(target, beyond_reach(status, target), 0));
-                continue;
-            }
-            let mut iterations = 0;
-            while &current.alpha > target.value() {
-                let gap = &current.alpha - target.value();
-                let h = if gap < step { gap } else { step.clone() };
-                let next_alpha = &current.alpha - &h;
-                let next = Restitution::new(next_alpha.clone())?;
-                let equations = branch.equations(&next)?;
-                let guess = predict(&current, previous.as_ref(), &next_alpha);
-                let mut outcome = newton_to_floor(
-                    &equations,
-                    guess.clone(),
-                    self.tolerance,
-                    1e-11,
-                    self.max_iters,
-                );
-                let mut sign = None;
-                if !outcome.converged() {
-                    // the f64 residual's rounding floor can lie above the tolerance at high
-                    // order, or f64 Newton fail altogether (N >= 35): Newton in double-double
-                    // from where f64 stalled (or from the prediction), accepted only near its
-                    // start (never a jump to another root), its determinant's sign taken in
-                    // double-double too
-                    let start = if outcome.residual < STALL_RESIDUAL {
-                        outcome.x
-                    } else {
-                        guess.clone()
-                    };
-                    let dd = branch.double_double(&next)?;
-                    outcome = double_double_newton(&dd, &next, start);
-                    if outcome.converged() {
-                        sign = double_double_sign(&dd, &outcome.x);
-                    }
-                }
-                let sign = match sign {
-                    Some(sign) => sign,
-                    None => branch.determinant_sign(&equations, &next, &outcome.x)?,
-                };
-                if outcome.converged() && sign == current.det_sign {
-                    iterations = outcome.iterations;
-                    previous = Some(std::mem::replace(
-                        &mut current,
-                        BranchPoint {
-                            alpha: next_alpha,
-                            x: outcome.x,
-                            det_sign: sign,
-                        },
-                    ));
-                    if h == step && step < self.max_step {
-                        step = &step * RBig::from(2);
-                    }
+            // the branch followed to at or below the target
+            while lost.is_none() && &points[points.len() - 1].alpha > target.value() {
+                let current = &points[points.len() - 1];
+                let h = if current.alpha < step {
+                    current.alpha.clone()
                 } else {
-                    step = &h / RBig::from(2);
-                    if step < self.min_step {
-                        let why = match &outcome.failure {
-                            Some(failure) => failure.clone(),
-                            None => "the Jacobian's determinant changed sign".to_string(),
-                        };
-                        // a fold is claimed only where it is located: by Newton on the
-                        // extended system (in double-double), within 0.05 below the last
-                        // point followed — the same fold for every alpha grid; otherwise the
-                        // continuation failed (a sign change of an f64 determinant or a small
-                        // f64 singular value is no evidence at high order, where the
-                        // Jacobian's condition passes 1e16)
-                        let last = to_f64(&current.alpha);
-                        let located =
-                            crate::solve::fold::moore_spence(tensor, state, last, &current.x)?
-                                .map(|f| f.alpha)
-                                .filter(|a| *a <= last + 1e-9 && *a >= last - 0.05);
-                        lost = Some(match located {
-                            Some(at) => Status::BranchLost { at },
-                            None => Status::NotConverged {
-                                reason: format!(
-                                    "the continuation stopped below alpha = {last} ({why}) with no fold located within 0.05 below it"
-                                ),
-                            },
-                        });
-                        break;
+                    step.clone()
+                };
+                let next = &current.alpha - &h;
+                let previous = points.len().checked_sub(2).map(|k| &points[k]);
+                match self.step(&branch, current, previous, &next)? {
+                    Step::Accepted(point) => {
+                        points.push(point);
+                        if points.len() > 3 {
+                            points.remove(0);
+                        }
+                        if h == step && step < self.max_step {
+                            step = &step * RBig::from(2);
+                        }
+                    }
+                    Step::Rejected(why) => {
+                        step = &h / RBig::from(2);
+                        if step < self.min_step {
+                            lost = Some(self.branch_end(tensor, state, current, &why)?);
+                        }
                     }
                 }
             }
-            out[index] = Some(match &lost {
-                Some(status) => Solution::failed(target, beyond_reach(status, target), iterations),
-                None => self.finish(&branch, target, &current.x, iterations)?,
+            let newest = points.len() - 1;
+            let (above, solved) = match &lost {
+                // the branch exists down to its fold: the alphas between the last point
+                // followed and the fold are solved from that point
+                Some(Status::BranchLost { at }) if target.to_f64() >= *at => (newest, None),
+                Some(status) => (newest, Some(Err(beyond_reach(status, target)))),
+                None if &points[newest].alpha == target.value() => (
+                    newest,
+                    Some(Ok((points[newest].x.clone(), points[newest].iterations))),
+                ),
+                None => (newest - 1, None),
+            };
+            let solved = match solved {
+                Some(solved) => solved,
+                None => {
+                    let before = above.checked_sub(1).map(|k| &points[k]);
+                    self.solve_from(&branch, &points[above], before, target)?
+                        .map_err(|reason| match &lost {
+                            Some(status) => beyond_reach(status, target),
+                            None => Status::NotConverged { reason },
+                        })
+                }
+            };
+            out[index] = Some(match solved {
+                Ok((x, iterations)) => self.finish(&branch, target, &x, iterations)?,
+                Err(status) => Solution::failed(target, status, 0),
             });
         }
         out.into_iter()
@@ -307,6 +399,71 @@ impl Continuation {
                 s.ok_or_else(|| SolveError::Numerical("continuation skipped a point".into()).into())
             })
             .collect()
+    }
+
+    /// The solution at `target` from the branch point `above` it (and the one `before`
+    /// that, for the secant predictor): in one predicted step or, where that is rejected, in
+    /// halves down to [`Continuation::min_step`]. Returns the coefficients and Newton's
+    /// iterations, or why it failed.
+    fn solve_from(
+        &self,
+        branch: &Branch,
+        above: &BranchPoint,
+        before: Option<&BranchPoint>,
+        target: &Restitution,
+    ) -> Result<std::result::Result<(Vec<f64>, u64), String>> {
+        let (mut current, mut previous) = (above.clone(), before.cloned());
+        let mut h = &current.alpha - target.value();
+        loop {
+            let next = &current.alpha - &h;
+            match self.step(branch, &current, previous.as_ref(), &next)? {
+                Step::Accepted(point) => {
+                    if &point.alpha == target.value() {
+                        return Ok(Ok((point.x, point.iterations)));
+                    }
+                    previous = Some(std::mem::replace(&mut current, point));
+                    let gap = &current.alpha - target.value();
+                    if gap < h {
+                        h = gap;
+                    }
+                }
+                Step::Rejected(why) => {
+                    h = &h / RBig::from(2);
+                    if h < self.min_step {
+                        return Ok(Err(format!(
+                            "the step from the branch point at alpha = {} to here failed ({why})",
+                            to_f64(&above.alpha)
+                        )));
+                    }
+                }
+            }
+        }
+    }
+
+    /// Where the branch ends, below `last` (the last point followed): a fold where Newton on
+    /// the extended system (in double-double) locates one within 0.05 below it — the same fold
+    /// for every alpha grid; otherwise the continuation failed (a sign change of an `f64`
+    /// determinant or a small `f64` singular value is no evidence at high order, where the
+    /// Jacobian's condition passes 1e16).
+    fn branch_end(
+        &self,
+        tensor: &CollisionTensor,
+        state: State,
+        last: &BranchPoint,
+        why: &str,
+    ) -> Result<Status> {
+        let at = to_f64(&last.alpha);
+        let located = crate::solve::fold::moore_spence(tensor, state, at, &last.x)?
+            .map(|f| f.alpha)
+            .filter(|a| *a <= at + 1e-9 && *a >= at - 0.05);
+        Ok(match located {
+            Some(fold) => Status::BranchLost { at: fold },
+            None => Status::NotConverged {
+                reason: format!(
+                    "the continuation stopped below alpha = {at} ({why}) with no fold located within 0.05 below it"
+                ),
+            },
+        })
     }
 }
 
@@ -318,7 +475,7 @@ pub(super) fn double_double_newton(
     alpha: &Restitution,
     guess: Vec<f64>,
 ) -> NewtonOutcome {
-    match assess(equations, alpha, &guess, 106, true) {
+    match assess(equations, alpha, &guess, 106, true, None) {
         Ok(row)
             if row.digits >= DOUBLE_DOUBLE_NEWTON_DIGITS
                 && relative_difference(&row.x, &guess) < DOUBLE_DOUBLE_NEWTON_REACH =>
@@ -362,6 +519,19 @@ pub(super) fn double_double_sign(equations: &MomentEquations<fx128>, x: &[f64]) 
 
 /// Correct digits at which [`double_double_newton`] counts as converged.
 pub(super) const DOUBLE_DOUBLE_NEWTON_DIGITS: f64 = 8.0;
+
+/// How far Newton's root may lie from the secant prediction, relative to the size of the
+/// solution (more says the step was too long for the branch's curvature).
+pub(super) const PREDICTION_REACH: f64 = 0.25;
+
+/// Euclidean distance.
+fn distance(x: &[f64], y: &[f64]) -> f64 {
+    x.iter()
+        .zip(y)
+        .map(|(a, b)| (a - b) * (a - b))
+        .sum::<f64>()
+        .sqrt()
+}
 
 /// Secant predictor from the last two branch points (the last point alone at the start).
 pub(super) fn predict(

@@ -5,11 +5,14 @@
 //!   rounded once. At `N = 2` this is the paper's `eq:a2` / `eq:a2h`, digit for digit.
 //! - [`Scheme::Nonlinear`]: Newton–Raphson (`NewtonRaphson`, an `argmin` [`Solver`](argmin::core::Solver) on
 //!   faer's LU with argmin's backtracking line search on `|R|^2 / 2`), on the physical branch:
-//!   continuation in alpha from `alpha = 1`, where `a = 0` exactly. A step that does not
-//!   converge, or whose Jacobian determinant changes sign (a fold or a crossing root), is halved;
-//!   when the step falls below [`Continuation::min_step`] the branch is reported lost at that
-//!   alpha and every smaller alpha gets `converged = false` with no coefficients — the solver
-//!   never jumps to another root.
+//!   continuation in alpha from `alpha = 1`, where `a = 0` exactly, on steps of its own (doubled
+//!   after each accepted step up to [`Continuation::max_step`]), each requested alpha solved
+//!   from the branch point above it. A step that does not converge, lands far from the secant
+//!   prediction, or whose Jacobian determinant changes sign (a fold or a crossing root), is
+//!   halved; when the step falls below [`Continuation::min_step`] the branch is reported lost at
+//!   that alpha and every smaller alpha gets `converged = false` with no coefficients — the
+//!   solver never jumps to another root. A printed row is taken on by Newton to the rounding
+//!   floor of its `f64` residual.
 //!
 //! argmin has no Newton method for square systems (its Gauss–Newton forms `J^T J`, squaring
 //! the condition number), hence `NewtonRaphson` here.
@@ -227,7 +230,7 @@ impl Expansion {
                                 self.scheme,
                                 a,
                             )?;
-                            let assessed = assess(&checked, a, &x, 106, false)?;
+                            let assessed = assess(&checked, a, &x, 106, false, None)?;
                             solution.digits = Some(assessed.digits);
                             solution.errors = Some(assessed.errors);
                         }

@@ -8,7 +8,8 @@ pub enum Precision {
     /// `f64` (53 bits): argmin Newton with continuation.
     Double,
     /// Double-double (106 bits, [`faer::fx128`]): the `f64` continuation, then Newton in
-    /// double-double at every requested alpha, on the exact tensor evaluated in double-double.
+    /// double-double at every requested alpha, on the tensor in double-double: by Horner's
+    /// rule with a bound on each entry's error, or exactly where that bound would cost digits.
     DoubleDouble,
     /// Binary floats of this many significant bits (dashu's `FBig`, 54 to [`MAX_BITS`]): the
     /// `f64` continuation, then Newton at that width at every requested alpha, on the exact

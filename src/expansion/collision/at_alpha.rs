@@ -36,13 +36,24 @@ pub(super) struct RoundedEntries {
     frequency: RoundedMatrix,
 }
 
-/// The built entries of one symmetric matrix (upper triangle, row-major positions) and their
-/// polynomials.
+/// The built entries of one symmetric matrix (upper triangle, row-major positions), their
+/// polynomials, and the polynomials of the coefficients' magnitudes with each one's degree (for
+/// the bound on Horner's error).
 #[derive(Clone, Debug)]
 struct RoundedMatrix {
     positions: Vec<usize>,
     polynomials: Packed,
+    magnitudes: Packed,
+    degrees: Vec<usize>,
 }
+
+/// A bound on the error of an entry evaluated by double-double Horner at `alpha`, per degree and
+/// per unit of `sum_k |c_k| alpha^k`, in units of `u^2 = 2^-106`: each product and each sum of
+/// `qd`'s double-double operations errs by at most `8 u^2` times its operands' magnitudes, the
+/// coefficients and alpha are rounded to double-double (`u^2` each), so the error of a
+/// degree-`D` polynomial is at most `(16 D + D + 2) u^2 sum_k |c_k| alpha^k` (Higham's Horner
+/// bound); taken as `32 (D + 1)`.
+const HORNER_ERROR_PER_DEGREE: f64 = 32.0;
 
 impl RoundedMatrix {
     fn new(n: usize, entries: &[Option<AlphaPoly>]) -> Self {
@@ -52,10 +63,37 @@ impl RoundedMatrix {
             .filter(|(k, _)| k % n >= k / n)
             .filter_map(|(k, e)| e.as_ref().map(|p| (k, p.coefficients_in::<fx128>())))
             .unzip();
+        let magnitudes: Vec<Vec<fx128>> = polynomials
+            .iter()
+            .map(|p| p.iter().map(|c| if c.0 < 0.0 { -*c } else { *c }).collect())
+            .collect();
         RoundedMatrix {
             positions,
+            degrees: polynomials
+                .iter()
+                .map(|p| p.len().saturating_sub(1))
+                .collect(),
             polynomials: Packed::new(&polynomials),
+            magnitudes: Packed::new(&magnitudes),
         }
+    }
+
+    /// A bound on the error of each entry of [`RoundedMatrix::at`] at `x` (`n × n`).
+    fn errors(&self, n: usize, x: fx128) -> Vec<Vec<f64>> {
+        let unit = 2f64.powi(-106) * (1.0 + 1e-10);
+        let mut m = vec![vec![0.0; n]; n];
+        for ((&k, size), degree) in self
+            .positions
+            .iter()
+            .zip(self.magnitudes.at(x))
+            .zip(&self.degrees)
+        {
+            let (i, j) = (k / n, k % n);
+            let bound = HORNER_ERROR_PER_DEGREE * (*degree as f64 + 1.0) * unit * size.0;
+            m[i][j] = bound;
+            m[j][i] = bound;
+        }
+        m
     }
 
     /// The `n × n` matrix at `x` (zero where not built).
@@ -125,13 +163,36 @@ impl CollisionTensor {
         self.horner(alpha, |v| v.0 + v.1)
     }
 
-    fn horner<T: Scalar>(
+    /// [`CollisionTensor::at_double_double`] with a bound on each entry's error (the second
+    /// moments, in `f64`, indexed alike): `32 (D + 1) 2^-106 sum_k |c_k| alpha^k` for an entry
+    /// of degree `D` with coefficients `c_k`, what lets a printed row's assessment do without
+    /// the exact evaluation where that bound costs it no digits.
+    pub(crate) fn at_double_double_bounded(
         &self,
         alpha: &Restitution,
-        out: impl Fn(fx128) -> T + Sync,
-    ) -> CollisionMoments<T> {
+    ) -> (CollisionMoments<fx128>, CollisionMoments<f64>) {
+        let values = self.at_double_double(alpha);
+        let rounded = self.rounded();
         let n = self.truncation.unknowns() + 1;
-        let rounded = self.rounded.get_or_init(|| RoundedEntries {
+        let x: fx128 = crate::numeric::real::from_rational(alpha.value());
+        let errors = CollisionMoments {
+            truncation: self.truncation,
+            scope: self.scope,
+            mu: rounded
+                .entries
+                .par_iter()
+                .map(|row| row.errors(n, x))
+                .collect(),
+            cooling: rounded.cooling.errors(n, x),
+            frequency: rounded.frequency.errors(n, x),
+        };
+        (values, errors)
+    }
+
+    /// The coefficients in double-double, packed (converted on first use).
+    fn rounded(&self) -> &RoundedEntries {
+        let n = self.truncation.unknowns() + 1;
+        self.rounded.get_or_init(|| RoundedEntries {
             entries: self
                 .entries
                 .par_iter()
@@ -139,7 +200,16 @@ impl CollisionTensor {
                 .collect(),
             cooling: RoundedMatrix::new(n, &self.cooling),
             frequency: RoundedMatrix::new(n, &self.frequency),
-        });
+        })
+    }
+
+    fn horner<T: Scalar>(
+        &self,
+        alpha: &Restitution,
+        out: impl Fn(fx128) -> T + Sync,
+    ) -> CollisionMoments<T> {
+        let n = self.truncation.unknowns() + 1;
+        let rounded = self.rounded();
         let x: fx128 = crate::numeric::real::from_rational(alpha.value());
         CollisionMoments {
             truncation: self.truncation,
@@ -152,5 +222,47 @@ impl CollisionTensor {
             cooling: rounded.cooling.at(n, x, &out),
             frequency: rounded.frequency.at(n, x, &out),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Dimension;
+    use dashu::rational::RBig;
+
+    /// The bound on each entry's Horner error covers its distance to the exact value (in
+    /// rationals), at N = 12 on alphas where the polynomials cancel (near 1) and where they do
+    /// not, and is within a factor 2^12 of it somewhere (not vacuous).
+    #[test]
+    fn horner_error_bounds_cover_the_exact_values() {
+        let dim = Dimension::integer(3).unwrap();
+        let tensor = CollisionTensor::build(&dim, Truncation::new(12).unwrap(), Scope::Quadratic);
+        let mut tightest = f64::INFINITY;
+        for alpha in ["0", "0.3", "0.77", "0.99", "1"] {
+            let alpha = Restitution::parse(alpha).unwrap();
+            let (values, bounds) = tensor.at_double_double_bounded(&alpha);
+            let exact = tensor.at::<RBig>(&alpha);
+            let matrices = values
+                .mu
+                .iter()
+                .zip(&bounds.mu)
+                .zip(&exact.mu)
+                .chain([(
+                    (&values.cooling, &bounds.cooling),
+                    &exact.cooling,
+                )]);
+            for ((v, b), e) in matrices {
+                for ((v, b), e) in v.iter().flatten().zip(b.iter().flatten()).zip(e.iter().flatten()) {
+                    let as_rational = RBig::try_from(v.0).unwrap() + RBig::try_from(v.1).unwrap();
+                    let error = (as_rational - e).to_f64().value().abs();
+                    assert!(error <= *b, "error {error:e} above its bound {b:e}");
+                    if error > 0.0 {
+                        tightest = tightest.min(b / error);
+                    }
+                }
+            }
+        }
+        assert!(tightest < 4096.0, "bounds at least {tightest} times the errors");
     }
 }
