@@ -381,7 +381,9 @@ fn a_row_is_the_same_whichever_alphas_are_solved_with_it() {
         assert_eq!(row.digits, alone.digits);
         // the cooling branch at N = 8 ends in its fold at 0.286: the row at 0.2 says so
         if state == State::Cooling {
-            assert!(matches!(among[0].status, Status::BranchLost { at } if (at - 0.28596104).abs() < 1e-8));
+            assert!(
+                matches!(among[0].status, Status::BranchLost { at } if (at - 0.28596104).abs() < 1e-8)
+            );
         }
     }
 }

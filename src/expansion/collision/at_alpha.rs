@@ -248,12 +248,14 @@ mod tests {
                 .iter()
                 .zip(&bounds.mu)
                 .zip(&exact.mu)
-                .chain([(
-                    (&values.cooling, &bounds.cooling),
-                    &exact.cooling,
-                )]);
+                .chain([((&values.cooling, &bounds.cooling), &exact.cooling)]);
             for ((v, b), e) in matrices {
-                for ((v, b), e) in v.iter().flatten().zip(b.iter().flatten()).zip(e.iter().flatten()) {
+                for ((v, b), e) in v
+                    .iter()
+                    .flatten()
+                    .zip(b.iter().flatten())
+                    .zip(e.iter().flatten())
+                {
                     let as_rational = RBig::try_from(v.0).unwrap() + RBig::try_from(v.1).unwrap();
                     let error = (as_rational - e).to_f64().value().abs();
                     assert!(error <= *b, "error {error:e} above its bound {b:e}");
@@ -263,6 +265,9 @@ mod tests {
                 }
             }
         }
-        assert!(tightest < 4096.0, "bounds at least {tightest} times the errors");
+        assert!(
+            tightest < 4096.0,
+            "bounds at least {tightest} times the errors"
+        );
     }
 }
