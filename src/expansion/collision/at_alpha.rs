@@ -81,27 +81,25 @@ impl RoundedMatrix {
     /// A bound on the error of each entry of [`RoundedMatrix::at`] at `x` (`n × n`).
     fn errors(&self, n: usize, x: fx128) -> Vec<Vec<f64>> {
         let unit = 2f64.powi(-106) * (1.0 + 1e-10);
-        let mut m = vec![vec![0.0; n]; n];
-        for ((&k, size), degree) in self
-            .positions
-            .iter()
-            .zip(self.magnitudes.at(x))
+        let bounds = self
+            .magnitudes
+            .at(x)
+            .into_iter()
             .zip(&self.degrees)
-        {
-            let (i, j) = (k / n, k % n);
-            let bound = HORNER_ERROR_PER_DEGREE * (*degree as f64 + 1.0) * unit * size.0;
-            m[i][j] = bound;
-            m[j][i] = bound;
-        }
-        m
+            .map(|(size, degree)| HORNER_ERROR_PER_DEGREE * (*degree as f64 + 1.0) * unit * size.0);
+        self.symmetric(n, bounds)
     }
 
     /// The `n × n` matrix at `x` (zero where not built).
     fn at<T: Scalar>(&self, n: usize, x: fx128, out: impl Fn(fx128) -> T) -> Vec<Vec<T>> {
+        self.symmetric(n, self.polynomials.at(x).into_iter().map(out))
+    }
+
+    /// The symmetric `n × n` matrix with `values` at the built positions (zero elsewhere).
+    fn symmetric<T: Scalar>(&self, n: usize, values: impl Iterator<Item = T>) -> Vec<Vec<T>> {
         let mut m = vec![vec![T::zero(); n]; n];
-        for (&k, v) in self.positions.iter().zip(self.polynomials.at(x)) {
+        for (&k, v) in self.positions.iter().zip(values) {
             let (i, j) = (k / n, k % n);
-            let v = out(v);
             m[j][i] = v.clone();
             m[i][j] = v;
         }
