@@ -85,30 +85,38 @@ impl SonineBasis {
         pochhammer(&self.half_d(), n)
     }
 
-    /// `<c^{2n}>` of the truncated distribution as a linear form in the Sonine coefficients:
-    /// entry `k` multiplies `a_k` (entry 0 is the Maxwellian part, entry 1 multiplies `a_1 = 0`),
-    /// `<c^{2n}> = (d/2)_n + sum_k a_k sum_i s_{k,i} (d/2)_{n+i}` (`eq:mom`; `eq:c4app` at n = 2).
-    pub fn moment_form(&self, n: usize) -> Vec<RBig> {
-        // (d/2)_{n+i}, i = 0..N, by one product each
-        let half_d = self.half_d();
-        let mut moments = vec![self.gaussian_moment(n)];
-        for i in 1..=self.order() {
-            let next = &moments[i - 1] * (&half_d + RBig::from(n + i - 1));
-            moments.push(next);
-        }
-        (0..=self.order())
-            .map(|k| {
-                self.coefficients[k]
-                    .iter()
-                    .zip(&moments)
-                    .fold(RBig::ZERO, |acc, (s, m)| acc + s * m)
-            })
-            .collect()
-    }
-
     fn half_d(&self) -> RBig {
         self.dim.value() / RBig::from(2)
     }
+}
+
+/// `<c^{2n}>` of the truncated distribution of order `order` as a linear form in the Sonine
+/// coefficients: entry `k` multiplies `a_k` (entry 0 is the Maxwellian part, entry 1 multiplies
+/// `a_1 = 0`), `<c^{2n}> = (d/2)_n + sum_k a_k sum_i s_{k,i} (d/2)_{n+i}` (`eq:mom`; `eq:c4app`
+/// at n = 2). The inner sum is the Gamma(`d/2`) average of `x^n S_k(x)`, which Rodrigues'
+/// formula integrated by parts `k` times gives in closed form:
+///
+/// ```text
+/// sum_i s_{k,i} (d/2)_{n+i} = <x^n S_k(x)> = (-1)^k C(n, k) (d/2)_n      (zero for k > n)
+/// ```
+///
+/// — no sums over the basis, so the equations' right-hand sides cost `O(N^2)` exact products,
+/// not `O(N^3)`.
+pub fn moment_form(dim: &Dimension, order: usize, n: usize) -> Vec<RBig> {
+    let gaussian = pochhammer(&(dim.value() / RBig::from(2)), n);
+    let mut binomial = RBig::ONE;
+    (0..=order)
+        .map(|k| {
+            if k > n {
+                return RBig::ZERO;
+            }
+            if k > 0 {
+                binomial = &binomial * RBig::from(n + 1 - k) / RBig::from(k);
+            }
+            let c = &binomial * &gaussian;
+            if k % 2 == 1 { -c } else { c }
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -164,11 +172,30 @@ mod tests {
     }
 
     #[test]
+    fn moment_form_is_the_basis_sum() {
+        for d in ["1", "2", "3", "5/2", "7"] {
+            let dim = Dimension::parse(d).unwrap();
+            let basis = SonineBasis::new(&dim, Truncation::new(8).unwrap());
+            for n in 0..=9 {
+                let form = moment_form(&dim, 8, n);
+                for k in 0..=8 {
+                    let sum = basis
+                        .coefficients(k)
+                        .iter()
+                        .enumerate()
+                        .fold(RBig::ZERO, |acc, (i, s)| {
+                            acc + s * basis.gaussian_moment(n + i)
+                        });
+                    assert_eq!(form[k], sum, "d = {d}, n = {n}, k = {k}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn fourth_moment_form_is_eq_c4app() {
         for d in 1..=4u32 {
-            let basis =
-                SonineBasis::new(&Dimension::integer(d).unwrap(), Truncation::new(3).unwrap());
-            let m = basis.moment_form(2);
+            let m = moment_form(&Dimension::integer(d).unwrap(), 3, 2);
             let maxwell = RBig::from(d * (d + 2)) / RBig::from(4);
             assert_eq!(m[0], maxwell);
             assert_eq!(m[1], -RBig::from(d * (d + 2)) / RBig::from(2));

@@ -15,7 +15,7 @@
 //! paper does); [`Scheme::Nonlinear`] keeps every term (quadratic `mu_p`, cubic right-hand side).
 
 use crate::error::{Result, SonineError};
-use crate::expansion::basis::SonineBasis;
+use crate::expansion::basis::moment_form;
 use crate::expansion::collision::{CollisionMoments, CollisionTensor, Scope, sonine_index};
 use crate::numeric::pochhammer::pochhammer;
 use crate::numeric::poly::Scalar;
@@ -147,7 +147,6 @@ impl RightHandSides {
     pub fn new(dim: &Dimension, truncation: crate::params::Truncation, state: State) -> Self {
         let order = truncation.order();
         let n = truncation.unknowns() + 1;
-        let basis = SonineBasis::new(dim, truncation);
         let d = dim.value();
         let half_d = d / RBig::from(2);
         let mut rhs = Vec::with_capacity(order - 1);
@@ -156,11 +155,11 @@ impl RightHandSides {
             let qq = RBig::from(q);
             let (factor, form) = match state {
                 // (mu_2 / d) p <c^p>,  p = 2q
-                State::Cooling => (RBig::from(2) * &qq / d, basis.moment_form(q)),
+                State::Cooling => (RBig::from(2) * &qq / d, moment_form(dim, order, q)),
                 // (mu_2 / 2d) p (p + d - 2) <c^(p-2)>
                 State::Heated => (
                     &qq * (RBig::from(2) * &qq + d - RBig::from(2)) / d,
-                    basis.moment_form(q - 1),
+                    moment_form(dim, order, q - 1),
                 ),
             };
             rhs.push((0..n).map(|i| &factor * &form[sonine_index(i)]).collect());
