@@ -7,6 +7,7 @@
 //! final entries. (General rationals — `dashu`'s `RBig` — reduce by a gcd on every operation,
 //! which was most of the build time; see the closing note of the core issue.)
 
+use dashu::base::PowerOfTwo;
 use dashu::integer::{IBig, UBig};
 use dashu::rational::RBig;
 
@@ -28,6 +29,9 @@ pub(crate) struct ScaledPoly {
 pub(crate) struct Ring {
     base: UBig,
     powers: Vec<IBig>,
+    /// `s` when the base is `2^s` (integer `d`): exponents are then aligned by shifts, not
+    /// products.
+    shift: Option<usize>,
 }
 
 impl Ring {
@@ -38,11 +42,27 @@ impl Ring {
         for n in 1..=max_exp {
             powers.push(&powers[n - 1] * &b);
         }
-        Ring { base, powers }
+        let shift = base
+            .is_power_of_two()
+            .then(|| base.trailing_zeros().unwrap_or(0));
+        Ring {
+            base,
+            powers,
+            shift,
+        }
     }
 
     pub fn power(&self, n: usize) -> &IBig {
         &self.powers[n]
+    }
+
+    /// `x b^n`: a shift for a base `2^s`, else a product.
+    pub fn lift(&self, x: IBig, n: usize) -> IBig {
+        match (n, self.shift) {
+            (0, _) => x,
+            (_, Some(s)) => x << (s * n),
+            (_, None) => x * self.power(n),
+        }
     }
 
     /// An element of the ring from an exact rational whose denominator divides a power of `b`.
@@ -77,7 +97,7 @@ impl Ring {
             if x.num == IBig::ZERO || y.num == IBig::ZERO {
                 acc
             } else {
-                acc + &x.num * &y.num * self.power(exp - x.exp - y.exp)
+                acc + self.lift(&x.num * &y.num, exp - x.exp - y.exp)
             }
         });
         Scaled { num, exp }
@@ -93,14 +113,16 @@ impl Ring {
             acc.exp = exp;
         }
         if exp > acc.exp {
-            let lift = self.power(exp - acc.exp);
-            acc.nums.iter_mut().for_each(|n| *n *= lift);
+            let raise = exp - acc.exp;
+            acc.nums
+                .iter_mut()
+                .for_each(|n| *n = self.lift(std::mem::take(n), raise));
             acc.exp = exp;
         }
         if acc.nums.len() < p.nums.len() {
             acc.nums.resize(p.nums.len(), IBig::ZERO);
         }
-        let factor = &c.num * self.power(acc.exp - exp);
+        let factor = self.lift(c.num.clone(), acc.exp - exp);
         for (a, x) in acc.nums.iter_mut().zip(&p.nums) {
             *a += &factor * x;
         }

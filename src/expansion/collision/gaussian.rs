@@ -253,7 +253,7 @@ impl GaussianMoments {
             .max()
             .unwrap_or(0);
         let num = terms.fold(IBig::ZERO, |acc, (c, o, n)| {
-            acc + c * &o.num * &n.num * ring.power(exp - o.exp - n.exp)
+            acc + ring.lift(c * &o.num * &n.num, exp - o.exp - n.exp)
         });
         let value = Ring::mul(&Scaled { num, exp }, &self.half[r + s]);
         self.e_hat.values[k] = Some(value);
