@@ -285,16 +285,16 @@ impl<T: Scalar> MomentEquations<T> {
             Scheme::Nonlinear => {
                 let a = self.full(x);
                 let (mu2, m2a) = Self::quadratic(&self.mu[0], &a);
+                let two = T::from_rational(&RBig::from(2));
                 (0..self.unknowns())
                     .map(|e| {
                         let (_, mpa) = Self::quadratic(&self.mu[e + 1], &a);
                         let l = dot(&self.rhs[e], &a);
                         (1..a.len())
                             .map(|i| {
-                                let two = T::from_rational(&RBig::from(2));
                                 self.scale[e].clone()
                                     * (two.clone() * mpa[i].clone()
-                                        - two * m2a[i].clone() * l.clone()
+                                        - two.clone() * m2a[i].clone() * l.clone()
                                         - mu2.clone() * self.rhs[e][i].clone())
                             })
                             .collect()
