@@ -142,11 +142,18 @@ impl Ring {
 mod tests {
     use super::*;
 
+    /// In base 6 (products align the exponents) and base 2 (shifts do).
     #[test]
     fn ring_arithmetic_is_exact() {
-        let ring = Ring::new(UBig::from(6u8), 20);
-        let x = RBig::from_parts(5.into(), 36u8.into());
-        let y = RBig::from_parts((-7).into(), 12u8.into());
+        for (base, x_den, y_den) in [(6u8, 36u8, 12u8), (2, 8, 4)] {
+            ring_arithmetic_in(base, x_den, y_den);
+        }
+    }
+
+    fn ring_arithmetic_in(base: u8, x_den: u8, y_den: u8) {
+        let ring = Ring::new(UBig::from(base), 20);
+        let x = RBig::from_parts(5.into(), x_den.into());
+        let y = RBig::from_parts((-7).into(), y_den.into());
         let (sx, sy) = (ring.element(&x), ring.element(&y));
         let one = Ring::integer(IBig::ONE);
         let s = ring.dot([(&sx, &one), (&sx, &sy)].into_iter());
@@ -158,5 +165,19 @@ mod tests {
             &IBig::ONE,
         );
         assert_eq!(back[0], &x + &x * &y);
+        // the same sum by add_scaled, in both orders: the accumulator lifted, then the term
+        let poly = |v: &Scaled| ScaledPoly {
+            nums: vec![v.num.clone()],
+            exp: v.exp,
+        };
+        for first_small in [true, false] {
+            let mut acc = ScaledPoly::default();
+            let terms = [(&one, poly(&sx)), (&sx, poly(&sy))];
+            let order: [usize; 2] = if first_small { [0, 1] } else { [1, 0] };
+            for t in order {
+                ring.add_scaled(&mut acc, terms[t].0, &terms[t].1);
+            }
+            assert_eq!(ring.to_rationals(&acc, &IBig::ONE)[0], &x + &x * &y);
+        }
     }
 }
