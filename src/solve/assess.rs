@@ -25,14 +25,22 @@ pub(super) fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
+/// Euclidean distance `|x - y|`.
+pub(super) fn distance(x: &[f64], y: &[f64]) -> f64 {
+    x.iter()
+        .zip(y)
+        .map(|(a, b)| (a - b) * (a - b))
+        .sum::<f64>()
+        .sqrt()
+}
+
 /// Norm-wise relative difference `|x - y| / |y|` (`|x - y|` if `y = 0`).
 pub fn relative_difference(x: &[f64], y: &[f64]) -> f64 {
-    let diff: Vec<f64> = x.iter().zip(y).map(|(a, b)| a - b).collect();
     let scale = norm(y);
     if scale == 0.0 {
-        norm(&diff)
+        distance(x, y)
     } else {
-        norm(&diff) / scale
+        distance(x, y) / scale
     }
 }
 

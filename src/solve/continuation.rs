@@ -1,7 +1,7 @@
 //! Continuation in alpha along the physical branch of the nonlinear equations, from
 //! `alpha = 1` down, and the row of each requested alpha.
 
-use super::assess::norm;
+use super::assess::{distance, norm};
 use super::*;
 use crate::error::{Result, SolveError};
 use crate::expansion::collision::{CollisionMoments, CollisionTensor};
@@ -523,15 +523,6 @@ pub(super) const DOUBLE_DOUBLE_NEWTON_DIGITS: f64 = 8.0;
 /// How far Newton's root may lie from the secant prediction, relative to the size of the
 /// solution (more says the step was too long for the branch's curvature).
 pub(super) const PREDICTION_REACH: f64 = 0.25;
-
-/// Euclidean distance.
-fn distance(x: &[f64], y: &[f64]) -> f64 {
-    x.iter()
-        .zip(y)
-        .map(|(a, b)| (a - b) * (a - b))
-        .sum::<f64>()
-        .sqrt()
-}
 
 /// Secant predictor from the last two branch points (the last point alone at the start).
 pub(super) fn predict(
