@@ -1,16 +1,20 @@
 //! The numbers under everything, with no physics in them: the floating-point types
-//! (`real`: `f64`, double-double; `wide`: any binary width), exact rings (`scaled`:
-//! `Z[1/(2m)]`; `pochhammer`: rising factorials), polynomials in alpha ([`poly`]) and
+//! (`real`: `f64`, double-double; `wide`: any binary width), exact arithmetic (`arithmetic`:
+//! the operations of the exact build, in `modular`: `Z[1/(2m)]` modulo word primes and back by
+//! the Chinese remainder theorem, or on `bound`: majorants with their denominators;
+//! `pochhammer`: rising factorials), polynomials in alpha ([`poly`]) and
 //! their double-double Horner evaluation (`horner`), dense
 //! elimination in any of them (`dense`), Gauss rules accurate in the tails (`gauss`) and how
 //! a computed number is printed (`format`).
 
+pub(crate) mod arithmetic;
+pub(crate) mod bound;
 pub(crate) mod dense;
 pub(crate) mod format;
 pub(crate) mod gauss;
 pub(crate) mod horner;
+pub(crate) mod modular;
 pub(crate) mod pochhammer;
 pub mod poly;
 pub(crate) mod real;
-pub(crate) mod scaled;
 pub(crate) mod wide;

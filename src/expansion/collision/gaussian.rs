@@ -1,10 +1,11 @@
 //! The Gaussian averages behind the collision tensor: `F(a, b, e) = E[A^a B^b δ^e]` through
 //! `D(a, b, n, m) = E[A^a B^b u^n v^m]` and `Ê(r, s, n, m) = E[w1^r w2^s u^n v^m]` (the module
 //! doc of [`super`] derives them), memoized in dense tables indexed by the recursion's small
-//! integers, every value an integer over a power of two in `Z[1/(2m)]`.
+//! integers, every value in `Z[1/(2m)]` and computed in any [`Arithmetic`] (the bounds, and the
+//! residues modulo each prime, of the modular build).
 
+use crate::numeric::arithmetic::Arithmetic;
 use crate::numeric::pochhammer::{factorial, pochhammer};
-use crate::numeric::scaled::{Ring, Scaled, ScaledPoly};
 use crate::params::Dimension;
 use dashu::integer::{IBig, UBig};
 use dashu::rational::RBig;
@@ -40,55 +41,49 @@ pub(super) fn pair(e: usize, f: usize) -> usize {
     e * (e + 1) / 2 + f
 }
 
-/// The Gaussian averages of the reduction, in `Z[1/b]`, memoized.
-pub(super) struct GaussianMoments {
-    pub(super) ring: Ring,
+/// The exact numbers the recursion starts from, made once per `(d, N)` and mapped into each
+/// arithmetic (the bounds and every prime).
+pub(super) struct Seeds {
+    /// The base `b` of `Z[1/b]`.
+    pub(super) base: UBig,
+    /// The largest exponent of `b` any value's denominator reaches (a bound).
+    pub(super) max_exp: usize,
     /// Pascal's triangle.
     binomial: Vec<Vec<IBig>>,
     /// `ω(n) = ∫ |u| u^n e^{-u^2} du`.
-    omega: Vec<Scaled>,
+    omega: Vec<RBig>,
     /// `ν(m) = π^{-1/2} ∫ v^m e^{-v^2} dv`.
-    nu: Vec<Scaled>,
-    /// `ρ_a[r] = C(a, r) π_{a-r}`.
-    rho: Vec<Vec<Scaled>>,
+    nu: Vec<RBig>,
+    /// `π_m = ((d-1)/2)_m`.
+    perp: Vec<RBig>,
     /// `2^-n`.
-    half: Vec<Scaled>,
+    half: Vec<RBig>,
     /// `(1 + alpha)^e (1 - alpha)^f` in powers of alpha, at `e * (e + 1) / 2 + f`.
-    alpha_basis: Vec<ScaledPoly>,
-    /// Coefficient of `u^κ v^{2r+2s-κ}` in `(v+u)^{2r} (v-u)^{2s}`, at `[r][s]`.
-    uv: Vec<Vec<Option<Vec<IBig>>>>,
-    e_hat: Memo<Scaled>,
-    d1: Memo<Scaled>,
-    /// `D(a, b, n, m)`.
-    pub(super) d: Memo<Scaled>,
-    /// `F(a, b, e)`.
-    f: Memo<ScaledPoly>,
+    alpha_basis: Vec<Vec<IBig>>,
+    order: usize,
 }
 
-impl GaussianMoments {
+impl Seeds {
     pub(super) fn new(dim: &Dimension, order: usize) -> Self {
         let base = UBig::from(2u8) * dim.value().denominator();
-        let ring = Ring::new(base, 16 * order + 16);
         let max_power = 8 * order + 4;
         let half = RBig::from_parts(1.into(), 2u8.into());
         let omega = (0..=max_power)
             .map(|n| {
-                let x = if n % 2 == 0 {
+                if n % 2 == 0 {
                     factorial(n / 2)
                 } else {
                     RBig::ZERO
-                };
-                ring.element(&x)
+                }
             })
             .collect();
         let nu = (0..=max_power)
             .map(|m| {
-                let x = if m % 2 == 0 {
+                if m % 2 == 0 {
                     pochhammer(&half, m / 2)
                 } else {
                     RBig::ZERO
-                };
-                ring.element(&x)
+                }
             })
             .collect();
         let mut binomial: Vec<Vec<IBig>> = vec![vec![IBig::ONE]];
@@ -106,39 +101,68 @@ impl GaussianMoments {
             binomial.push(row);
         }
         let perp_half = (dim.value() - RBig::ONE) / RBig::from(2);
-        let perp: Vec<Scaled> = (0..=2 * order)
-            .map(|m| ring.element(&pochhammer(&perp_half, m)))
+        let perp = (0..=2 * order).map(|m| pochhammer(&perp_half, m)).collect();
+        let half = (0..=3 * order + 1).map(half_power_rational).collect();
+        let alpha_basis = (0..=order)
+            .flat_map(|e| (0..=e).map(move |f| plus_minus_product(e, f)))
             .collect();
+        Seeds {
+            base,
+            max_exp: 16 * order + 16,
+            binomial,
+            omega,
+            nu,
+            perp,
+            half,
+            alpha_basis,
+            order,
+        }
+    }
+}
+
+/// The Gaussian averages of the reduction in one [`Arithmetic`], memoized.
+pub(super) struct GaussianMoments<'a, A: Arithmetic> {
+    pub(super) arithmetic: &'a A,
+    binomial: Vec<Vec<A::Elem>>,
+    /// `ρ_a[r] = C(a, r) π_{a-r}`.
+    rho: Vec<Vec<A::Elem>>,
+    half: Vec<A::Elem>,
+    alpha_basis: Vec<Vec<A::Elem>>,
+    /// `Ê(r, s, e, f)`, all of them.
+    e_hat: Memo<A::Elem>,
+    d1: Memo<A::Elem>,
+    /// `D(a, b, n, m)`.
+    pub(super) d: Memo<A::Elem>,
+    /// `F(a, b, e)`.
+    f: Memo<Vec<A::Elem>>,
+}
+
+impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
+    pub(super) fn new(seeds: &Seeds, arithmetic: &'a A) -> Self {
+        let order = seeds.order;
+        let rational = |x: &RBig| arithmetic.rational(x);
+        let integers = |v: &[IBig]| v.iter().map(|n| arithmetic.integer(n)).collect::<Vec<_>>();
+        let binomial: Vec<Vec<A::Elem>> = seeds.binomial.iter().map(|row| integers(row)).collect();
+        let perp: Vec<A::Elem> = seeds.perp.iter().map(rational).collect();
         let rho = (0..=2 * order)
             .map(|a| {
                 (0..=a)
-                    .map(|r| Ring::mul(&Ring::integer(binomial[a][r].clone()), &perp[a - r]))
+                    .map(|r| arithmetic.mul(binomial[a][r], perp[a - r]))
                     .collect()
             })
             .collect();
         // keys: a = i + q - e < 2N, b, s <= N, f <= e <= N; r + s < 3N
         let (na, nb) = (2 * order + 1, order + 1);
-        let half_powers = (0..=3 * order + 1)
-            .map(|n| ring.element(&half_power_rational(n)))
-            .collect();
-        let alpha_basis = (0..=order)
-            .flat_map(|e| {
-                (0..=e).map(move |f| ScaledPoly {
-                    nums: plus_minus_product(e, f),
-                    exp: 0,
-                })
-            })
-            .collect();
+        let omega: Vec<A::Elem> = seeds.omega.iter().map(rational).collect();
+        let nu: Vec<A::Elem> = seeds.nu.iter().map(rational).collect();
+        let half: Vec<A::Elem> = seeds.half.iter().map(rational).collect();
         GaussianMoments {
-            ring,
-            binomial,
-            omega,
-            nu,
+            arithmetic,
+            e_hat: e_hat_table(arithmetic, order, &omega, &nu, &half),
             rho,
-            half: half_powers,
-            alpha_basis,
-            uv: vec![vec![None; nb]; na],
-            e_hat: Memo::new(na, nb, pair(order + 1, 0)),
+            half,
+            alpha_basis: seeds.alpha_basis.iter().map(|p| integers(p)).collect(),
+            binomial,
             d1: Memo::new(na, nb, pair(order + 1, 0)),
             d: Memo::new(na, nb, pair(order + 1, 0)),
             f: Memo::new(na, nb, order + 1),
@@ -154,14 +178,14 @@ impl GaussianMoments {
 
     /// `V_q[i][j] = E[A^i B^j (A*^q - A^q)] = sum_{e=1..q} C(q,e) F(i+q-e, j, e)`, from the
     /// `F`s computed by [`GaussianMoments::prepare_gain_minus_loss`].
-    pub(super) fn gain_minus_loss(&self, i: usize, j: usize, q: usize) -> ScaledPoly {
-        let mut total = ScaledPoly::default();
+    pub(super) fn gain_minus_loss(&self, i: usize, j: usize, q: usize) -> Vec<A::Elem> {
+        let mut total = Vec::new();
         for e in 1..=q {
-            let c = Ring::integer(self.binomial[q][e].clone());
             let f = self.f.values[self.f.index(i + q - e, j, e)]
                 .as_ref()
                 .expect("prepared");
-            self.ring.add_scaled(&mut total, &c, f);
+            self.arithmetic
+                .add_scaled(&mut total, self.binomial[q][e], f);
         }
         total
     }
@@ -173,17 +197,16 @@ impl GaussianMoments {
         if self.f.values[k].is_some() {
             return k;
         }
-        let mut total = ScaledPoly::default();
+        let arithmetic = self.arithmetic;
+        let mut total = Vec::new();
         for f in 0..=e {
             let d = self.d(a, b, e, f);
-            let d = self.d.values[d].as_ref().expect("computed");
-            let mut c = Ring::mul(&Ring::integer(self.binomial[e][f].clone()), d);
+            let d = self.d.values[d].expect("computed");
+            let mut c = arithmetic.mul(arithmetic.mul(self.binomial[e][f], d), self.half[f]);
             if e % 2 == 1 {
-                c.num = -c.num;
+                c = arithmetic.neg(c);
             }
-            let c = Ring::mul(&c, &self.half[f]);
-            let basis = &self.alpha_basis[pair(e, f)];
-            self.ring.add_scaled(&mut total, &c, basis);
+            arithmetic.add_scaled(&mut total, c, &self.alpha_basis[pair(e, f)]);
         }
         self.f.values[k] = Some(total);
         k
@@ -198,12 +221,10 @@ impl GaussianMoments {
                 self.d1(a, s, e, f);
             }
             let d1 = &self.d1;
-            let value = self.ring.dot((0..=b).map(|s| {
+            let value = self.arithmetic.dot((0..=b).map(|s| {
                 (
-                    &self.rho[b][s],
-                    d1.values[d1.index(a, s, pair(e, f))]
-                        .as_ref()
-                        .expect("computed"),
+                    self.rho[b][s],
+                    d1.values[d1.index(a, s, pair(e, f))].expect("computed"),
                 )
             }));
             self.d.values[k] = Some(value);
@@ -217,55 +238,87 @@ impl GaussianMoments {
         if self.d1.values[k].is_some() {
             return;
         }
-        for r in 0..=a {
-            self.e_hat(r, s, e, f);
-        }
         let e_hat = &self.e_hat;
-        let value = self.ring.dot((0..=a).map(|r| {
+        let value = self.arithmetic.dot((0..=a).map(|r| {
             (
-                &self.rho[a][r],
-                e_hat.values[e_hat.index(r, s, pair(e, f))]
-                    .as_ref()
-                    .expect("computed"),
+                self.rho[a][r],
+                e_hat.values[e_hat.index(r, s, pair(e, f))].expect("computed"),
             )
         }));
         self.d1.values[k] = Some(value);
     }
+}
 
-    /// `Ê(r,s,e,f) = E[w1^r w2^s u^{e+f} v^{e-f}]
-    ///  = 2^-(r+s) sum_κ c_{rs}[κ] ω(κ + e + f) ν(2r + 2s - κ + e - f)`.
-    pub(super) fn e_hat(&mut self, r: usize, s: usize, e: usize, f: usize) {
-        let k = self.e_hat.index(r, s, pair(e, f));
-        if self.e_hat.values[k].is_some() {
-            return;
+/// `Ê(r,s,e,f) = E[w1^r w2^s u^{e+f} v^{e-f}]` for `r <= 2N`, `s <= N`, `0 <= f <= e <= N`,
+/// from `Ê(0,0,e,f) = ω(e+f) ν(e-f)` by multiplying with `w1 = (v² + 2uv + u²)/2` and
+/// `w2 = (v² - 2uv + u²)/2`: in the indices `(e, f)` of `u^{e+f} v^{e-f}` the three terms are
+/// `(e+1, f-1)`, `(e+1, f)` and `(e+1, f+1)`, so with `Ẽ = 2^{r+s} Ê`
+///
+/// ```text
+/// Ẽ(r+1,s,e,f) = Ẽ(r,s,e+1,f-1) + 2 Ẽ(r,s,e+1,f) + Ẽ(r,s,e+1,f+1),
+/// Ẽ(r,s+1,e,f) = Ẽ(r,s,e+1,f-1) - 2 Ẽ(r,s,e+1,f) + Ẽ(r,s,e+1,f+1),
+/// ```
+///
+/// additions only, on layers `(r, s)` with `-e <= f <= e` and `e` as high as the steps still
+/// to come need (`2N - r`, and `3N - s` on the column `r = 0` that the steps in `s` walk).
+fn e_hat_table<A: Arithmetic>(
+    arithmetic: &A,
+    order: usize,
+    omega: &[A::Elem],
+    nu: &[A::Elem],
+    half: &[A::Elem],
+) -> Memo<A::Elem> {
+    // a layer holds (e, f) at e^2 + e + f, f in -e..=e
+    let at = |e: usize, f: isize| (e * e + e).wrapping_add_signed(f);
+    let step = |layer: &[A::Elem], top: usize, sign: bool| -> Vec<A::Elem> {
+        let mut next = Vec::with_capacity((top + 1) * (top + 1));
+        for e in 0..=top {
+            for f in -(e as isize)..=e as isize {
+                let middle = layer[at(e + 1, f)];
+                let middle = arithmetic.add(middle, middle);
+                let middle = if sign { middle } else { arithmetic.neg(middle) };
+                let outer = arithmetic.add(layer[at(e + 1, f - 1)], layer[at(e + 1, f + 1)]);
+                next.push(arithmetic.add(outer, middle));
+            }
         }
-        let uv = self.uv[r][s].get_or_insert_with(|| plus_minus_product(2 * r, 2 * s));
-        let total_degree = 2 * (r + s);
-        let (omega, nu, ring) = (&self.omega, &self.nu, &self.ring);
-        let terms = uv.iter().enumerate().filter_map(|(kappa, c)| {
-            let (nu_power, nv_power) = (kappa + e + f, total_degree - kappa + e - f);
-            (nu_power % 2 == 0 && nv_power % 2 == 0 && *c != IBig::ZERO)
-                .then(|| (c, &omega[nu_power], &nu[nv_power]))
-        });
-        let exp = terms
-            .clone()
-            .map(|(_, o, n)| o.exp + n.exp)
-            .max()
-            .unwrap_or(0);
-        let num = terms.fold(IBig::ZERO, |acc, (c, o, n)| {
-            acc + ring.lift(c * &o.num * &n.num, exp - o.exp - n.exp)
-        });
-        let value = Ring::mul(&Scaled { num, exp }, &self.half[r + s]);
-        self.e_hat.values[k] = Some(value);
+        next
+    };
+    let (na, nb) = (2 * order + 1, order + 1);
+    let mut table = Memo::new(na, nb, pair(order + 1, 0));
+    let mut column: Vec<A::Elem> = (0..=3 * order)
+        .flat_map(|e| (-(e as isize)..=e as isize).map(move |f| (e, f)))
+        .map(|(e, f)| {
+            let (n, m) = (e.wrapping_add_signed(f), e.wrapping_add_signed(-f));
+            arithmetic.mul(omega[n], nu[m])
+        })
+        .collect();
+    for s in 0..=order {
+        if s > 0 {
+            column = step(&column, 3 * order - s, false);
+        }
+        let mut layer = column.clone();
+        for r in 0..=2 * order {
+            if r > 0 {
+                layer = step(&layer, 2 * order - r, true);
+            }
+            for e in 0..=order.min(2 * order - r) {
+                for f in 0..=e {
+                    let k = table.index(r, s, pair(e, f));
+                    let value = layer[at(e, f as isize)];
+                    table.values[k] = Some(arithmetic.mul(value, half[r + s]));
+                }
+            }
+        }
     }
+    table
 }
 
 pub(super) fn half_power_rational(n: usize) -> RBig {
     RBig::from_parts(IBig::ONE, UBig::from(2u8).pow(n))
 }
 
-/// Coefficients of `x^n` in `(1 + x)^plus (1 - x)^minus`: both `(1+alpha)^e (1-alpha)^f` and,
-/// with `x = u/v`, the `u^κ v^{2r+2s-κ}` coefficients of `(v+u)^{2r} (v-u)^{2s}`.
+/// Coefficients of `x^n` in `(1 + x)^plus (1 - x)^minus`: `(1+alpha)^e (1-alpha)^f` (and, in
+/// the tests, with `x = u/v`, the `u^κ v^{2r+2s-κ}` coefficients of `(v+u)^{2r} (v-u)^{2s}`).
 pub(super) fn plus_minus_product(plus: usize, minus: usize) -> Vec<IBig> {
     let mut p = vec![IBig::ONE];
     for (count, sign) in [(plus, 1), (minus, -1)] {
@@ -279,4 +332,44 @@ pub(super) fn plus_minus_product(plus: usize, minus: usize) -> Vec<IBig> {
         }
     }
     p
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::numeric::modular::Modular;
+
+    /// The additive recurrence gives the direct sum
+    /// `Ê(r,s,e,f) = 2^-(r+s) sum_κ c_{rs}[κ] ω(κ+e+f) ν(2r+2s-κ+e-f)` (compared modulo two
+    /// primes), for d = 5/2 and N = 4.
+    #[test]
+    fn e_hat_recurrence_is_the_direct_sum() {
+        let order = 4;
+        let dim = Dimension::new(RBig::from_parts(5.into(), 2u8.into())).unwrap();
+        let seeds = Seeds::new(&dim, order);
+        for prime in [u64::MAX - 58, u64::MAX - 82] {
+            let ring = Modular::new(prime);
+            let moments = GaussianMoments::new(&seeds, &ring);
+            for r in 0..=2 * order {
+                for s in 0..=order {
+                    let c = plus_minus_product(2 * r, 2 * s);
+                    for e in 0..=order.min(2 * order - r) {
+                        for f in 0..=e {
+                            let direct = c.iter().enumerate().fold(RBig::ZERO, |acc, (k, c)| {
+                                let (n, m) = (k + e + f, 2 * (r + s) - k + e - f);
+                                acc + RBig::from(c.clone()) * &seeds.omega[n] * &seeds.nu[m]
+                            }) * half_power_rational(r + s);
+                            let table = moments.e_hat.values[moments.e_hat.index(r, s, pair(e, f))]
+                                .expect("filled");
+                            assert_eq!(
+                                ring.residue(table),
+                                ring.residue(ring.rational(&direct)),
+                                "r {r} s {s} e {e} f {f}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
 }

@@ -36,22 +36,30 @@
 //! ```
 //!
 //! where `ρ_a[r] = C(a,r) π_{a-r}` averages `P` out of `(w + P)^a`, `w1 = (v+u)^2/2`,
-//! `w2 = (v-u)^2/2`. All of it is Gaussian moments: exact rationals. Work grows as `O(N^5)`
-//! big-rational operations; the linear scheme builds only the entries `k = 0` or `l = 0`.
+//! `w2 = (v-u)^2/2`. All of it is Gaussian moments: exact rationals, in `Z[1/b]` (`b = 2m` for
+//! `d = n/m`). The build runs this recursion in word arithmetic (`numeric::arithmetic`): once
+//! on majorants, which give every coefficient `x` a denominator `b^E` and a bound on
+//! `|x b^E|`, then once modulo each of as many 64-bit primes as that bound needs (the passes
+//! in parallel), and rebuilds each `x b^E` by the Chinese remainder theorem. Work grows as
+//! `O(N^5)` word operations per prime, and the number of primes as `N` (7 at N = 20, d = 3);
+//! the linear scheme builds only the entries `k = 0` or `l = 0`.
 
 mod at_alpha;
 mod gaussian;
 
 use crate::error::TensorError;
 use crate::expansion::basis::SonineBasis;
+use crate::numeric::arithmetic::Arithmetic;
+use crate::numeric::bound::{Bound, Majorant};
+use crate::numeric::modular::{self, Crt};
 use crate::numeric::pochhammer::factorial;
 use crate::numeric::poly::AlphaPoly;
-use crate::numeric::scaled::{Ring, Scaled, ScaledPoly};
 use crate::params::{Dimension, Truncation};
 pub use at_alpha::CollisionMoments;
 use at_alpha::RoundedEntries;
 use dashu::integer::IBig;
-use gaussian::{GaussianMoments, factorial_int};
+use dashu::rational::RBig;
+use gaussian::{GaussianMoments, Seeds, factorial_int};
 use rayon::prelude::*;
 
 /// Which entries of the tensor a scheme needs.
@@ -85,8 +93,8 @@ pub struct CollisionTensor {
 
 /// Which Sonine rows and columns a scope needs, and the scaled Sonine coefficients.
 struct Layout {
-    /// `p! s_{p,i}` in `Z[1/b]`.
-    sonine: Vec<Vec<Scaled>>,
+    /// `p! s_{p,i}`, which lie in `Z[1/b]`.
+    sonine: Vec<Vec<RBig>>,
     /// The Sonine indices `0, 2, .., N`.
     rows: Vec<usize>,
     /// For each row `k`, the columns `l >= k` needed.
@@ -95,46 +103,99 @@ struct Layout {
     n: usize,
 }
 
+/// The tensor's entries in one [`Arithmetic`], each before its divisor `scale k! l!`: per
+/// moment `q` (and for the collision frequency), per pair `k <= l` in the order of
+/// [`Layout::entry_pairs`], the coefficients in increasing powers of alpha.
+struct Images<E> {
+    moments: Vec<Vec<Vec<E>>>,
+    frequency: Vec<Vec<E>>,
+}
+
 impl Layout {
-    /// `T[k][l] = sum_{i,j} s_{k,i} s_{l,j} W[i][j] / scale` in two passes
-    /// (`X[k][j] = sum_i s_{k,i} W[i][j]`, then `sum_j s_{l,j} X[k][j]`), for the monomial
-    /// matrix `W[i][j] = monomial(i, j)` (symmetric, computed once per pair).
-    fn transform(
+    /// The pairs `(k, l)`, `l >= k`, the scope needs, row by row.
+    fn entry_pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.rows
+            .iter()
+            .zip(&self.columns)
+            .flat_map(|(&k, ls)| ls.iter().map(move |&l| (k, l)))
+    }
+
+    /// Every entry, computed in `arithmetic`.
+    fn images<A: Arithmetic>(&self, seeds: &Seeds, arithmetic: &A) -> Images<A::Elem> {
+        let order = self.sonine.len() - 1;
+        let mut moments = GaussianMoments::new(seeds, arithmetic);
+        let sonine: Vec<Vec<A::Elem>> = self
+            .sonine
+            .iter()
+            .map(|row| row.iter().map(|c| arithmetic.rational(c)).collect())
+            .collect();
+        // every Gaussian average the transforms read, computed once (the memo is recursive)
+        let pairs = self.pairs();
+        for q in 1..=order {
+            for &(i, j) in &pairs {
+                moments.prepare_gain_minus_loss(i, j, q);
+                moments.prepare_gain_minus_loss(j, i, q);
+            }
+        }
+        for &(i, j) in &pairs {
+            moments.d(i, j, 0, 0);
+        }
+        let moments = moments;
+        let one = arithmetic.integer(&IBig::ONE);
+        Images {
+            // W_q[i][j] = V_q[i][j] + V_q[j][i]; M = -(1/2) S W S^T
+            moments: (1..=order)
+                .map(|q| {
+                    self.transform(&moments, &sonine, &|m, i, j| {
+                        let mut sum = m.gain_minus_loss(i, j, q);
+                        arithmetic.add_scaled(&mut sum, one, &m.gain_minus_loss(j, i, q));
+                        sum
+                    })
+                })
+                .collect(),
+            // collision frequency: F = S E[A^i B^j] S^T (E[A^i B^j] is symmetric under u -> -u)
+            frequency: self.transform(&moments, &sonine, &|m, i, j| {
+                vec![m.d.values[m.d.index(i.min(j), i.max(j), 0)].expect("prepared")]
+            }),
+        }
+    }
+
+    /// `T[k][l] = sum_{i,j} s_{k,i} s_{l,j} W[i][j]` for the pairs of
+    /// [`Layout::entry_pairs`], in two passes (`X[k][j] = sum_i s_{k,i} W[i][j]`, then
+    /// `sum_j s_{l,j} X[k][j]`), for the monomial matrix `W[i][j] = monomial(i, j)`
+    /// (symmetric, computed once per pair).
+    fn transform<A: Arithmetic>(
         &self,
-        moments: &GaussianMoments,
-        scale: IBig,
-        monomial: &(dyn Fn(&GaussianMoments, usize, usize) -> ScaledPoly + Sync),
-    ) -> Vec<Option<AlphaPoly>> {
-        let n = self.n;
+        moments: &GaussianMoments<A>,
+        sonine: &[Vec<A::Elem>],
+        monomial: &dyn Fn(&GaussianMoments<A>, usize, usize) -> Vec<A::Elem>,
+    ) -> Vec<Vec<A::Elem>> {
+        let arithmetic = moments.arithmetic;
         // the symmetric monomial matrix, at `i.min(j) * n_monomials + i.max(j)`
-        let monomials = self.sonine.len();
-        let mut w: Vec<Option<ScaledPoly>> = vec![None; monomials * monomials];
-        let mut row = vec![None; n * n];
+        let monomials = sonine.len();
+        let mut w: Vec<Option<Vec<A::Elem>>> = vec![None; monomials * monomials];
+        let mut entries = Vec::new();
         for (&k, ls) in self.rows.iter().zip(&self.columns) {
             let Some(&l_max) = ls.last() else { continue };
             let mut x = Vec::with_capacity(l_max + 1);
             for j in 0..=l_max {
-                let mut acc = ScaledPoly::default();
-                for (i, sk) in self.sonine[k].iter().enumerate() {
+                let mut acc = Vec::new();
+                for (i, &sk) in sonine[k].iter().enumerate() {
                     let wij = w[i.min(j) * monomials + i.max(j)]
                         .get_or_insert_with(|| monomial(moments, i, j));
-                    moments.ring.add_scaled(&mut acc, sk, wij);
+                    arithmetic.add_scaled(&mut acc, sk, wij);
                 }
                 x.push(acc);
             }
             for &l in ls {
-                let mut sum = ScaledPoly::default();
-                for (j, sl) in self.sonine[l].iter().enumerate() {
-                    moments.ring.add_scaled(&mut sum, sl, &x[j]);
+                let mut sum = Vec::new();
+                for (j, &sl) in sonine[l].iter().enumerate() {
+                    arithmetic.add_scaled(&mut sum, sl, &x[j]);
                 }
-                let divisor = &scale * factorial_int(k) * factorial_int(l);
-                let entry =
-                    AlphaPoly::from_coefficients(&moments.ring.to_rationals(&sum, &divisor));
-                row[position(k) * n + position(l)] = Some(entry.clone());
-                row[position(l) * n + position(k)] = Some(entry);
+                entries.push(sum);
             }
         }
-        row
+        entries
     }
 
     /// The monomial pairs `(i, j)` the transform reads (each once, `i <= j`).
@@ -155,6 +216,121 @@ impl Layout {
         }
         pairs
     }
+
+    /// Every entry exactly (the moments `q = 1..N`, and the collision frequency): the bounds
+    /// say how many primes the integers need; the residues modulo each prime are independent
+    /// passes, run in parallel — the first ones, as many as the order is sure to need, beside
+    /// the bounds' pass.
+    fn entries(&self, seeds: &Seeds) -> (Vec<Vec<Option<AlphaPoly>>>, Vec<Option<AlphaPoly>>) {
+        let order = self.sonine.len() - 1;
+        let majorant = Majorant::new(&seeds.base, seeds.max_exp);
+        let mut primes = modular::primes(&seeds.base);
+        // about 23 N bits at d = 3 (430 at N = 20); more for larger d
+        let sure = (23 * order).saturating_sub(40) / 64;
+        let mut chosen: Vec<u64> = primes.by_ref().take(sure.max(1)).collect();
+        let (bounds, mut residues) = rayon::join(
+            || self.images(seeds, &majorant),
+            || {
+                Crt::new(&chosen)
+                    .rings()
+                    .par_iter()
+                    .map(|ring| self.images(seeds, ring))
+                    .collect::<Vec<_>>()
+            },
+        );
+        let all = || {
+            bounds
+                .moments
+                .iter()
+                .chain(std::iter::once(&bounds.frequency))
+                .flatten()
+                .flatten()
+        };
+        let log2_base = seeds.base.to_f64().value().log2();
+        let bits = all().map(|b| b.integer_bits(log2_base)).fold(0.0, f64::max);
+        // |x| < M / 2 with a bit to spare (the bounds' rounding, `bound`'s module doc)
+        let mut more = Vec::new();
+        while Crt::new(&[chosen.as_slice(), &more].concat()).bits() < bits + 2.0 {
+            more.push(primes.next().expect("primes below 2^64"));
+        }
+        let crt_more = Crt::new(&more);
+        residues.extend(
+            crt_more
+                .rings()
+                .par_iter()
+                .map(|ring| self.images(seeds, ring))
+                .collect::<Vec<_>>(),
+        );
+        chosen.extend(more);
+        let crt = Crt::new(&chosen);
+        assert!(crt.bits() >= bits + 1.0, "enough primes for the bounds");
+        let max_exp = all().map(|b| b.denominator as usize).max().unwrap_or(0);
+        let base_powers: Vec<Vec<u64>> = crt
+            .rings()
+            .iter()
+            .map(|ring| {
+                let b = ring.integer(&IBig::from(seeds.base.clone()));
+                std::iter::successors(Some(ring.integer(&IBig::ONE)), |&x| Some(ring.mul(x, b)))
+                    .take(max_exp + 1)
+                    .collect()
+            })
+            .collect();
+        let exact = |bounds: &[Vec<Bound>], images: Vec<&[Vec<u64>]>, scale: i8| {
+            self.exact(bounds, &images, &crt, &majorant, &base_powers, scale)
+        };
+        let entries = (0..order)
+            .into_par_iter()
+            .map(|q| {
+                let images = residues.iter().map(|r| r.moments[q].as_slice()).collect();
+                exact(&bounds.moments[q], images, -2)
+            })
+            .collect();
+        let images = residues.iter().map(|r| r.frequency.as_slice()).collect();
+        (entries, exact(&bounds.frequency, images, 1))
+    }
+
+    /// The exact entries from their bounds and their residues modulo the primes of `crt`:
+    /// each coefficient `x` with denominator `b^E` is `x b^E` rebuilt from its residues, over
+    /// `b^E scale k! l!`. In the tensor's layout (`pos(k) * n + pos(l)`, both halves).
+    fn exact(
+        &self,
+        bounds: &[Vec<Bound>],
+        residues: &[&[Vec<u64>]],
+        crt: &Crt,
+        majorant: &Majorant,
+        base_powers: &[Vec<u64>],
+        scale: i8,
+    ) -> Vec<Option<AlphaPoly>> {
+        let n = self.n;
+        let mut row = vec![None; n * n];
+        for (t, (k, l)) in self.entry_pairs().enumerate() {
+            let divisor = IBig::from(scale) * factorial_int(k) * factorial_int(l);
+            let coefficients: Vec<RBig> = bounds[t]
+                .iter()
+                .enumerate()
+                .map(|(c, bound)| {
+                    let exp = bound.denominator as usize;
+                    let integer: Vec<u64> = crt
+                        .rings()
+                        .iter()
+                        .zip(residues)
+                        .zip(base_powers)
+                        .map(|((ring, images), powers)| {
+                            ring.residue(ring.mul(images[t][c], powers[exp]))
+                        })
+                        .collect();
+                    RBig::from_parts_signed(
+                        crt.integer(&integer),
+                        IBig::from(majorant.power(exp).clone()) * &divisor,
+                    )
+                })
+                .collect();
+            let entry = AlphaPoly::from_coefficients(&coefficients);
+            row[position(k) * n + position(l)] = Some(entry.clone());
+            row[position(l) * n + position(k)] = Some(entry);
+        }
+        row
+    }
 }
 
 /// Position of Sonine index `k` among the tensor's indices `{0, 2, .., N}`: the index of
@@ -173,16 +349,11 @@ impl CollisionTensor {
     pub fn build(dim: &Dimension, truncation: Truncation, scope: Scope) -> Self {
         let order = truncation.order();
         let basis = SonineBasis::new(dim, truncation);
-        let mut moments = GaussianMoments::new(dim, order);
         // Sonine coefficients scaled to p! s_{p,i}, which lie in Z[1/b].
-        let sonine: Vec<Vec<Scaled>> = (0..=order)
+        let sonine: Vec<Vec<RBig>> = (0..=order)
             .map(|k| {
                 let kf = factorial(k);
-                basis
-                    .coefficients(k)
-                    .iter()
-                    .map(|c| moments.ring.element(&(c * &kf)))
-                    .collect()
+                basis.coefficients(k).iter().map(|c| c * &kf).collect()
             })
             .collect();
         let n = truncation.unknowns() + 1;
@@ -205,42 +376,7 @@ impl CollisionTensor {
             columns,
             n,
         };
-        // every Gaussian average the transforms read, computed once (the memo is recursive
-        // and sequential); then the transforms of the N moments in parallel, reading it
-        let pairs = layout.pairs();
-        for q in 1..=order {
-            for &(i, j) in &pairs {
-                moments.prepare_gain_minus_loss(i, j, q);
-                moments.prepare_gain_minus_loss(j, i, q);
-            }
-        }
-        for &(i, j) in &pairs {
-            moments.d(i, j, 0, 0);
-        }
-        let moments = moments;
-        let entries: Vec<Vec<Option<AlphaPoly>>> = (1..=order)
-            .into_par_iter()
-            .map(|q| {
-                // W_q[i][j] = V_q[i][j] + V_q[j][i]; M = -(1/2) S W S^T
-                layout.transform(&moments, IBig::from(-2), &|m, i, j| {
-                    let mut sum = m.gain_minus_loss(i, j, q);
-                    let other = m.gain_minus_loss(j, i, q);
-                    m.ring
-                        .add_scaled(&mut sum, &Ring::integer(IBig::ONE), &other);
-                    sum
-                })
-            })
-            .collect();
-        // collision frequency: F = S E[A^i B^j] S^T (E[A^i B^j] is symmetric under u -> -u)
-        let frequency = layout.transform(&moments, IBig::ONE, &|m, i, j| {
-            let d = m.d.values[m.d.index(i.min(j), i.max(j), 0)]
-                .as_ref()
-                .expect("prepared");
-            ScaledPoly {
-                nums: vec![d.num.clone()],
-                exp: d.exp,
-            }
-        });
+        let (entries, frequency) = layout.entries(&Seeds::new(dim, order));
         let cooling = entries[0]
             .iter()
             .map(|e| {

@@ -1,0 +1,56 @@
+//! The operations of the exact build, carried out in any [`Arithmetic`]: the integers modulo a
+//! word prime ([`super::modular`]) or majorants that carry each value's denominator
+//! ([`super::bound`]).
+//!
+//! Every Gaussian average of the collision tensor lies in `Z[1/b]` (`b = 2m` for `d = n/m`),
+//! and the build only adds and multiplies them. So the same recursion, run once on bounds and
+//! once per prime `p` (with `1/b` the inverse of `b` modulo `p`), gives each final coefficient
+//! `x` a denominator `b^E` and a magnitude bound `|x b^E| <= B`, and `x b^E` modulo enough
+//! primes that their product exceeds `2B`: the exact integer by the Chinese remainder theorem.
+//! Word arithmetic replaces the big-integer products, their allocations and their exponent
+//! alignment (the big-integer build spent half its time allocating and copying).
+
+use dashu::integer::IBig;
+use dashu::rational::RBig;
+
+/// A commutative ring (or a majorant of one) holding the images of `Z[1/b]`.
+pub(crate) trait Arithmetic: Sync {
+    /// An element.
+    type Elem: Copy + Send + Sync + std::fmt::Debug;
+
+    /// The image of a rational whose denominator divides a power of the base `b`.
+    fn rational(&self, x: &RBig) -> Self::Elem;
+
+    /// The image of an integer.
+    fn integer(&self, n: &IBig) -> Self::Elem;
+
+    /// Zero.
+    fn zero(&self) -> Self::Elem;
+
+    /// `a + b`.
+    fn add(&self, a: Self::Elem, b: Self::Elem) -> Self::Elem;
+
+    /// `a b`.
+    fn mul(&self, a: Self::Elem, b: Self::Elem) -> Self::Elem;
+
+    /// `acc + a b`.
+    fn mul_add(&self, acc: Self::Elem, a: Self::Elem, b: Self::Elem) -> Self::Elem;
+
+    /// `-a`.
+    fn neg(&self, a: Self::Elem) -> Self::Elem;
+
+    /// `sum_t x_t y_t`.
+    fn dot(&self, pairs: impl Iterator<Item = (Self::Elem, Self::Elem)>) -> Self::Elem {
+        pairs.fold(self.zero(), |acc, (x, y)| self.mul_add(acc, x, y))
+    }
+
+    /// `acc += c p` for polynomials in alpha (coefficients in increasing powers).
+    fn add_scaled(&self, acc: &mut Vec<Self::Elem>, c: Self::Elem, p: &[Self::Elem]) {
+        if acc.len() < p.len() {
+            acc.resize(p.len(), self.zero());
+        }
+        for (a, &x) in acc.iter_mut().zip(p) {
+            *a = self.mul_add(*a, c, x);
+        }
+    }
+}

@@ -1,0 +1,247 @@
+//! `Z[1/b]` modulo a word prime, the primes themselves, and the way back to the integers (the
+//! Chinese remainder theorem in Garner's mixed-radix form).
+//!
+//! The Montgomery multiplication is `num-modular`'s (already under `dashu`). The primes are the
+//! largest ones below `2^64` that do not divide `b`, found by a deterministic Miller–Rabin test
+//! (the first twelve primes as witnesses decide every 64-bit integer): a few lines, where a
+//! primality crate would be a dependency for them alone. Rebuilding an integer from its
+//! residues is Garner's algorithm with the final Horner sum on 64-bit limbs (one pass, no
+//! big-integer allocation per digit).
+
+use super::arithmetic::Arithmetic;
+use dashu::base::{BitTest, Sign, UnsignedAbs};
+use dashu::integer::{IBig, UBig};
+use dashu::rational::RBig;
+use num_modular::{Montgomery, Reducer};
+
+/// `Z[1/b]` modulo a prime `p` not dividing `b`; elements in Montgomery form.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Modular {
+    prime: u64,
+    reducer: Montgomery<u64>,
+}
+
+impl Modular {
+    /// Arithmetic modulo `prime` (odd).
+    pub fn new(prime: u64) -> Self {
+        Modular {
+            prime,
+            reducer: Montgomery::<u64>::new(prime),
+        }
+    }
+
+    /// The residue in `0..p` of an element.
+    pub fn residue(&self, x: u64) -> u64 {
+        self.reducer.residue(x)
+    }
+
+    fn natural(&self, n: &UBig) -> u64 {
+        self.reducer.transform(n % self.prime)
+    }
+}
+
+impl Arithmetic for Modular {
+    type Elem = u64;
+
+    fn rational(&self, x: &RBig) -> u64 {
+        let den = self
+            .reducer
+            .inv(self.natural(x.denominator()))
+            .expect("the prime does not divide the base, so not the denominator");
+        self.mul(self.integer(x.numerator()), den)
+    }
+
+    fn integer(&self, n: &IBig) -> u64 {
+        let magnitude = self.natural(&n.unsigned_abs());
+        match n.sign() {
+            Sign::Positive => magnitude,
+            Sign::Negative => self.reducer.neg(magnitude),
+        }
+    }
+
+    fn zero(&self) -> u64 {
+        0
+    }
+
+    fn add(&self, a: u64, b: u64) -> u64 {
+        self.reducer.add(&a, &b)
+    }
+
+    fn mul(&self, a: u64, b: u64) -> u64 {
+        self.reducer.mul(&a, &b)
+    }
+
+    fn mul_add(&self, acc: u64, a: u64, b: u64) -> u64 {
+        self.reducer.add(&acc, &self.reducer.mul(&a, &b))
+    }
+
+    fn neg(&self, a: u64) -> u64 {
+        self.reducer.neg(a)
+    }
+}
+
+/// Whether `n` is prime (deterministic for every `u64`).
+fn is_prime(n: u64) -> bool {
+    const WITNESSES: [u64; 12] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37];
+    if n < 2 {
+        return false;
+    }
+    if let Some(&p) = WITNESSES.iter().find(|&&p| n % p == 0) {
+        return n == p;
+    }
+    let m = Montgomery::<u64>::new(n);
+    let (s, d) = (
+        (n - 1).trailing_zeros(),
+        (n - 1) >> (n - 1).trailing_zeros(),
+    );
+    let one = m.transform(1);
+    let minus_one = m.neg(one);
+    WITNESSES.iter().all(|&a| {
+        let mut x = m.pow(m.transform(a), &d);
+        if x == one || x == minus_one {
+            return true;
+        }
+        (1..s).any(|_| {
+            x = m.sqr(x);
+            x == minus_one
+        })
+    })
+}
+
+/// The primes below `2^64` that do not divide `base`, largest first.
+pub(crate) fn primes(base: &UBig) -> impl Iterator<Item = u64> + '_ {
+    (1..=u64::MAX)
+        .rev()
+        .step_by(2)
+        .filter(move |&n| is_prime(n) && base % n != 0)
+}
+
+/// Integers rebuilt from their residues modulo a fixed list of primes.
+pub(crate) struct Crt {
+    rings: Vec<Modular>,
+    /// `inverses[i][j] = p_j^{-1} mod p_i` (Montgomery form), `j < i`.
+    inverses: Vec<Vec<u64>>,
+    modulus: IBig,
+    half: IBig,
+}
+
+impl Crt {
+    /// For the primes given.
+    pub fn new(primes: &[u64]) -> Self {
+        let rings: Vec<Modular> = primes.iter().map(|&p| Modular::new(p)).collect();
+        let inverses = rings
+            .iter()
+            .map(|ring| {
+                primes
+                    .iter()
+                    .take_while(|&&p| p != ring.prime)
+                    .map(|&p| {
+                        ring.reducer
+                            .inv(ring.reducer.transform(p % ring.prime))
+                            .expect("distinct primes")
+                    })
+                    .collect()
+            })
+            .collect();
+        let modulus = primes.iter().fold(IBig::ONE, |m, &p| m * IBig::from(p));
+        let half = &modulus / IBig::from(2u8);
+        Crt {
+            rings,
+            inverses,
+            modulus,
+            half,
+        }
+    }
+
+    /// The arithmetic modulo each prime.
+    pub fn rings(&self) -> &[Modular] {
+        &self.rings
+    }
+
+    /// The integer `x` with `|x| < M/2` (`M` the product of the primes) and the given residues
+    /// (`residues[i]` modulo the `i`-th prime, in `0..p_i`).
+    pub fn integer(&self, residues: &[u64]) -> IBig {
+        // Garner: x = v_0 + p_0 (v_1 + p_1 (v_2 + ...)), v_i in 0..p_i
+        let mut digits = Vec::with_capacity(residues.len());
+        for (i, ring) in self.rings.iter().enumerate() {
+            let r = &ring.reducer;
+            let mut t = r.transform(residues[i]);
+            for (j, &v) in digits.iter().enumerate() {
+                let v: u64 = v;
+                t = r.mul(
+                    &r.sub(&t, &r.transform(v % ring.prime)),
+                    &self.inverses[i][j],
+                );
+            }
+            digits.push(r.residue(t));
+        }
+        let mut limbs: Vec<u64> = vec![*digits.last().unwrap_or(&0)];
+        for (ring, &v) in self.rings.iter().zip(&digits).rev().skip(1) {
+            let mut carry = u128::from(v);
+            for w in limbs.iter_mut() {
+                let t = u128::from(*w) * u128::from(ring.prime) + carry;
+                *w = t as u64;
+                carry = t >> 64;
+            }
+            if carry != 0 {
+                limbs.push(carry as u64);
+            }
+        }
+        let bytes: Vec<u8> = limbs.iter().flat_map(|w| w.to_le_bytes()).collect();
+        let x = IBig::from(UBig::from_le_bytes(&bytes));
+        if x > self.half { x - &self.modulus } else { x }
+    }
+
+    /// `log2 M`, rounded down.
+    pub fn bits(&self) -> f64 {
+        ((&self.modulus).unsigned_abs().bit_len() - 1) as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The largest primes below `2^64` are `2^64 - 59, 83, 95, 179, 189, 257, 279, 323, 353,
+    /// 363` (the published list of primes just below powers of two).
+    #[test]
+    fn the_primes_below_two_to_the_64() {
+        let found: Vec<u64> = primes(&UBig::from(2u8)).take(10).collect();
+        let known = [59, 83, 95, 179, 189, 257, 279, 323, 353, 363].map(|k| u64::MAX - k + 1);
+        assert_eq!(found, known);
+        assert!(is_prime(2) && is_prime(37) && is_prime(41) && !is_prime(1) && !is_prime(91));
+        // a strong pseudoprime to bases 2, 3, 5, 7, 11, 13, 17, 19, 23 (Jaeschke)
+        assert!(!is_prime(3_825_123_056_546_413_051));
+    }
+
+    /// Sums and products of rationals in `Z[1/6]`, through the residues and back.
+    #[test]
+    fn the_residues_give_back_the_integer() {
+        let primes: Vec<u64> = primes(&UBig::from(6u8)).take(4).collect();
+        let crt = Crt::new(&primes);
+        let x = RBig::from_parts((-5).into(), 36u8.into());
+        let y = RBig::from_parts(IBig::from(7u8).pow(40), 12u8.into());
+        // (x + x y) 6^4 is an integer of about 120 bits
+        let exact = (&x + &x * &y) * RBig::from(1296u16);
+        let residues: Vec<u64> = crt
+            .rings()
+            .iter()
+            .map(|m| {
+                let (a, b) = (m.rational(&x), m.rational(&y));
+                let sum = m.mul_add(a, a, b);
+                m.residue(m.mul(sum, m.integer(&IBig::from(1296u16))))
+            })
+            .collect();
+        assert_eq!(RBig::from(crt.integer(&residues)), exact);
+        assert!(exact < RBig::ZERO);
+        // and a positive one, near the top of the range
+        let big = IBig::from(3u8).pow(150);
+        let residues: Vec<u64> = crt
+            .rings()
+            .iter()
+            .map(|m| m.residue(m.integer(&big)))
+            .collect();
+        assert_eq!(crt.integer(&residues), big);
+        assert_eq!(crt.bits(), 255.0);
+    }
+}
