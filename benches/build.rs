@@ -36,15 +36,13 @@ fn high_order_build(c: &mut Criterion) {
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(30));
-    for order in [16, 24, 30] {
-        group.bench_with_input(BenchmarkId::new("quadratic", order), &order, |b, &n| {
-            b.iter(|| {
-                CollisionTensor::build(
-                    black_box(&dim),
-                    Truncation::new(n).unwrap(),
-                    Scope::Quadratic,
-                )
-            })
+    let cases = [16, 20, 24, 30]
+        .map(|n| ("quadratic", Scope::Quadratic, n))
+        .into_iter()
+        .chain([("linear", Scope::Linear, 30)]);
+    for (name, scope, order) in cases {
+        group.bench_with_input(BenchmarkId::new(name, order), &order, |b, &n| {
+            b.iter(|| CollisionTensor::build(black_box(&dim), Truncation::new(n).unwrap(), scope))
         });
     }
     group.finish();

@@ -1,73 +1,62 @@
 //! Majorants of the exact build's values: for each value `x` an exponent `E` with `x b^E` an
-//! integer, and a bound `|x| <= B` — the same recursion run on these instead of the numbers
+//! integer, and a bound `|x| <= 2^L` — the same recursion run on these instead of the numbers
 //! says how many primes the modular build needs ([`super::modular`]).
 //!
 //! `E` follows the ring's rules (a product adds the exponents, a sum takes the largest), so it
 //! is the denominator the big-integer build would have given every value, without looking at
-//! which terms vanish. `B` is a floating-point number with its own binary exponent (the
-//! averages reach `10^300` at the largest orders and dimensions), propagated by
-//! `|a b| = |a| |b|` and `|a + b| <= |a| + |b|`. Each operation rounds to nearest, a relative
-//! error below `2^-52`, and no bound passes through `2^20` operations, so a computed `B` is
-//! short of the true majorant by less than `2^-32` of it — the caller keeps two bits of slack.
+//! which terms vanish. `L` is a base-2 logarithm (the averages pass `10^300` at the largest
+//! orders and dimensions), propagated by `|a b| = |a| |b|` and `|a + b| <= |a| + |b|`:
+//! `log2(2^h + 2^l) = h + g(h - l)` with `g(t) = log2(1 + 2^-t)` read from a table at
+//! `t` rounded down to a multiple of `1/256` (`g` decreases, so the entry is an upper bound),
+//! each entry rounded up. A sum of `n` terms is thus at most `n/512` bits above the sum of the
+//! bounds; the rounding of the logarithms' own additions is below `10^-12` bits. The caller keeps
+//! two bits of slack.
 
 use super::arithmetic::Arithmetic;
 use dashu::base::{BitTest, UnsignedAbs};
 use dashu::integer::{IBig, UBig};
 use dashu::rational::RBig;
 
-/// `|x| <= mantissa 2^exponent` and `x b^denominator` an integer.
-#[derive(Clone, Copy, Debug, Default)]
+/// Table steps per unit of `t`.
+const STEPS: f64 = 256.0;
+
+/// `|x| <= 2^log2` and `x b^denominator` an integer.
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct Bound {
     /// `E`.
     pub denominator: u32,
-    /// In `[1, 2)`, or zero.
-    mantissa: f64,
-    exponent: i32,
+    /// `L`; `-inf` for zero.
+    log2: f64,
 }
 
 impl Bound {
     /// `log2` of the bound on `|x b^E|`, for the base `b` (given as `log2 b`).
     pub fn integer_bits(&self, log2_base: f64) -> f64 {
-        if self.mantissa == 0.0 {
-            return 0.0;
-        }
-        self.mantissa.log2() + f64::from(self.exponent) + f64::from(self.denominator) * log2_base
-    }
-
-    fn normalized(mantissa: f64, exponent: i32, denominator: u32) -> Self {
-        if mantissa == 0.0 {
-            return Bound {
-                denominator,
-                ..Bound::default()
-            };
-        }
-        let shift = ((mantissa.to_bits() >> 52) & 0x7ff) as i32 - 1023;
-        Bound {
-            denominator,
-            mantissa: mantissa * power_of_two(-shift),
-            exponent: exponent + shift,
-        }
-    }
-
-    /// A bound on `|n|` (its leading 64 bits, rounded up).
-    fn of_integer(n: &UBig) -> Self {
-        let bits = n.bit_len();
-        let drop = bits.saturating_sub(64);
-        let top = u64::try_from(n >> drop).expect("64 bits");
-        let top = top as f64 + if drop > 0 { 1.0 } else { 0.0 };
-        Bound::normalized(top, drop as i32, 0)
+        self.log2 + f64::from(self.denominator) * log2_base
     }
 }
 
-/// `2^k` for `|k| <= 1022`.
-fn power_of_two(k: i32) -> f64 {
-    f64::from_bits(((1023 + k) as u64) << 52)
+/// `log2 n`, rounded down (`up = false`) or up, from the leading 64 bits.
+fn log2(n: &UBig, up: bool) -> f64 {
+    if *n == UBig::ZERO {
+        return f64::NEG_INFINITY;
+    }
+    let drop = n.bit_len().saturating_sub(64);
+    let top = u64::try_from(n >> drop).expect("64 bits") as f64;
+    if up {
+        let top = if drop > 0 { top + 1.0 } else { top };
+        top.log2() + drop as f64 + 1e-12
+    } else {
+        top.log2() + drop as f64 - 1e-12
+    }
 }
 
 /// Majorants in `Z[1/b]`.
 pub(crate) struct Majorant {
     /// `b^k`, `k = 0, 1, ..`
     powers: Vec<UBig>,
+    /// `g(i / STEPS)`, rounded up, for `t` up to 64 (beyond, `g(t) < 2^-63`).
+    steps: Vec<f64>,
 }
 
 impl Majorant {
@@ -77,7 +66,14 @@ impl Majorant {
         for n in 1..=max_exp {
             powers.push(&powers[n - 1] * base);
         }
-        Majorant { powers }
+        let steps = (0..64 * STEPS as usize)
+            .map(|i| {
+                ((-(i as f64) / STEPS).exp2().ln_1p() / std::f64::consts::LN_2)
+                    .next_up()
+                    .next_up()
+            })
+            .collect();
+        Majorant { powers, steps }
     }
 
     /// `b^k`.
@@ -90,23 +86,22 @@ impl Arithmetic for Majorant {
     type Elem = Bound;
 
     fn add(&self, a: Bound, b: Bound) -> Bound {
-        let denominator = a.denominator.max(b.denominator);
-        let (hi, lo) = if a.exponent >= b.exponent || b.mantissa == 0.0 {
-            (a, b)
+        let (high, low) = if a.log2 >= b.log2 {
+            (a.log2, b.log2)
         } else {
-            (b, a)
+            (b.log2, a.log2)
         };
-        if hi.mantissa == 0.0 {
-            return Bound { denominator, ..lo };
+        let log2 = if low == f64::NEG_INFINITY {
+            high
+        } else {
+            // t >= 64 (and an infinite gap) saturate to the last entry
+            let i = (((high - low) * STEPS) as usize).min(self.steps.len() - 1);
+            high + self.steps[i]
+        };
+        Bound {
+            denominator: a.denominator.max(b.denominator),
+            log2,
         }
-        // a term below 2^-1022 of the other is within the module doc's slack
-        let gap = hi.exponent - lo.exponent;
-        let low = if lo.mantissa == 0.0 || gap > 1022 {
-            0.0
-        } else {
-            lo.mantissa * power_of_two(-gap)
-        };
-        Bound::normalized(hi.mantissa + low, hi.exponent, denominator)
     }
 
     fn rational(&self, x: &RBig) -> Bound {
@@ -116,31 +111,31 @@ impl Arithmetic for Majorant {
             .iter()
             .position(|p| p % den == UBig::ZERO)
             .unwrap_or_else(|| panic!("{x} is not in Z[1/b] up to the powers prepared"));
-        // |x| <= n / d, the numerator's leading bits rounded up, the denominator's down
-        let n = Bound::of_integer(&x.numerator().unsigned_abs());
-        let drop = den.bit_len().saturating_sub(64);
-        let d = u64::try_from(den >> drop).expect("64 bits") as f64;
-        Bound::normalized(
-            n.mantissa / d,
-            n.exponent - drop as i32,
-            u32::try_from(denominator).expect("a small exponent"),
-        )
+        Bound {
+            denominator: u32::try_from(denominator).expect("a small exponent"),
+            log2: log2(&x.numerator().unsigned_abs(), true) - log2(den, false),
+        }
     }
 
     fn integer(&self, n: &IBig) -> Bound {
-        Bound::of_integer(&n.unsigned_abs())
+        Bound {
+            denominator: 0,
+            log2: log2(&n.unsigned_abs(), true),
+        }
     }
 
     fn zero(&self) -> Bound {
-        Bound::default()
+        Bound {
+            denominator: 0,
+            log2: f64::NEG_INFINITY,
+        }
     }
 
     fn mul(&self, a: Bound, b: Bound) -> Bound {
-        Bound::normalized(
-            a.mantissa * b.mantissa,
-            a.exponent + b.exponent,
-            a.denominator + b.denominator,
-        )
+        Bound {
+            denominator: a.denominator + b.denominator,
+            log2: a.log2 + b.log2,
+        }
     }
 
     fn mul_add(&self, acc: Bound, a: Bound, b: Bound) -> Bound {
@@ -156,7 +151,7 @@ impl Arithmetic for Majorant {
 mod tests {
     use super::*;
 
-    fn log2(n: &UBig) -> f64 {
+    fn log2_exact(n: &UBig) -> f64 {
         let drop = n.bit_len().saturating_sub(64);
         (u64::try_from(n >> drop).unwrap() as f64).log2() + drop as f64
     }
@@ -178,7 +173,7 @@ mod tests {
         let check = |x: &RBig, b: Bound| {
             let scaled = x * RBig::from(base.pow(b.denominator as usize));
             assert!(scaled.is_int(), "{x} times 6^{}", b.denominator);
-            let exact = log2(&scaled.numerator().unsigned_abs());
+            let exact = log2_exact(&scaled.numerator().unsigned_abs());
             let bound = b.integer_bits(base.to_f64().value().log2());
             assert!(
                 bound >= exact - 1e-9 && bound <= exact + 1.0,

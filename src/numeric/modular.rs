@@ -1,10 +1,12 @@
 //! `Z[1/b]` modulo a word prime, the primes themselves, and the way back to the integers (the
 //! Chinese remainder theorem in Garner's mixed-radix form).
 //!
-//! The Montgomery multiplication is `num-modular`'s (already under `dashu`). The primes are the
-//! largest ones below `2^64` that do not divide `b`, found by a deterministic Miller–Rabin test
-//! (the first twelve primes as witnesses decide every 64-bit integer): a few lines, where a
-//! primality crate would be a dependency for them alone. Rebuilding an integer from its
+//! The Montgomery multiplication is `num-modular`'s (already under `dashu`); a reduction
+//! written for primes below `2^63` (no overflow branches) was no faster — whole-process wall
+//! time 0.98 of this at N = 20 and 1.12 at N = 30, where the smaller primes needed one more.
+//! The primes are the largest ones below `2^64` that do not divide `b`, found by a
+//! deterministic Miller–Rabin test (the first twelve primes as witnesses decide every 64-bit
+//! integer): a few lines, where a primality crate would be a dependency for them alone. Rebuilding an integer from its
 //! residues is Garner's algorithm with the final Horner sum on 64-bit limbs (one pass, no
 //! big-integer allocation per digit).
 

@@ -179,7 +179,7 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
     /// `V_q[i][j] = E[A^i B^j (A*^q - A^q)] = sum_{e=1..q} C(q,e) F(i+q-e, j, e)`, from the
     /// `F`s computed by [`GaussianMoments::prepare_gain_minus_loss`].
     pub(super) fn gain_minus_loss(&self, i: usize, j: usize, q: usize) -> Vec<A::Elem> {
-        let mut total = Vec::new();
+        let mut total = Vec::with_capacity(2 * q + 1);
         for e in 1..=q {
             let f = self.f.values[self.f.index(i + q - e, j, e)]
                 .as_ref()
@@ -198,7 +198,7 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
             return k;
         }
         let arithmetic = self.arithmetic;
-        let mut total = Vec::new();
+        let mut total = Vec::with_capacity(2 * e + 1);
         for f in 0..=e {
             let d = self.d(a, b, e, f);
             let d = self.d.values[d].expect("computed");

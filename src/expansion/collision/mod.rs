@@ -146,7 +146,7 @@ impl Layout {
             // W_q[i][j] = V_q[i][j] + V_q[j][i]; M = -(1/2) S W S^T
             moments: (1..=order)
                 .map(|q| {
-                    self.transform(&moments, &sonine, &|m, i, j| {
+                    self.transform(&moments, &sonine, 2 * q + 1, &|m, i, j| {
                         let mut sum = m.gain_minus_loss(i, j, q);
                         arithmetic.add_scaled(&mut sum, one, &m.gain_minus_loss(j, i, q));
                         sum
@@ -154,7 +154,7 @@ impl Layout {
                 })
                 .collect(),
             // collision frequency: F = S E[A^i B^j] S^T (E[A^i B^j] is symmetric under u -> -u)
-            frequency: self.transform(&moments, &sonine, &|m, i, j| {
+            frequency: self.transform(&moments, &sonine, 1, &|m, i, j| {
                 vec![m.d.values[m.d.index(i.min(j), i.max(j), 0)].expect("prepared")]
             }),
         }
@@ -163,11 +163,12 @@ impl Layout {
     /// `T[k][l] = sum_{i,j} s_{k,i} s_{l,j} W[i][j]` for the pairs of
     /// [`Layout::entry_pairs`], in two passes (`X[k][j] = sum_i s_{k,i} W[i][j]`, then
     /// `sum_j s_{l,j} X[k][j]`), for the monomial matrix `W[i][j] = monomial(i, j)`
-    /// (symmetric, computed once per pair).
+    /// (symmetric, computed once per pair) of polynomials with up to `width` coefficients.
     fn transform<A: Arithmetic>(
         &self,
         moments: &GaussianMoments<A>,
         sonine: &[Vec<A::Elem>],
+        width: usize,
         monomial: &dyn Fn(&GaussianMoments<A>, usize, usize) -> Vec<A::Elem>,
     ) -> Vec<Vec<A::Elem>> {
         let arithmetic = moments.arithmetic;
@@ -179,7 +180,7 @@ impl Layout {
             let Some(&l_max) = ls.last() else { continue };
             let mut x = Vec::with_capacity(l_max + 1);
             for j in 0..=l_max {
-                let mut acc = Vec::new();
+                let mut acc = Vec::with_capacity(width);
                 for (i, &sk) in sonine[k].iter().enumerate() {
                     let wij = w[i.min(j) * monomials + i.max(j)]
                         .get_or_insert_with(|| monomial(moments, i, j));
@@ -188,7 +189,7 @@ impl Layout {
                 x.push(acc);
             }
             for &l in ls {
-                let mut sum = Vec::new();
+                let mut sum = Vec::with_capacity(width);
                 for (j, &sl) in sonine[l].iter().enumerate() {
                     arithmetic.add_scaled(&mut sum, sl, &x[j]);
                 }
@@ -219,14 +220,16 @@ impl Layout {
 
     /// Every entry exactly (the moments `q = 1..N`, and the collision frequency): the bounds
     /// say how many primes the integers need; the residues modulo each prime are independent
-    /// passes, run in parallel — the first ones, as many as the order is sure to need, beside
-    /// the bounds' pass.
-    fn entries(&self, seeds: &Seeds) -> (Vec<Vec<Option<AlphaPoly>>>, Vec<Option<AlphaPoly>>) {
+    /// passes, run in parallel — the first `sure` of them (as many as the order is sure to
+    /// need) beside the bounds' pass.
+    fn entries(
+        &self,
+        seeds: &Seeds,
+        sure: usize,
+    ) -> (Vec<Vec<Option<AlphaPoly>>>, Vec<Option<AlphaPoly>>) {
         let order = self.sonine.len() - 1;
         let majorant = Majorant::new(&seeds.base, seeds.max_exp);
         let mut primes = modular::primes(&seeds.base);
-        // about 23 N bits at d = 3 (430 at N = 20); more for larger d
-        let sure = (23 * order).saturating_sub(40) / 64;
         let mut chosen: Vec<u64> = primes.by_ref().take(sure.max(1)).collect();
         let (bounds, mut residues) = rayon::join(
             || self.images(seeds, &majorant),
@@ -376,7 +379,12 @@ impl CollisionTensor {
             columns,
             n,
         };
-        let (entries, frequency) = layout.entries(&Seeds::new(dim, order));
+        // the integers have at least 26 N - 95 bits (436 at N = 20, 701 at N = 30 for d = 3;
+        // a few more for larger d), 18 N - 95 in the linear scope (447 at N = 30); primes of
+        // 64 bits
+        let slope = if scope == Scope::Linear { 18 } else { 26 };
+        let sure = (slope * order).saturating_sub(93).div_ceil(64);
+        let (entries, frequency) = layout.entries(&Seeds::new(dim, order), sure);
         let cooling = entries[0]
             .iter()
             .map(|e| {
