@@ -56,7 +56,21 @@ pub(crate) struct Majorant {
     /// `b^k`, `k = 0, 1, ..`
     powers: Vec<UBig>,
     /// `g(i / STEPS)`, rounded up, for `t` up to 64 (beyond, `g(t) < 2^-63`).
-    steps: Vec<f64>,
+    steps: &'static [f64],
+}
+
+/// The table of `g`, made once per process.
+fn steps() -> &'static [f64] {
+    static TABLE: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        (0..64 * STEPS as usize)
+            .map(|i| {
+                ((-(i as f64) / STEPS).exp2().ln_1p() / std::f64::consts::LN_2)
+                    .next_up()
+                    .next_up()
+            })
+            .collect()
+    })
 }
 
 impl Majorant {
@@ -66,14 +80,10 @@ impl Majorant {
         for n in 1..=max_exp {
             powers.push(&powers[n - 1] * base);
         }
-        let steps = (0..64 * STEPS as usize)
-            .map(|i| {
-                ((-(i as f64) / STEPS).exp2().ln_1p() / std::f64::consts::LN_2)
-                    .next_up()
-                    .next_up()
-            })
-            .collect();
-        Majorant { powers, steps }
+        Majorant {
+            powers,
+            steps: steps(),
+        }
     }
 
     /// `b^k`.

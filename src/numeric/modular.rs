@@ -110,12 +110,22 @@ fn is_prime(n: u64) -> bool {
     })
 }
 
-/// The primes below `2^64` that do not divide `base`, largest first.
+/// The primes below `2^64` that do not divide `base`, largest first (the first 32 found once
+/// per process).
 pub(crate) fn primes(base: &UBig) -> impl Iterator<Item = u64> + '_ {
-    (1..=u64::MAX)
-        .rev()
-        .step_by(2)
-        .filter(move |&n| is_prime(n) && base % n != 0)
+    static LARGEST: std::sync::OnceLock<Vec<u64>> = std::sync::OnceLock::new();
+    let largest = LARGEST.get_or_init(|| primes_from(u64::MAX).take(32).collect());
+    let last = *largest.last().expect("32 primes");
+    largest
+        .iter()
+        .copied()
+        .chain(primes_from(last - 2))
+        .filter(move |&n| base % n != 0)
+}
+
+/// The primes at or below the odd `start`, largest first.
+fn primes_from(start: u64) -> impl Iterator<Item = u64> {
+    (1..=start).rev().step_by(2).filter(|&n| is_prime(n))
 }
 
 /// Integers rebuilt from their residues modulo a fixed list of primes.

@@ -120,19 +120,24 @@ impl Seeds {
     }
 }
 
-/// The Gaussian averages of the reduction in one [`Arithmetic`], memoized.
+/// The Gaussian averages of the reduction in one [`Arithmetic`]: `Ê` all at once, `D1` and `D`
+/// a row at a time on first use (the linear scope reads about half of them), `F` memoized.
 pub(super) struct GaussianMoments<'a, A: Arithmetic> {
     pub(super) arithmetic: &'a A,
+    order: usize,
     binomial: Vec<Vec<A::Elem>>,
     /// `ρ_a[r] = C(a, r) π_{a-r}`.
     rho: Vec<Vec<A::Elem>>,
     half: Vec<A::Elem>,
     alpha_basis: Vec<Vec<A::Elem>>,
-    /// `Ê(r, s, e, f)`, all of them.
-    e_hat: Memo<A::Elem>,
-    d1: Memo<A::Elem>,
-    /// `D(a, b, n, m)`.
-    pub(super) d: Memo<A::Elem>,
+    /// `Ê(r, s, e, f)` at `(s * n_pairs + pair(e, f)) * (2N + 1) + r`: contiguous in `r`, the
+    /// index `D1` sums over.
+    e_hat: Vec<A::Elem>,
+    /// Per `a`, `D1(a, s, e, f)` at `pair(e, f) * (N + 1) + s`: contiguous in `s`, the index
+    /// `D` sums over.
+    d1: Vec<Option<Vec<A::Elem>>>,
+    /// Per `(a, b)` at `a * (N + 1) + b`, `D(a, b, e+f, e-f)` at `pair(e, f)`.
+    d: Vec<Option<Vec<A::Elem>>>,
     /// `F(a, b, e)`.
     f: Memo<Vec<A::Elem>>,
 }
@@ -151,20 +156,21 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
                     .collect()
             })
             .collect();
-        // keys: a = i + q - e < 2N, b, s <= N, f <= e <= N; r + s < 3N
+        // keys: a = i + q - e <= 2N, b, s <= N, f <= e <= N, a + e <= 2N
         let (na, nb) = (2 * order + 1, order + 1);
         let omega: Vec<A::Elem> = seeds.omega.iter().map(rational).collect();
         let nu: Vec<A::Elem> = seeds.nu.iter().map(rational).collect();
         let half: Vec<A::Elem> = seeds.half.iter().map(rational).collect();
         GaussianMoments {
             arithmetic,
+            order,
             e_hat: e_hat_table(arithmetic, order, &omega, &nu, &half),
             rho,
             half,
             alpha_basis: seeds.alpha_basis.iter().map(|p| integers(p)).collect(),
             binomial,
-            d1: Memo::new(na, nb, pair(order + 1, 0)),
-            d: Memo::new(na, nb, pair(order + 1, 0)),
+            d1: vec![None; na],
+            d: vec![None; na * nb],
             f: Memo::new(na, nb, order + 1),
         }
     }
@@ -191,61 +197,66 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
     }
 
     /// `F(a,b,e) = E[A^a B^b δ^e]
-    ///  = (-1)^e sum_f C(e,f) 2^-f D(a,b,e+f,e-f) (1+alpha)^e (1-alpha)^f`; returns its index.
-    pub(super) fn f(&mut self, a: usize, b: usize, e: usize) -> usize {
+    ///  = (-1)^e sum_f C(e,f) 2^-f D(a,b,e+f,e-f) (1+alpha)^e (1-alpha)^f`.
+    fn f(&mut self, a: usize, b: usize, e: usize) {
         let k = self.f.index(a, b, e);
         if self.f.values[k].is_some() {
-            return k;
+            return;
         }
+        self.prepare_d(a, b);
         let arithmetic = self.arithmetic;
+        let d = self.d[a * (self.order + 1) + b].as_ref().expect("prepared");
         let mut total = Vec::with_capacity(2 * e + 1);
         for f in 0..=e {
-            let d = self.d(a, b, e, f);
-            let d = self.d.values[d].expect("computed");
-            let mut c = arithmetic.mul(arithmetic.mul(self.binomial[e][f], d), self.half[f]);
+            let c = arithmetic.mul(self.binomial[e][f], d[pair(e, f)]);
+            let mut c = arithmetic.mul(c, self.half[f]);
             if e % 2 == 1 {
                 c = arithmetic.neg(c);
             }
             arithmetic.add_scaled(&mut total, c, &self.alpha_basis[pair(e, f)]);
         }
         self.f.values[k] = Some(total);
-        k
     }
 
-    /// `D(a,b,e+f,e-f) = E[A^a B^b u^{e+f} v^{e-f}] = sum_s ρ_b[s] D1(a,s,e,f)`; returns its
-    /// index.
-    pub(super) fn d(&mut self, a: usize, b: usize, e: usize, f: usize) -> usize {
-        let k = self.d.index(a, b, pair(e, f));
-        if self.d.values[k].is_none() {
-            for s in 0..=b {
-                self.d1(a, s, e, f);
-            }
-            let d1 = &self.d1;
-            let value = self.arithmetic.dot((0..=b).map(|s| {
-                (
-                    self.rho[b][s],
-                    d1.values[d1.index(a, s, pair(e, f))].expect("computed"),
-                )
-            }));
-            self.d.values[k] = Some(value);
-        }
-        k
+    /// `D(a, b, 0, 0) = E[A^a B^b]`, from [`GaussianMoments::prepare_d`].
+    pub(super) fn moment(&self, a: usize, b: usize) -> A::Elem {
+        self.d[a * (self.order + 1) + b].as_ref().expect("prepared")[0]
     }
 
-    /// `D1(a,s,e,f) = E[A^a w2^s u^{e+f} v^{e-f}] = sum_r ρ_a[r] Ê(r,s,e,f)`.
-    pub(super) fn d1(&mut self, a: usize, s: usize, e: usize, f: usize) {
-        let k = self.d1.index(a, s, pair(e, f));
-        if self.d1.values[k].is_some() {
+    /// The row `D(a,b,e+f,e-f) = E[A^a B^b u^{e+f} v^{e-f}] = sum_s ρ_b[s] D1(a,s,e,f)` for
+    /// every `0 <= f <= e <= min(N, 2N - a)`.
+    pub(super) fn prepare_d(&mut self, a: usize, b: usize) {
+        let nb = self.order + 1;
+        if self.d[a * nb + b].is_some() {
             return;
         }
-        let e_hat = &self.e_hat;
-        let value = self.arithmetic.dot((0..=a).map(|r| {
-            (
-                self.rho[a][r],
-                e_hat.values[e_hat.index(r, s, pair(e, f))].expect("computed"),
-            )
-        }));
-        self.d1.values[k] = Some(value);
+        let arithmetic = self.arithmetic;
+        self.prepare_d1(a);
+        let d1 = self.d1[a].as_deref().expect("prepared");
+        let rho = &self.rho[b];
+        let row = d1
+            .chunks(nb)
+            .map(|d1| arithmetic.dot(rho.iter().copied().zip(d1[..=b].iter().copied())))
+            .collect();
+        self.d[a * nb + b] = Some(row);
+    }
+
+    /// The row `D1(a,s,e,f) = E[A^a w2^s u^{e+f} v^{e-f}] = sum_r ρ_a[r] Ê(r,s,e,f)` for every
+    /// `s <= N` and `0 <= f <= e <= min(N, 2N - a)`.
+    fn prepare_d1(&mut self, a: usize) {
+        let (order, arithmetic) = (self.order, self.arithmetic);
+        let (na, n_pairs) = (2 * order + 1, pair(order + 1, 0));
+        let (e_hat, rho) = (&self.e_hat, &self.rho[a]);
+        self.d1[a].get_or_insert_with(|| {
+            let pairs = pair(order.min(2 * order - a) + 1, 0);
+            (0..pairs)
+                .flat_map(|p| (0..=order).map(move |s| (p, s)))
+                .map(|(p, s)| {
+                    let e_hat = &e_hat[(s * n_pairs + p) * na..][..=a];
+                    arithmetic.dot(rho.iter().copied().zip(e_hat.iter().copied()))
+                })
+                .collect()
+        });
     }
 }
 
@@ -267,7 +278,7 @@ fn e_hat_table<A: Arithmetic>(
     omega: &[A::Elem],
     nu: &[A::Elem],
     half: &[A::Elem],
-) -> Memo<A::Elem> {
+) -> Vec<A::Elem> {
     // a layer holds (e, f) at e^2 + e + f, f in -e..=e
     let at = |e: usize, f: isize| (e * e + e).wrapping_add_signed(f);
     let step = |layer: &[A::Elem], top: usize, sign: bool| -> Vec<A::Elem> {
@@ -283,8 +294,8 @@ fn e_hat_table<A: Arithmetic>(
         }
         next
     };
-    let (na, nb) = (2 * order + 1, order + 1);
-    let mut table = Memo::new(na, nb, pair(order + 1, 0));
+    let (na, n_pairs) = (2 * order + 1, pair(order + 1, 0));
+    let mut table = vec![arithmetic.zero(); (order + 1) * n_pairs * na];
     let mut column: Vec<A::Elem> = (0..=3 * order)
         .flat_map(|e| (-(e as isize)..=e as isize).map(move |f| (e, f)))
         .map(|(e, f)| {
@@ -303,9 +314,8 @@ fn e_hat_table<A: Arithmetic>(
             }
             for e in 0..=order.min(2 * order - r) {
                 for f in 0..=e {
-                    let k = table.index(r, s, pair(e, f));
                     let value = layer[at(e, f as isize)];
-                    table.values[k] = Some(arithmetic.mul(value, half[r + s]));
+                    table[(s * n_pairs + pair(e, f)) * na + r] = arithmetic.mul(value, half[r + s]);
                 }
             }
         }
@@ -359,8 +369,9 @@ mod tests {
                                 let (n, m) = (k + e + f, 2 * (r + s) - k + e - f);
                                 acc + RBig::from(c.clone()) * &seeds.omega[n] * &seeds.nu[m]
                             }) * half_power_rational(r + s);
-                            let table = moments.e_hat.values[moments.e_hat.index(r, s, pair(e, f))]
-                                .expect("filled");
+                            let n_pairs = pair(order + 1, 0);
+                            let table =
+                                moments.e_hat[(s * n_pairs + pair(e, f)) * (2 * order + 1) + r];
                             assert_eq!(
                                 ring.residue(table),
                                 ring.residue(ring.rational(&direct)),

@@ -138,7 +138,7 @@ impl Layout {
             }
         }
         for &(i, j) in &pairs {
-            moments.d(i, j, 0, 0);
+            moments.prepare_d(i, j);
         }
         let moments = moments;
         let one = arithmetic.integer(&IBig::ONE);
@@ -155,7 +155,7 @@ impl Layout {
                 .collect(),
             // collision frequency: F = S E[A^i B^j] S^T (E[A^i B^j] is symmetric under u -> -u)
             frequency: self.transform(&moments, &sonine, 1, &|m, i, j| {
-                vec![m.d.values[m.d.index(i.min(j), i.max(j), 0)].expect("prepared")]
+                vec![m.moment(i.min(j), i.max(j))]
             }),
         }
     }
