@@ -74,10 +74,10 @@ fn steps() -> &'static [f64] {
 }
 
 impl Majorant {
-    /// For the base `b`, with denominators up to `b^max_exp` recognized.
+    /// For the base `b`, with denominators up to `b^max_exp` (at least `b`) recognized.
     pub fn new(base: &UBig, max_exp: usize) -> Self {
         let mut powers = vec![UBig::ONE];
-        for n in 1..=max_exp {
+        for n in 1..=max_exp.max(1) {
             powers.push(&powers[n - 1] * base);
         }
         Majorant {
@@ -86,9 +86,12 @@ impl Majorant {
         }
     }
 
-    /// `b^k`.
-    pub fn power(&self, k: usize) -> &UBig {
-        &self.powers[k]
+    /// `b^k` (from the table where it reaches).
+    pub fn power(&self, k: usize) -> UBig {
+        match self.powers.get(k) {
+            Some(p) => p.clone(),
+            None => self.powers[1].pow(k),
+        }
     }
 }
 
@@ -208,6 +211,9 @@ mod tests {
         }
         check(&exact, bound);
         assert_eq!(bound.denominator, 6);
+        // the powers of the base, in the table and past it
+        assert_eq!(majorant.power(6), base.pow(6));
+        assert_eq!(majorant.power(50), base.pow(50));
         assert!(exact.numerator().unsigned_abs().bit_len() > 2900);
     }
 }

@@ -1,8 +1,8 @@
 //! The Gaussian averages behind the collision tensor: `F(a, b, e) = E[A^a B^b δ^e]` through
 //! `D(a, b, n, m) = E[A^a B^b u^n v^m]` and `Ê(r, s, n, m) = E[w1^r w2^s u^n v^m]` (the module
-//! doc of [`super`] derives them), memoized in dense tables indexed by the recursion's small
-//! integers, every value in `Z[1/(2m)]` and computed in any [`Arithmetic`] (the bounds, and the
-//! residues modulo each prime, of the modular build).
+//! doc of [`super`] derives them), in dense tables indexed by the recursion's small integers,
+//! every value in `Z[1/(2m)]` and computed in any [`Arithmetic`] (the bounds, and the residues
+//! modulo each prime, of the modular build).
 
 use crate::numeric::arithmetic::Arithmetic;
 use crate::numeric::pochhammer::{factorial, pochhammer};
@@ -16,14 +16,14 @@ pub(super) fn factorial_int(n: usize) -> IBig {
 
 /// A memo over keys `(x, y, z)` of the recursion's small integers, stored densely (an index,
 /// not a hash).
-pub(super) struct Memo<T> {
-    pub(super) values: Vec<Option<T>>,
+struct Memo<T> {
+    values: Vec<Option<T>>,
     ny: usize,
     nz: usize,
 }
 
 impl<T> Memo<T> {
-    pub(super) fn new(nx: usize, ny: usize, nz: usize) -> Self {
+    fn new(nx: usize, ny: usize, nz: usize) -> Self {
         Memo {
             values: std::iter::repeat_with(|| None).take(nx * ny * nz).collect(),
             ny,
@@ -31,7 +31,7 @@ impl<T> Memo<T> {
         }
     }
 
-    pub(super) fn index(&self, x: usize, y: usize, z: usize) -> usize {
+    fn index(&self, x: usize, y: usize, z: usize) -> usize {
         (x * self.ny + y) * self.nz + z
     }
 }
@@ -121,7 +121,8 @@ impl Seeds {
 }
 
 /// The Gaussian averages of the reduction in one [`Arithmetic`]: `Ê` all at once, `D1` and `D`
-/// a row at a time on first use (the linear scope reads about half of them), `F` memoized.
+/// in rows over `(e, f)` as far as they are read (the linear scope reads a fraction), `F`
+/// memoized.
 pub(super) struct GaussianMoments<'a, A: Arithmetic> {
     pub(super) arithmetic: &'a A,
     order: usize,
@@ -133,8 +134,7 @@ pub(super) struct GaussianMoments<'a, A: Arithmetic> {
     /// `Ê(r, s, e, f)` at `(s * n_pairs + pair(e, f)) * (2N + 1) + r`: contiguous in `r`, the
     /// index `D1` sums over.
     e_hat: Vec<A::Elem>,
-    /// Per `a`, `D1(a, s, e, f)` at `pair(e, f) * (N + 1) + s`: contiguous in `s`, the index
-    /// `D` sums over.
+    /// Per `(a, s)` at `a * (N + 1) + s`, `D1(a, s, e, f)` at `pair(e, f)`.
     d1: Vec<Option<Vec<A::Elem>>>,
     /// Per `(a, b)` at `a * (N + 1) + b`, `D(a, b, e+f, e-f)` at `pair(e, f)`.
     d: Vec<Option<Vec<A::Elem>>>,
@@ -169,7 +169,7 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
             half,
             alpha_basis: seeds.alpha_basis.iter().map(|p| integers(p)).collect(),
             binomial,
-            d1: vec![None; na],
+            d1: vec![None; na * nb],
             d: vec![None; na * nb],
             f: Memo::new(na, nb, order + 1),
         }
@@ -203,7 +203,7 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
         if self.f.values[k].is_some() {
             return;
         }
-        self.prepare_d(a, b);
+        self.prepare_d(a, b, e);
         let arithmetic = self.arithmetic;
         let d = self.d[a * (self.order + 1) + b].as_ref().expect("prepared");
         let mut total = Vec::with_capacity(2 * e + 1);
@@ -223,40 +223,36 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
         self.d[a * (self.order + 1) + b].as_ref().expect("prepared")[0]
     }
 
-    /// The row `D(a,b,e+f,e-f) = E[A^a B^b u^{e+f} v^{e-f}] = sum_s ρ_b[s] D1(a,s,e,f)` for
-    /// every `0 <= f <= e <= min(N, 2N - a)`.
-    pub(super) fn prepare_d(&mut self, a: usize, b: usize) {
-        let nb = self.order + 1;
-        if self.d[a * nb + b].is_some() {
+    /// The row `D(a,b,e'+f,e'-f) = E[A^a B^b u^{e'+f} v^{e'-f}] = sum_s ρ_b[s] D1(a,s,e',f)`
+    /// for every `0 <= f <= e' <= e` (rows grow as larger `e` are asked for: the linear
+    /// scope's `D(a, b > 0)` need `e <= N - a` only).
+    pub(super) fn prepare_d(&mut self, a: usize, b: usize, e: usize) {
+        let (nb, len) = (self.order + 1, pair(e + 1, 0));
+        let have = self.d[a * nb + b].as_ref().map_or(0, Vec::len);
+        if have >= len {
             return;
         }
         let arithmetic = self.arithmetic;
-        self.prepare_d1(a);
-        let d1 = self.d1[a].as_deref().expect("prepared");
-        let rho = &self.rho[b];
-        let row = d1
-            .chunks(nb)
-            .map(|d1| arithmetic.dot(rho.iter().copied().zip(d1[..=b].iter().copied())))
-            .collect();
-        self.d[a * nb + b] = Some(row);
+        let mut tail = Vec::with_capacity(len - have);
+        for s in 0..=b {
+            self.prepare_d1(a, s, len);
+            let d1 = self.d1[a * nb + s].as_deref().expect("prepared");
+            arithmetic.add_scaled(&mut tail, self.rho[b][s], &d1[have..len]);
+        }
+        self.d[a * nb + b].get_or_insert_with(Vec::new).extend(tail);
     }
 
-    /// The row `D1(a,s,e,f) = E[A^a w2^s u^{e+f} v^{e-f}] = sum_r ρ_a[r] Ê(r,s,e,f)` for every
-    /// `s <= N` and `0 <= f <= e <= min(N, 2N - a)`.
-    fn prepare_d1(&mut self, a: usize) {
+    /// The row `D1(a,s,e,f) = E[A^a w2^s u^{e+f} v^{e-f}] = sum_r ρ_a[r] Ê(r,s,e,f)` up to the
+    /// pair index `len` (only the `(s, e)` some `D` reads).
+    fn prepare_d1(&mut self, a: usize, s: usize, len: usize) {
         let (order, arithmetic) = (self.order, self.arithmetic);
         let (na, n_pairs) = (2 * order + 1, pair(order + 1, 0));
         let (e_hat, rho) = (&self.e_hat, &self.rho[a]);
-        self.d1[a].get_or_insert_with(|| {
-            let pairs = pair(order.min(2 * order - a) + 1, 0);
-            (0..pairs)
-                .flat_map(|p| (0..=order).map(move |s| (p, s)))
-                .map(|(p, s)| {
-                    let e_hat = &e_hat[(s * n_pairs + p) * na..][..=a];
-                    arithmetic.dot(rho.iter().copied().zip(e_hat.iter().copied()))
-                })
-                .collect()
-        });
+        let row = self.d1[a * (order + 1) + s].get_or_insert_with(Vec::new);
+        for p in row.len()..len {
+            let e_hat = &e_hat[(s * n_pairs + p) * na..][..=a];
+            row.push(arithmetic.dot(rho.iter().copied().zip(e_hat.iter().copied())));
+        }
     }
 }
 

@@ -129,7 +129,7 @@ impl Layout {
             .iter()
             .map(|row| row.iter().map(|c| arithmetic.rational(c)).collect())
             .collect();
-        // every Gaussian average the transforms read, computed once (the memo is recursive)
+        // every Gaussian average the transforms read, computed once, before they read it
         let pairs = self.pairs();
         for q in 1..=order {
             for &(i, j) in &pairs {
@@ -138,7 +138,7 @@ impl Layout {
             }
         }
         for &(i, j) in &pairs {
-            moments.prepare_d(i, j);
+            moments.prepare_d(i, j, 0);
         }
         let moments = moments;
         let one = arithmetic.integer(&IBig::ONE);
@@ -324,7 +324,7 @@ impl Layout {
                         .collect();
                     RBig::from_parts_signed(
                         crt.integer(&integer),
-                        IBig::from(majorant.power(exp).clone()) * &divisor,
+                        IBig::from(majorant.power(exp)) * &divisor,
                     )
                 })
                 .collect();
