@@ -101,6 +101,7 @@ struct Layout {
     columns: Vec<Vec<usize>>,
     /// Positions.
     n: usize,
+    scope: Scope,
 }
 
 /// The tensor's entries in one [`Arithmetic`], each before its divisor `scale k! l!`: per
@@ -131,6 +132,14 @@ impl Layout {
             .collect();
         // every Gaussian average the transforms read, computed once, before they read it
         let pairs = self.pairs();
+        if self.scope == Scope::Quadratic {
+            // every row of D is read in full: made at once rather than grown
+            for a in 0..=2 * order {
+                for b in 0..=order {
+                    moments.prepare_d(a, b, order.min(2 * order - a));
+                }
+            }
+        }
         for q in 1..=order {
             for &(i, j) in &pairs {
                 moments.prepare_gain_minus_loss(i, j, q);
@@ -378,6 +387,7 @@ impl CollisionTensor {
             rows,
             columns,
             n,
+            scope,
         };
         // the integers have at least 26 N - 95 bits (436 at N = 20, 701 at N = 30 for d = 3;
         // a few more for larger d), 18 N - 95 in the linear scope (447 at N = 30); primes of
