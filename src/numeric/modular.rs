@@ -128,6 +128,13 @@ fn primes_from(start: u64) -> impl Iterator<Item = u64> {
     (1..=start).rev().step_by(2).filter(|&n| is_prime(n))
 }
 
+/// `log2` of the product of the primes, rounded down: the bits of the integers they rebuild,
+/// with the sign.
+pub(crate) fn bits(primes: &[u64]) -> f64 {
+    let product: UBig = primes.iter().map(|&p| UBig::from(p)).product();
+    (product.bit_len() - 1) as f64
+}
+
 /// Integers rebuilt from their residues modulo a fixed list of primes.
 pub(crate) struct Crt {
     rings: Vec<Modular>,
@@ -179,7 +186,6 @@ impl Crt {
             let r = &ring.reducer;
             let mut t = r.transform(residues[i]);
             for (j, &v) in digits.iter().enumerate() {
-                let v: u64 = v;
                 t = r.mul(
                     &r.sub(&t, &r.transform(v % ring.prime)),
                     &self.inverses[i][j],
@@ -202,11 +208,6 @@ impl Crt {
         let bytes: Vec<u8> = limbs.iter().flat_map(|w| w.to_le_bytes()).collect();
         let x = IBig::from(UBig::from_le_bytes(&bytes));
         if x > self.half { x - &self.modulus } else { x }
-    }
-
-    /// `log2 M`, rounded down.
-    pub fn bits(&self) -> f64 {
-        ((&self.modulus).unsigned_abs().bit_len() - 1) as f64
     }
 }
 
@@ -254,6 +255,6 @@ mod tests {
             .map(|m| m.residue(m.integer(&big)))
             .collect();
         assert_eq!(crt.integer(&residues), big);
-        assert_eq!(crt.bits(), 255.0);
+        assert_eq!(bits(&primes), 255.0);
     }
 }

@@ -46,7 +46,7 @@ pub(super) fn pair(e: usize, f: usize) -> usize {
 pub(super) struct Seeds {
     /// The base `b` of `Z[1/b]`.
     pub(super) base: UBig,
-    /// The largest exponent of `b` any value's denominator reaches (a bound).
+    /// The largest exponent of `b` the seeds' denominators reach (a bound).
     pub(super) max_exp: usize,
     /// Pascal's triangle.
     binomial: Vec<Vec<IBig>>,
@@ -131,13 +131,12 @@ pub(super) struct GaussianMoments<'a, A: Arithmetic> {
     rho: Vec<Vec<A::Elem>>,
     half: Vec<A::Elem>,
     alpha_basis: Vec<Vec<A::Elem>>,
-    /// `Ê(r, s, e, f)` at `(s * n_pairs + pair(e, f)) * (2N + 1) + r`: contiguous in `r`, the
-    /// index `D1` sums over.
+    /// `Ê(r, s, e, f)` at [`e_hat_index`]: contiguous in `r`, the index `D1` sums over.
     e_hat: Vec<A::Elem>,
-    /// Per `(a, s)` at `a * (N + 1) + s`, `D1(a, s, e, f)` at `pair(e, f)`.
-    d1: Vec<Option<Vec<A::Elem>>>,
+    /// Per `(a, s)` at `a * (N + 1) + s`, `D1(a, s, e, f)` at `pair(e, f)`, as far as made.
+    d1: Vec<Vec<A::Elem>>,
     /// Per `(a, b)` at `a * (N + 1) + b`, `D(a, b, e+f, e-f)` at `pair(e, f)`.
-    d: Vec<Option<Vec<A::Elem>>>,
+    d: Vec<Vec<A::Elem>>,
     /// `F(a, b, e)`.
     f: Memo<Vec<A::Elem>>,
 }
@@ -169,8 +168,8 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
             half,
             alpha_basis: seeds.alpha_basis.iter().map(|p| integers(p)).collect(),
             binomial,
-            d1: vec![None; na * nb],
-            d: vec![None; na * nb],
+            d1: vec![Vec::new(); na * nb],
+            d: vec![Vec::new(); na * nb],
             f: Memo::new(na, nb, order + 1),
         }
     }
@@ -205,7 +204,7 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
         }
         self.prepare_d(a, b, e);
         let arithmetic = self.arithmetic;
-        let d = self.d[a * (self.order + 1) + b].as_ref().expect("prepared");
+        let d = &self.d[a * (self.order + 1) + b];
         let mut total = Vec::with_capacity(2 * e + 1);
         for f in 0..=e {
             let c = arithmetic.mul(self.binomial[e][f], d[pair(e, f)]);
@@ -220,7 +219,7 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
 
     /// `D(a, b, 0, 0) = E[A^a B^b]`, from [`GaussianMoments::prepare_d`].
     pub(super) fn moment(&self, a: usize, b: usize) -> A::Elem {
-        self.d[a * (self.order + 1) + b].as_ref().expect("prepared")[0]
+        self.d[a * (self.order + 1) + b][0]
     }
 
     /// The row `D(a,b,e'+f,e'-f) = E[A^a B^b u^{e'+f} v^{e'-f}] = sum_s ρ_b[s] D1(a,s,e',f)`
@@ -228,7 +227,7 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
     /// scope's `D(a, b > 0)` need `e <= N - a` only).
     pub(super) fn prepare_d(&mut self, a: usize, b: usize, e: usize) {
         let (nb, len) = (self.order + 1, pair(e + 1, 0));
-        let have = self.d[a * nb + b].as_ref().map_or(0, Vec::len);
+        let have = self.d[a * nb + b].len();
         if have >= len {
             return;
         }
@@ -236,24 +235,30 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
         let mut tail = Vec::with_capacity(len - have);
         for s in 0..=b {
             self.prepare_d1(a, s, len);
-            let d1 = self.d1[a * nb + s].as_deref().expect("prepared");
-            arithmetic.add_scaled(&mut tail, self.rho[b][s], &d1[have..len]);
+            let d1 = &self.d1[a * nb + s][have..len];
+            arithmetic.add_scaled(&mut tail, self.rho[b][s], d1);
         }
-        self.d[a * nb + b].get_or_insert_with(Vec::new).extend(tail);
+        self.d[a * nb + b].extend(tail);
     }
 
     /// The row `D1(a,s,e,f) = E[A^a w2^s u^{e+f} v^{e-f}] = sum_r ρ_a[r] Ê(r,s,e,f)` up to the
     /// pair index `len` (only the `(s, e)` some `D` reads).
     fn prepare_d1(&mut self, a: usize, s: usize, len: usize) {
         let (order, arithmetic) = (self.order, self.arithmetic);
-        let (na, n_pairs) = (2 * order + 1, pair(order + 1, 0));
         let (e_hat, rho) = (&self.e_hat, &self.rho[a]);
-        let row = self.d1[a * (order + 1) + s].get_or_insert_with(Vec::new);
+        let row = &mut self.d1[a * (order + 1) + s];
         for p in row.len()..len {
-            let e_hat = &e_hat[(s * n_pairs + p) * na..][..=a];
+            let e_hat = &e_hat[e_hat_index(order, 0, s, p)..][..=a];
             row.push(arithmetic.dot(rho.iter().copied().zip(e_hat.iter().copied())));
         }
     }
+}
+
+/// Where `Ê(r, s, e, f)` lies in the table of [`e_hat_table`]: at
+/// `(s * n_pairs + pair(e, f)) * (2N + 1) + r`, with `p = pair(e, f)` and
+/// `n_pairs = pair(N + 1, 0)`.
+fn e_hat_index(order: usize, r: usize, s: usize, p: usize) -> usize {
+    (s * pair(order + 1, 0) + p) * (2 * order + 1) + r
 }
 
 /// `Ê(r,s,e,f) = E[w1^r w2^s u^{e+f} v^{e-f}]` for `r <= 2N`, `s <= N`, `0 <= f <= e <= N`,
@@ -290,8 +295,7 @@ fn e_hat_table<A: Arithmetic>(
         }
         next
     };
-    let (na, n_pairs) = (2 * order + 1, pair(order + 1, 0));
-    let mut table = vec![arithmetic.zero(); (order + 1) * n_pairs * na];
+    let mut table = vec![arithmetic.zero(); e_hat_index(order, 0, order + 1, 0)];
     let mut column: Vec<A::Elem> = (0..=3 * order)
         .flat_map(|e| (-(e as isize)..=e as isize).map(move |f| (e, f)))
         .map(|(e, f)| {
@@ -311,7 +315,8 @@ fn e_hat_table<A: Arithmetic>(
             for e in 0..=order.min(2 * order - r) {
                 for f in 0..=e {
                     let value = layer[at(e, f as isize)];
-                    table[(s * n_pairs + pair(e, f)) * na + r] = arithmetic.mul(value, half[r + s]);
+                    table[e_hat_index(order, r, s, pair(e, f))] =
+                        arithmetic.mul(value, half[r + s]);
                 }
             }
         }
@@ -365,9 +370,7 @@ mod tests {
                                 let (n, m) = (k + e + f, 2 * (r + s) - k + e - f);
                                 acc + RBig::from(c.clone()) * &seeds.omega[n] * &seeds.nu[m]
                             }) * half_power_rational(r + s);
-                            let n_pairs = pair(order + 1, 0);
-                            let table =
-                                moments.e_hat[(s * n_pairs + pair(e, f)) * (2 * order + 1) + r];
+                            let table = moments.e_hat[e_hat_index(order, r, s, pair(e, f))];
                             assert_eq!(
                                 ring.residue(table),
                                 ring.residue(ring.rational(&direct)),

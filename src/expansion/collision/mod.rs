@@ -51,7 +51,7 @@ use crate::error::TensorError;
 use crate::expansion::basis::SonineBasis;
 use crate::numeric::arithmetic::Arithmetic;
 use crate::numeric::bound::{Bound, Majorant};
-use crate::numeric::modular::{self, Crt};
+use crate::numeric::modular::{self, Crt, Modular};
 use crate::numeric::pochhammer::factorial;
 use crate::numeric::poly::AlphaPoly;
 use crate::params::{Dimension, Truncation};
@@ -240,15 +240,15 @@ impl Layout {
         let majorant = Majorant::new(&seeds.base, seeds.max_exp);
         let mut primes = modular::primes(&seeds.base);
         let mut chosen: Vec<u64> = primes.by_ref().take(sure.max(1)).collect();
+        let residues_modulo = |primes: &[u64]| {
+            primes
+                .par_iter()
+                .map(|&p| self.images(seeds, &Modular::new(p)))
+                .collect::<Vec<_>>()
+        };
         let (bounds, mut residues) = rayon::join(
             || self.images(seeds, &majorant),
-            || {
-                Crt::new(&chosen)
-                    .rings()
-                    .par_iter()
-                    .map(|ring| self.images(seeds, ring))
-                    .collect::<Vec<_>>()
-            },
+            || residues_modulo(&chosen),
         );
         let all = || {
             bounds
@@ -262,20 +262,12 @@ impl Layout {
         let bits = all().map(|b| b.integer_bits(log2_base)).fold(0.0, f64::max);
         // |x| < M / 2 with a bit to spare (the bounds' rounding, `bound`'s module doc)
         let mut more = Vec::new();
-        while Crt::new(&[chosen.as_slice(), &more].concat()).bits() < bits + 2.0 {
+        while modular::bits(&[chosen.as_slice(), &more].concat()) < bits + 2.0 {
             more.push(primes.next().expect("primes below 2^64"));
         }
-        let crt_more = Crt::new(&more);
-        residues.extend(
-            crt_more
-                .rings()
-                .par_iter()
-                .map(|ring| self.images(seeds, ring))
-                .collect::<Vec<_>>(),
-        );
+        residues.extend(residues_modulo(&more));
         chosen.extend(more);
         let crt = Crt::new(&chosen);
-        assert!(crt.bits() >= bits + 1.0, "enough primes for the bounds");
         let max_exp = all().map(|b| b.denominator as usize).max().unwrap_or(0);
         let base_powers: Vec<Vec<u64>> = crt
             .rings()
