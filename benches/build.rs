@@ -55,7 +55,7 @@ fn numerical_builds(c: &mut Criterion) {
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(4));
-    for order in [2, 4, 8, 12] {
+    for order in [2, 4, 8, 12, 16] {
         let t = Truncation::new(order).unwrap();
         for (name, scope) in [("linear", Scope::Linear), ("quadratic", Scope::Quadratic)] {
             group.bench_with_input(

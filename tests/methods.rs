@@ -20,34 +20,44 @@ fn entries(m: &CollisionMoments<f64>) -> Vec<f64> {
 
 #[test]
 fn quadrature_with_enough_nodes_equals_exact_to_1e_13_on_every_entry() {
-    let t = Truncation::new(6).unwrap();
-    for d in [2, 3] {
-        let dim = Dimension::integer(d).unwrap();
-        let tensor = CollisionTensor::build(&dim, t, Scope::Quadratic);
-        for alpha in ["0.3", "0.8", "1"] {
-            let alpha = Restitution::parse(alpha).unwrap();
-            let exact = entries(&tensor.at::<f64>(&alpha));
-            let quad = entries(
-                &quadrature::moments(&dim, t, Scope::Quadratic, &alpha, Method::exact_nodes(t))
-                    .unwrap(),
-            );
-            for (k, (q, e)) in quad.iter().zip(&exact).enumerate() {
-                // exact zeros (M_2 at alpha = 1): double-double rounding only
-                let tolerance = if *e == 0.0 { 1e-25 } else { 1e-13 * e.abs() };
+    // N = 10 as well: the `t` and `P` rules are capped where their degrees make them exact
+    // (`ceil((3N + 1)/2)`, `N + 1`; `N` would do for `P`), so a `t` rule one node short or a
+    // `P` rule two short fails here
+    for (order, alphas) in [(6, &["0.3", "0.8", "1"][..]), (10, &["0.5"][..])] {
+        let t = Truncation::new(order).unwrap();
+        for d in [2, 3] {
+            let dim = Dimension::integer(d).unwrap();
+            let tensor = CollisionTensor::build(&dim, t, Scope::Quadratic);
+            for alpha in alphas {
+                let alpha = Restitution::parse(alpha).unwrap();
+                let exact = entries(&tensor.at::<f64>(&alpha));
+                let nodes = Method::exact_nodes(t);
+                let quad = entries(
+                    &quadrature::moments(&dim, t, Scope::Quadratic, &alpha, nodes).unwrap(),
+                );
+                for (k, (q, e)) in quad.iter().zip(&exact).enumerate() {
+                    // exact zeros (M_2 at alpha = 1): double-double rounding only
+                    let tolerance = if *e == 0.0 { 1e-25 } else { 1e-13 * e.abs() };
+                    assert!(
+                        (q - e).abs() <= tolerance,
+                        "d={d} N={order} alpha={alpha} entry {k}: {q} vs {e}"
+                    );
+                }
+                // too few nodes is visibly wrong: the rules are not silently padded
+                let coarse = entries(
+                    &quadrature::moments(&dim, t, Scope::Quadratic, &alpha, nodes / 3).unwrap(),
+                );
+                let worst = coarse
+                    .iter()
+                    .zip(&exact)
+                    .map(|(q, e)| (q - e).abs())
+                    .fold(0.0, f64::max);
                 assert!(
-                    (q - e).abs() <= tolerance,
-                    "d={d} alpha={alpha} entry {k}: {q} vs {e}"
+                    worst > 1e-6,
+                    "{} nodes cannot be exact at N = {order}",
+                    nodes / 3
                 );
             }
-            // too few nodes is visibly wrong: the rules are not silently padded
-            let coarse =
-                entries(&quadrature::moments(&dim, t, Scope::Quadratic, &alpha, 6).unwrap());
-            let worst = coarse
-                .iter()
-                .zip(&exact)
-                .map(|(q, e)| (q - e).abs())
-                .fold(0.0, f64::max);
-            assert!(worst > 1e-6, "6 nodes cannot be exact at N = 6");
         }
     }
 }

@@ -9,12 +9,26 @@
 //! - `P`: `Γ((d-1)/2)^{-1} ∫ P^{(d-3)/2} e^{-P} g(P) dP` — generalized Gauss–Laguerre
 //!   (`P = 0` exactly for `d = 1`).
 //!
-//! With `K` nodes per rule the result is exact (to rounding) once `2K - 1` reaches the
-//! polynomial degree: degree `<= 3N` in `t`, `<= 6N` in `v`, `<= 2N` in `P`, so `K >= 3N + 1`
-//! suffices. The sum over `P1`, `P2` factorizes at each `(u, v)` node, so the cost is
-//! `O(K^3 N^2 + K^2 N^3)`. The linear scope needs only `S_0 = 1` of the second particle and no
-//! `N^3` outer products, but the `K^3 N^2` sums over the first particle are the same: it saves
-//! about half, not an order (unlike the exact and Monte Carlo builders).
+//! Each rule is exact (to rounding) once `2K - 1` reaches its variable's polynomial degree:
+//! `<= 3N` in `t`, `<= 6N` in `v`, `<= 2N - 1` in `P` (`S_k(A)` has degree `k <= N` in `P1`,
+//! `A*^q - A^q` degree `q - 1`). The `v` rule takes the `K` nodes asked for (`K >= 3N + 1`
+//! makes the whole integral exact); the `t` and `P` rules take `K` nodes too, but never more
+//! than `ceil((3N + 1)/2)` and `N + 1`, where they are already exact: a larger rule integrates
+//! the same polynomial to the same value, so below those caps nothing changes and above them
+//! only the rounding could (`N` nodes would do for `P`; the one more keeps every row compared
+//! bit for bit what the uncapped rules gave, for `1/N` of the cost). At `K = 3N + 1` the frame
+//! has `2 ceil((3N+1)/2) (3N+1) (N+1)` points instead of `2 (3N+1)^3`, a sixth. The `P` rule
+//! of `N + 1` nodes is the closed-form integral over `P` (the `ρ` coefficients of
+//! [`crate::expansion::collision`]) without its monomial sums, whose alternating terms cancel
+//! catastrophically in floating point (`E_P[S_N(x + P)]` in monomials, d = 3, `x` in
+//! `0.5..80`: the terms' absolute sum is up to `8e7` times the result at N = 16, `4e14` at
+//! N = 30): the Sonine polynomials are evaluated by their
+//! recurrence at each node instead. The sum over `P1`, `P2` factorizes at each `(u, v)` node,
+//! so the cost is `O(K_t K_v (K_P N^2 + N^3))`: `K^2` points of the `(u, v)` plane times
+//! polynomial work in `N`, where it was `K^3` points. The linear scope needs only `S_0 = 1`
+//! of the second particle and no `N^3` outer products, but the sums over the first particle
+//! are the same: it saves about half, not an order (unlike the exact and Monte Carlo
+//! builders).
 
 use crate::error::{Result, SonineError};
 use crate::expansion::basis::SonineBasis;
@@ -36,9 +50,11 @@ pub(crate) struct FrameRules<R> {
 }
 
 impl<R: Real> FrameRules<R> {
-    /// `nodes` nodes per rule (`2 nodes` signed nodes for `u`).
-    pub fn new(dim: &Dimension, nodes: usize) -> Self {
-        let t = GaussRule::<R>::laguerre(nodes, R::from_f64(0.0));
+    /// `nodes` nodes per rule (`2 nodes` signed nodes for `u`), the `t` and `P` rules capped
+    /// where they are exact for the polynomials of `truncation`.
+    pub fn new(dim: &Dimension, nodes: usize, truncation: Truncation) -> Self {
+        let order = truncation.order();
+        let t = GaussRule::<R>::laguerre(nodes.min((3 * order + 2) / 2), R::from_f64(0.0));
         let half = R::from_f64(0.5);
         let mut u = GaussRule {
             nodes: Vec::with_capacity(2 * nodes),
@@ -58,7 +74,7 @@ impl<R: Real> FrameRules<R> {
             }
         } else {
             GaussRule::laguerre(
-                nodes,
+                nodes.min(order + 1),
                 crate::numeric::real::from_rational::<R>(&shape) - R::from_f64(1.0),
             )
         };
@@ -173,7 +189,7 @@ pub fn moments(
     type R = faer::fx128;
     let basis = SonineBasis::new(dim, truncation);
     let integrand = CollisionIntegrand::<R>::new(&basis, alpha.value());
-    let rules = FrameRules::<R>::new(dim, nodes);
+    let rules = FrameRules::<R>::new(dim, nodes, truncation);
     let (positions, order) = (integrand.positions(), integrand.order());
     let pairs = scope_pairs(scope, positions);
     let second = if scope == Scope::Linear { 1 } else { positions };
