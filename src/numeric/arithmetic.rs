@@ -44,13 +44,24 @@ pub(crate) trait Arithmetic: Sync {
         pairs.fold(self.zero(), |acc, (x, y)| self.mul_add(acc, x, y))
     }
 
-    /// `acc += c p` for polynomials in alpha (coefficients in increasing powers).
-    fn add_scaled(&self, acc: &mut Vec<Self::Elem>, c: Self::Elem, p: &[Self::Elem]) {
-        if acc.len() < p.len() {
-            acc.resize(p.len(), self.zero());
+    /// `sum_t c_t p_t` for polynomials `p_t` in alpha (coefficients in increasing powers), as
+    /// long as the longest.
+    fn combination<'p>(
+        &self,
+        terms: impl IntoIterator<Item = (Self::Elem, &'p [Self::Elem])>,
+    ) -> Vec<Self::Elem>
+    where
+        Self::Elem: 'p,
+    {
+        let mut acc = Vec::new();
+        for (c, p) in terms {
+            if acc.len() < p.len() {
+                acc.resize(p.len(), self.zero());
+            }
+            for (a, &x) in acc.iter_mut().zip(p) {
+                *a = self.mul_add(*a, c, x);
+            }
         }
-        for (a, &x) in acc.iter_mut().zip(p) {
-            *a = self.mul_add(*a, c, x);
-        }
+        acc
     }
 }

@@ -4,6 +4,10 @@
 //! The Montgomery multiplication is `num-modular`'s (already under `dashu`); a reduction
 //! written for primes below `2^63` (no overflow branches) was no faster — whole-process wall
 //! time 0.98 of this at N = 20 and 1.12 at N = 30, where the smaller primes needed one more.
+//! What is written here is what `num-modular` does not offer: sums of products (the build's
+//! dot products and linear combinations of polynomials) added unreduced, exactly in 192 bits,
+//! and reduced once per sum by Montgomery's reduction on the same representation — one word
+//! product per term instead of three; the exact N = 20 build in 0.54 of the time.
 //! The primes are the largest ones below `2^64` that do not divide `b`, found by a
 //! deterministic Miller–Rabin test (the first twelve primes as witnesses decide every 64-bit
 //! integer): a few lines, where a primality crate would be a dependency for them alone. Rebuilding an integer from its
@@ -16,20 +20,81 @@ use dashu::integer::{IBig, UBig};
 use dashu::rational::RBig;
 use num_modular::{Montgomery, Reducer};
 
-/// `Z[1/b]` modulo a prime `p` not dividing `b`; elements in Montgomery form.
+/// `Z[1/b]` modulo a prime `p` not dividing `b`; elements in Montgomery form (`x R mod p`,
+/// `R = 2^64`, as `num-modular` keeps them).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Modular {
     prime: u64,
     reducer: Montgomery<u64>,
+    /// `-p^{-1} mod 2^64`.
+    neg_inverse: u64,
+    /// `2^128 mod p`.
+    r_squared: u64,
+}
+
+/// A sum of products of elements, exact: 128-bit products added into 192 bits (`carries`
+/// counts the overflows of `low`), reduced once at the end.
+#[derive(Clone, Copy, Debug, Default)]
+struct WideSum {
+    low: u128,
+    carries: u64,
+}
+
+impl WideSum {
+    fn add_product(&mut self, a: u64, b: u64) {
+        let (low, carry) = self.low.overflowing_add(u128::from(a) * u128::from(b));
+        self.low = low;
+        self.carries += u64::from(carry);
+    }
 }
 
 impl Modular {
-    /// Arithmetic modulo `prime` (odd).
+    /// Arithmetic modulo `prime` (odd, above `2^63`).
     pub fn new(prime: u64) -> Self {
+        assert!(prime > 1 << 63, "word primes above 2^63");
+        // p^{-1} mod 2^64 by Newton's iteration (each step doubles the correct low bits; p is
+        // its own inverse modulo 8)
+        let inverse = (0..5).fold(prime, |x, _| {
+            x.wrapping_mul(2u64.wrapping_sub(prime.wrapping_mul(x)))
+        });
+        let r = prime.wrapping_neg(); // 2^64 mod p, as p > 2^63
         Modular {
             prime,
             reducer: Montgomery::<u64>::new(prime),
+            neg_inverse: inverse.wrapping_neg(),
+            r_squared: (u128::from(r) * u128::from(r) % u128::from(prime)) as u64,
         }
+    }
+
+    /// Montgomery's reduction: `(high 2^64 + low) / 2^64 mod p` in `0..p`, for `high < p`.
+    fn redc(&self, high: u64, low: u64) -> u64 {
+        let m = low.wrapping_mul(self.neg_inverse);
+        let value = (u128::from(high) << 64) | u128::from(low);
+        let (t, overflow) = value.overflowing_add(u128::from(m) * u128::from(self.prime));
+        let t = (t >> 64) as u64;
+        if overflow {
+            t.wrapping_sub(self.prime)
+        } else if t >= self.prime {
+            t - self.prime
+        } else {
+            t
+        }
+    }
+
+    /// The element a sum of products of elements stands for (`sum x y / R`).
+    fn reduce(&self, sum: WideSum) -> u64 {
+        let (mut high, low) = ((sum.low >> 64) as u64, sum.low as u64);
+        if high >= self.prime {
+            high -= self.prime;
+        }
+        let value = self.redc(high, low);
+        if sum.carries == 0 {
+            return value;
+        }
+        // carries 2^128 = carries (2^128 mod p), below 2^64 p
+        let rest = u128::from(sum.carries) * u128::from(self.r_squared);
+        self.reducer
+            .add(&value, &self.redc((rest >> 64) as u64, rest as u64))
     }
 
     /// The residue in `0..p` of an element.
@@ -79,6 +144,27 @@ impl Arithmetic for Modular {
 
     fn neg(&self, a: u64) -> u64 {
         self.reducer.neg(a)
+    }
+
+    fn dot(&self, pairs: impl Iterator<Item = (u64, u64)>) -> u64 {
+        let mut sum = WideSum::default();
+        for (x, y) in pairs {
+            sum.add_product(x, y);
+        }
+        self.reduce(sum)
+    }
+
+    fn combination<'p>(&self, terms: impl IntoIterator<Item = (u64, &'p [u64])>) -> Vec<u64> {
+        let mut sums: Vec<WideSum> = Vec::new();
+        for (c, p) in terms {
+            if sums.len() < p.len() {
+                sums.resize(p.len(), WideSum::default());
+            }
+            for (sum, &x) in sums.iter_mut().zip(p) {
+                sum.add_product(c, x);
+            }
+        }
+        sums.into_iter().map(|sum| self.reduce(sum)).collect()
     }
 }
 
@@ -225,6 +311,43 @@ mod tests {
         assert!(is_prime(2) && is_prime(37) && is_prime(41) && !is_prime(1) && !is_prime(91));
         // a strong pseudoprime to bases 2, 3, 5, 7, 11, 13, 17, 19, 23 (Jaeschke)
         assert!(!is_prime(3_825_123_056_546_413_051));
+    }
+
+    /// The sums reduced once equal the sums of reduced products, with the 192-bit sum's carries
+    /// exercised (products near `p^2`, up to 300 terms) and for the smallest and largest primes
+    /// the build can take.
+    #[test]
+    fn sums_reduced_once_are_the_sums_of_reduced_products() {
+        for prime in [
+            u64::MAX - 58,
+            ((1 << 63) + 1..)
+                .step_by(2)
+                .find(|&n| is_prime(n))
+                .expect("a prime"),
+        ] {
+            let m = Modular::new(prime);
+            // deterministic elements spread over 0..p, many of them near p
+            let element = |k: u64| prime - 1 - k.wrapping_mul(0x9e37_79b9_7f4a_7c15) % (prime / 3);
+            for n in [0, 1, 2, 7, 300] {
+                let pairs: Vec<(u64, u64)> = (0..n)
+                    .map(|k| (element(2 * k), element(2 * k + 1)))
+                    .collect();
+                let folded = pairs.iter().fold(0, |acc, &(x, y)| m.mul_add(acc, x, y));
+                assert_eq!(m.dot(pairs.iter().copied()), folded, "p {prime} n {n}");
+            }
+            let polynomials: Vec<Vec<u64>> = (0..40)
+                .map(|t| (0..1 + t % 5).map(|c| element(7 * t + c)).collect())
+                .collect();
+            let terms =
+                || (0..40u64).map(|t| (element(1000 + t), polynomials[t as usize].as_slice()));
+            let expected = terms().fold(vec![0; 5], |mut acc, (c, p)| {
+                for (a, &x) in acc.iter_mut().zip(p) {
+                    *a = m.mul_add(*a, c, x);
+                }
+                acc
+            });
+            assert_eq!(m.combination(terms()), expected);
+        }
     }
 
     /// Sums and products of rationals in `Z[1/6]`, through the residues and back.

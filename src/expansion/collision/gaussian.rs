@@ -181,18 +181,19 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
         }
     }
 
-    /// `V_q[i][j] = E[A^i B^j (A*^q - A^q)] = sum_{e=1..q} C(q,e) F(i+q-e, j, e)`, from the
-    /// `F`s computed by [`GaussianMoments::prepare_gain_minus_loss`].
-    pub(super) fn gain_minus_loss(&self, i: usize, j: usize, q: usize) -> Vec<A::Elem> {
-        let mut total = Vec::with_capacity(2 * q + 1);
-        for e in 1..=q {
-            let f = self.f.values[self.f.index(i + q - e, j, e)]
-                .as_ref()
-                .expect("prepared");
-            self.arithmetic
-                .add_scaled(&mut total, self.binomial[q][e], f);
-        }
-        total
+    /// `W_q[i][j] = V_q[i][j] + V_q[j][i]` with `V_q[i][j] = E[A^i B^j (A*^q - A^q)]
+    /// = sum_{e=1..q} C(q,e) F(i+q-e, j, e)`, from the `F`s computed by
+    /// [`GaussianMoments::prepare_gain_minus_loss`] for `(i, j, q)` and `(j, i, q)`.
+    pub(super) fn symmetric_gain_minus_loss(&self, i: usize, j: usize, q: usize) -> Vec<A::Elem> {
+        let f = |a: usize, b: usize, e: usize| {
+            self.f.values[self.f.index(a, b, e)]
+                .as_deref()
+                .expect("prepared")
+        };
+        self.arithmetic.combination((1..=q).flat_map(|e| {
+            let c = self.binomial[q][e];
+            [(c, f(i + q - e, j, e)), (c, f(j + q - e, i, e))]
+        }))
     }
 
     /// `F(a,b,e) = E[A^a B^b δ^e]
@@ -205,15 +206,12 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
         self.prepare_d(a, b, e);
         let arithmetic = self.arithmetic;
         let d = &self.d[a * (self.order + 1) + b];
-        let mut total = Vec::with_capacity(2 * e + 1);
-        for f in 0..=e {
+        let total = arithmetic.combination((0..=e).map(|f| {
             let c = arithmetic.mul(self.binomial[e][f], d[pair(e, f)]);
-            let mut c = arithmetic.mul(c, self.half[f]);
-            if e % 2 == 1 {
-                c = arithmetic.neg(c);
-            }
-            arithmetic.add_scaled(&mut total, c, &self.alpha_basis[pair(e, f)]);
-        }
+            let c = arithmetic.mul(c, self.half[f]);
+            let c = if e % 2 == 1 { arithmetic.neg(c) } else { c };
+            (c, self.alpha_basis[pair(e, f)].as_slice())
+        }));
         self.f.values[k] = Some(total);
     }
 
@@ -231,13 +229,12 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
         if have >= len {
             return;
         }
-        let arithmetic = self.arithmetic;
-        let mut tail = Vec::with_capacity(len - have);
         for s in 0..=b {
             self.prepare_d1(a, s, len);
-            let d1 = &self.d1[a * nb + s][have..len];
-            arithmetic.add_scaled(&mut tail, self.rho[b][s], d1);
         }
+        let tail = self
+            .arithmetic
+            .combination((0..=b).map(|s| (self.rho[b][s], &self.d1[a * nb + s][have..len])));
         self.d[a * nb + b].extend(tail);
     }
 

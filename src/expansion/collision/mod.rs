@@ -150,20 +150,17 @@ impl Layout {
             moments.prepare_d(i, j, 0);
         }
         let moments = moments;
-        let one = arithmetic.integer(&IBig::ONE);
         Images {
             // W_q[i][j] = V_q[i][j] + V_q[j][i]; M = -(1/2) S W S^T
             moments: (1..=order)
                 .map(|q| {
-                    self.transform(&moments, &sonine, 2 * q + 1, &|m, i, j| {
-                        let mut sum = m.gain_minus_loss(i, j, q);
-                        arithmetic.add_scaled(&mut sum, one, &m.gain_minus_loss(j, i, q));
-                        sum
+                    self.transform(&moments, &sonine, &|m, i, j| {
+                        m.symmetric_gain_minus_loss(i, j, q)
                     })
                 })
                 .collect(),
             // collision frequency: F = S E[A^i B^j] S^T (E[A^i B^j] is symmetric under u -> -u)
-            frequency: self.transform(&moments, &sonine, 1, &|m, i, j| {
+            frequency: self.transform(&moments, &sonine, &|m, i, j| {
                 vec![m.moment(i.min(j), i.max(j))]
             }),
         }
@@ -172,37 +169,39 @@ impl Layout {
     /// `T[k][l] = sum_{i,j} s_{k,i} s_{l,j} W[i][j]` for the pairs of
     /// [`Layout::entry_pairs`], in two passes (`X[k][j] = sum_i s_{k,i} W[i][j]`, then
     /// `sum_j s_{l,j} X[k][j]`), for the monomial matrix `W[i][j] = monomial(i, j)`
-    /// (symmetric, computed once per pair) of polynomials with up to `width` coefficients.
+    /// (symmetric, computed once per pair) of polynomials in alpha.
     fn transform<A: Arithmetic>(
         &self,
         moments: &GaussianMoments<A>,
         sonine: &[Vec<A::Elem>],
-        width: usize,
         monomial: &dyn Fn(&GaussianMoments<A>, usize, usize) -> Vec<A::Elem>,
     ) -> Vec<Vec<A::Elem>> {
         let arithmetic = moments.arithmetic;
         // the symmetric monomial matrix, at `i.min(j) * n_monomials + i.max(j)`
         let monomials = sonine.len();
+        let at = |i: usize, j: usize| i.min(j) * monomials + i.max(j);
         let mut w: Vec<Option<Vec<A::Elem>>> = vec![None; monomials * monomials];
         let mut entries = Vec::new();
         for (&k, ls) in self.rows.iter().zip(&self.columns) {
             let Some(&l_max) = ls.last() else { continue };
             let mut x = Vec::with_capacity(l_max + 1);
             for j in 0..=l_max {
-                let mut acc = Vec::with_capacity(width);
-                for (i, &sk) in sonine[k].iter().enumerate() {
-                    let wij = w[i.min(j) * monomials + i.max(j)]
-                        .get_or_insert_with(|| monomial(moments, i, j));
-                    arithmetic.add_scaled(&mut acc, sk, wij);
+                for i in 0..=k {
+                    w[at(i, j)].get_or_insert_with(|| monomial(moments, i, j));
                 }
-                x.push(acc);
+                x.push(
+                    arithmetic.combination(
+                        sonine[k]
+                            .iter()
+                            .enumerate()
+                            .map(|(i, &sk)| (sk, w[at(i, j)].as_deref().expect("made above"))),
+                    ),
+                );
             }
             for &l in ls {
-                let mut sum = Vec::with_capacity(width);
-                for (j, &sl) in sonine[l].iter().enumerate() {
-                    arithmetic.add_scaled(&mut sum, sl, &x[j]);
-                }
-                entries.push(sum);
+                entries.push(
+                    arithmetic.combination(sonine[l].iter().zip(&x).map(|(&sl, x)| (sl, &x[..]))),
+                );
             }
         }
         entries
