@@ -81,6 +81,13 @@ impl Modular {
         }
     }
 
+    /// The element of the integer `x` (any word, not only a residue): `x R mod p`, one
+    /// Montgomery product with `R^2` where `num-modular`'s transform divides.
+    fn element(&self, x: u64) -> u64 {
+        let product = u128::from(x) * u128::from(self.r_squared);
+        self.redc((product >> 64) as u64, product as u64)
+    }
+
     /// The element a sum of products of elements stands for (`sum x y / R`).
     fn reduce(&self, sum: WideSum) -> u64 {
         let (mut high, low) = ((sum.low >> 64) as u64, sum.low as u64);
@@ -103,7 +110,7 @@ impl Modular {
     }
 
     fn natural(&self, n: &UBig) -> u64 {
-        self.reducer.transform(n % self.prime)
+        self.element(n % self.prime)
     }
 }
 
@@ -240,11 +247,7 @@ impl Crt {
                 primes
                     .iter()
                     .take_while(|&&p| p != ring.prime)
-                    .map(|&p| {
-                        ring.reducer
-                            .inv(ring.reducer.transform(p % ring.prime))
-                            .expect("distinct primes")
-                    })
+                    .map(|&p| ring.reducer.inv(ring.element(p)).expect("distinct primes"))
                     .collect()
             })
             .collect();
@@ -270,12 +273,9 @@ impl Crt {
         let mut digits = Vec::with_capacity(residues.len());
         for (i, ring) in self.rings.iter().enumerate() {
             let r = &ring.reducer;
-            let mut t = r.transform(residues[i]);
+            let mut t = ring.element(residues[i]);
             for (j, &v) in digits.iter().enumerate() {
-                t = r.mul(
-                    &r.sub(&t, &r.transform(v % ring.prime)),
-                    &self.inverses[i][j],
-                );
+                t = r.mul(&r.sub(&t, &ring.element(v)), &self.inverses[i][j]);
             }
             digits.push(r.residue(t));
         }
@@ -313,7 +313,8 @@ mod tests {
         assert!(!is_prime(3_825_123_056_546_413_051));
     }
 
-    /// The sums reduced once equal the sums of reduced products, with the 192-bit sum's carries
+    /// Words into elements without a division; the sums reduced once equal the sums of
+    /// reduced products, with the 192-bit sum's carries
     /// exercised (products near `p^2`, up to 300 terms) and for the smallest and largest primes
     /// the build can take.
     #[test]
@@ -326,6 +327,13 @@ mod tests {
                 .expect("a prime"),
         ] {
             let m = Modular::new(prime);
+            for x in [0, 1, prime - 1, prime, prime + 1, u64::MAX] {
+                assert_eq!(
+                    m.element(x),
+                    m.reducer.transform(x % prime),
+                    "{x} mod {prime}"
+                );
+            }
             // deterministic elements spread over 0..p, many of them near p
             let element = |k: u64| prime - 1 - k.wrapping_mul(0x9e37_79b9_7f4a_7c15) % (prime / 3);
             for n in [0, 1, 2, 7, 300] {
