@@ -14,28 +14,6 @@ pub(super) fn factorial_int(n: usize) -> IBig {
     (1..=n).fold(IBig::ONE, |acc, j| acc * IBig::from(j))
 }
 
-/// A memo over keys `(x, y, z)` of the recursion's small integers, stored densely (an index,
-/// not a hash).
-struct Memo<T> {
-    values: Vec<Option<T>>,
-    ny: usize,
-    nz: usize,
-}
-
-impl<T> Memo<T> {
-    fn new(nx: usize, ny: usize, nz: usize) -> Self {
-        Memo {
-            values: std::iter::repeat_with(|| None).take(nx * ny * nz).collect(),
-            ny,
-            nz,
-        }
-    }
-
-    fn index(&self, x: usize, y: usize, z: usize) -> usize {
-        (x * self.ny + y) * self.nz + z
-    }
-}
-
 /// The index of `(e, f)`, `f <= e`, among such pairs.
 pub(super) fn pair(e: usize, f: usize) -> usize {
     e * (e + 1) / 2 + f
@@ -137,8 +115,9 @@ pub(super) struct GaussianMoments<'a, A: Arithmetic> {
     d1: Vec<Vec<A::Elem>>,
     /// Per `(a, b)` at `a * (N + 1) + b`, `D(a, b, e+f, e-f)` at `pair(e, f)`.
     d: Vec<Vec<A::Elem>>,
-    /// `F(a, b, e)`.
-    f: Memo<Vec<A::Elem>>,
+    /// `F(a, b, e)` (`2e + 1` coefficients) at [`f_offset`], as far as made (`f_made`).
+    f: Vec<A::Elem>,
+    f_made: Vec<bool>,
 }
 
 impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
@@ -170,7 +149,8 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
             binomial,
             d1: vec![Vec::new(); na * nb],
             d: vec![Vec::new(); na * nb],
-            f: Memo::new(na, nb, order + 1),
+            f: vec![arithmetic.zero(); f_offset(order, 0, nb, 0)],
+            f_made: vec![false; f_offset(order, 0, nb, 0)],
         }
     }
 
@@ -186,9 +166,9 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
     /// [`GaussianMoments::prepare_gain_minus_loss`] for `(i, j, q)` and `(j, i, q)`.
     pub(super) fn symmetric_gain_minus_loss(&self, i: usize, j: usize, q: usize) -> Vec<A::Elem> {
         let f = |a: usize, b: usize, e: usize| {
-            self.f.values[self.f.index(a, b, e)]
-                .as_deref()
-                .expect("prepared")
+            let at = f_offset(self.order, a, b, e);
+            debug_assert!(self.f_made[at], "prepared");
+            &self.f[at..=at + 2 * e]
         };
         self.arithmetic.combination((1..=q).flat_map(|e| {
             let c = self.binomial[q][e];
@@ -199,8 +179,8 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
     /// `F(a,b,e) = E[A^a B^b δ^e]
     ///  = (-1)^e sum_f C(e,f) 2^-f D(a,b,e+f,e-f) (1+alpha)^e (1-alpha)^f`.
     fn f(&mut self, a: usize, b: usize, e: usize) {
-        let k = self.f.index(a, b, e);
-        if self.f.values[k].is_some() {
+        let at = f_offset(self.order, a, b, e);
+        if self.f_made[at] {
             return;
         }
         self.prepare_d(a, b, e);
@@ -212,7 +192,8 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
             let c = if e % 2 == 1 { arithmetic.neg(c) } else { c };
             (c, self.alpha_basis[pair(e, f)].as_slice())
         }));
-        self.f.values[k] = Some(total);
+        self.f[at..=at + 2 * e].copy_from_slice(&total);
+        self.f_made[at] = true;
     }
 
     /// `D(a, b, 0, 0) = E[A^a B^b]`, from [`GaussianMoments::prepare_d`].
@@ -249,6 +230,14 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
             row.push(arithmetic.dot(rho.iter().copied().zip(e_hat.iter().copied())));
         }
     }
+}
+
+/// Where `F(a, b, e)` begins in [`GaussianMoments`]' table: at
+/// `(b (2N + 1) + a + e) (N + 1)^2 + e^2`, so that the `F(a, b, e)` with the same `b` and
+/// `a + e` — what one `W_q[i][j]` reads, `a + e = i + q` — are contiguous, `e = 0, 1, ..` with
+/// `2e + 1` coefficients each. Keys: `b, e <= N`, `a + e <= 2N`.
+fn f_offset(order: usize, a: usize, b: usize, e: usize) -> usize {
+    (b * (2 * order + 1) + a + e) * (order + 1).pow(2) + e * e
 }
 
 /// Where `Ê(r, s, e, f)` lies in the table of [`e_hat_table`]: at
