@@ -96,6 +96,32 @@ impl AlphaPoly {
         }
     }
 
+    /// From integer numerators over one common denominator (in increasing powers of alpha),
+    /// not necessarily in lowest terms: the same polynomial as [`AlphaPoly::from_coefficients`]
+    /// gives for the fractions `numerators[n] / denominator`, with one running gcd in place of
+    /// a gcd per coefficient (the lowest common denominator is `denominator / g`, `g` the gcd
+    /// of the denominator and every numerator).
+    pub fn from_fraction(mut numerators: Vec<IBig>, denominator: UBig) -> Self {
+        while numerators.last().is_some_and(|n| *n == IBig::ZERO) {
+            numerators.pop();
+        }
+        let mut g = denominator.clone();
+        for n in &numerators {
+            if g == UBig::ONE {
+                break;
+            }
+            g = (&g).gcd(&n.unsigned_abs());
+        }
+        if numerators.is_empty() {
+            g = denominator.clone();
+        }
+        let divisor = IBig::from(g.clone());
+        AlphaPoly {
+            numerators: numerators.into_iter().map(|n| n / &divisor).collect(),
+            denominator: denominator / g,
+        }
+    }
+
     /// Rational coefficients in increasing powers of alpha (empty for the zero polynomial).
     pub fn coefficients(&self) -> Vec<RBig> {
         self.numerators
@@ -269,6 +295,36 @@ mod tests {
         let alpha = r(3, 10);
         let expected = r(1, 3) - r(1, 2) * &alpha + r(5, 7) * &alpha * &alpha;
         assert_eq!(p.eval(&AlphaPowers::new(&alpha, 2)), expected);
+    }
+
+    /// Numerators over a common denominator not in lowest terms give the canonical polynomial:
+    /// equal to the one built from the reduced fractions (a factor shared by all, one shared by
+    /// some only, trailing zeros, the zero polynomial).
+    #[test]
+    fn from_fraction_is_in_lowest_terms() {
+        let n = |v: &[i64]| v.iter().map(|&x| IBig::from(x)).collect::<Vec<_>>();
+        for (numerators, denominator) in [
+            (n(&[6, -18, 30]), 24u64),
+            (n(&[4, 2, 0, 0]), 8),
+            (n(&[-7, 14]), 21),
+            (n(&[5, 3]), 1),
+            (n(&[0, 0]), 12),
+            (n(&[]), 5),
+        ] {
+            let coefficients: Vec<RBig> = numerators
+                .iter()
+                .map(|x| RBig::from_parts(x.clone(), denominator.into()))
+                .collect();
+            let built = AlphaPoly::from_fraction(numerators, denominator.into());
+            assert_eq!(built, AlphaPoly::from_coefficients(&coefficients));
+        }
+        assert_eq!(
+            AlphaPoly::from_fraction(n(&[6, -18, 30]), 24u8.into()),
+            AlphaPoly {
+                numerators: n(&[1, -3, 5]),
+                denominator: 4u8.into()
+            }
+        );
     }
 
     #[test]

@@ -57,6 +57,7 @@ use crate::numeric::poly::AlphaPoly;
 use crate::params::{Dimension, Truncation};
 pub use at_alpha::CollisionMoments;
 use at_alpha::RoundedEntries;
+use dashu::base::UnsignedAbs;
 use dashu::integer::IBig;
 use dashu::rational::RBig;
 use gaussian::{GaussianMoments, Seeds, factorial_int};
@@ -307,8 +308,11 @@ impl Layout {
         let n = self.n;
         let mut row = vec![None; n * n];
         for (t, (k, l)) in self.entry_pairs().enumerate() {
+            // over the common denominator b^E scale k! l!, E the largest exponent
+            let top = bounds[t].iter().map(|b| b.denominator as usize).max();
+            let top = top.unwrap_or(0);
             let divisor = IBig::from(scale) * factorial_int(k) * factorial_int(l);
-            let coefficients: Vec<RBig> = bounds[t]
+            let numerators: Vec<IBig> = bounds[t]
                 .iter()
                 .enumerate()
                 .map(|(c, bound)| {
@@ -322,13 +326,12 @@ impl Layout {
                             ring.residue(ring.mul(images[t][c], powers[exp]))
                         })
                         .collect();
-                    RBig::from_parts_signed(
-                        crt.integer(&integer),
-                        IBig::from(majorant.power(exp)) * &divisor,
-                    )
+                    let x = crt.integer(&integer) * IBig::from(majorant.power(top - exp));
+                    if divisor < IBig::ZERO { -x } else { x }
                 })
                 .collect();
-            let entry = AlphaPoly::from_coefficients(&coefficients);
+            let denominator = majorant.power(top) * divisor.unsigned_abs();
+            let entry = AlphaPoly::from_fraction(numerators, denominator);
             row[position(k) * n + position(l)] = Some(entry.clone());
             row[position(l) * n + position(k)] = Some(entry);
         }
