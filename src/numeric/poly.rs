@@ -6,7 +6,12 @@
 //! dot product followed by a single division: exact, and rounded to `f64` once, at the end.
 //! (Evaluating the alternating, growing coefficients in `f64` Horner form would cancel digits
 //! exactly where the equations are delicate.) No polynomial crate offers exact rational
-//! coefficients with this evaluation, hence this small module.
+//! coefficients with this evaluation, hence this small module. Two pieces of it are written
+//! at the word level because `dashu`'s general operations cost most of an evaluation: the dot
+//! product of numerators and weights (schoolbook products added into two word buffers, no
+//! allocation per term) and the rounding of the fraction to double-double (one division to a
+//! 121-bit quotient and a sticky bit, where two conversions and a rational subtraction were
+//! needed; it declines, to that general route, where the quotient cannot decide).
 
 use crate::numeric::real::Real;
 use dashu::base::{Gcd, UnsignedAbs};
@@ -165,11 +170,7 @@ impl AlphaPoly {
     /// The exact value as an unreduced fraction.
     fn ratio(&self, powers: &AlphaPowers) -> (IBig, UBig) {
         let top = self.degree();
-        let weights = powers.weights(top);
-        let mut sum = IBig::ZERO;
-        for (c, w) in self.numerators.iter().zip(weights) {
-            sum += c * w;
-        }
+        let sum = dot(&self.numerators, powers.weights(top));
         let den = &self.denominator * (&powers.den_powers[top]).unsigned_abs();
         (sum, den)
     }
@@ -196,6 +197,82 @@ impl AlphaPoly {
         }
         (rem[0] == RBig::ZERO && rem[1] == RBig::ZERO).then(|| AlphaPoly::from_coefficients(&q))
     }
+}
+
+/// `sum_n x_n y_n` exactly: schoolbook products of the words added into two buffers (the
+/// positive and the negative terms) and one big integer made at the end, where `dashu` would
+/// allocate every product and every partial sum (most of an exact evaluation's time).
+fn dot(xs: &[IBig], ys: &[IBig]) -> IBig {
+    let longest = |v: &[IBig]| v.iter().map(|x| x.as_sign_words().1.len()).max();
+    // D + 1 <= 2^64 terms add at most one word
+    let width = longest(xs).unwrap_or(0) + longest(ys).unwrap_or(0) + 1;
+    let mut sums = [vec![0u64; width], vec![0u64; width]];
+    for (x, y) in xs.iter().zip(ys) {
+        let ((sx, x), (sy, y)) = (x.as_sign_words(), y.as_sign_words());
+        let sum = &mut sums[usize::from(sx != sy)];
+        for (i, &xi) in x.iter().enumerate() {
+            let mut carry = 0u64;
+            for (j, &yj) in y.iter().enumerate() {
+                let t =
+                    u128::from(xi) * u128::from(yj) + u128::from(sum[i + j]) + u128::from(carry);
+                sum[i + j] = t as u64;
+                carry = (t >> 64) as u64;
+            }
+            for word in &mut sum[i + y.len()..] {
+                if carry == 0 {
+                    break;
+                }
+                let (w, overflow) = word.overflowing_add(carry);
+                *word = w;
+                carry = u64::from(overflow);
+            }
+        }
+    }
+    let [positive, negative] = sums;
+    IBig::from(UBig::from_words(&positive)) - IBig::from(UBig::from_words(&negative))
+}
+
+/// `x = n / d` rounded to the nearest `f64`, `hi`, and `x - hi` rounded to the nearest `f64`,
+/// from one division: the quotient `q = floor(|n| 2^s / d)` of 121 or 122 bits (a `u128`) and
+/// whether the remainder is zero. A value is rounded from an integer `T` of at least 55 bits
+/// whose lowest bit is set when anything below it is not zero (the "sticky" bit: `T` then lies
+/// strictly between two neighbours that round alike). `None` where that does not hold
+/// (`x - hi` far below `2^-53 x`) or the exponents leave the normal range: the caller rounds
+/// the fraction itself.
+fn nearest_pair(n: &IBig, d: &UBig) -> Option<(f64, f64)> {
+    use dashu::base::{BitTest, DivRem, Sign};
+    if *n == IBig::ZERO {
+        return Some((0.0, 0.0));
+    }
+    let (sign, a) = (n.sign(), n.unsigned_abs());
+    let s = 121 + d.bit_len() as i64 - a.bit_len() as i64;
+    let (q, r) = if s >= 0 {
+        (a << s as usize).div_rem(d)
+    } else {
+        a.div_rem(d << (-s) as usize)
+    };
+    let q = u128::try_from(q).ok()?;
+    let inexact = r != UBig::ZERO;
+    // hi: the top 66 bits of q with the sticky bit
+    let k = 128 - q.leading_zeros() as i64 - 66;
+    let t = (q >> k) | u128::from(q & ((1u128 << k) - 1) != 0 || inexact);
+    let rounded = t as f64;
+    // x - hi = (q - H + r / d) 2^-s, H = rounded 2^k (an integer)
+    let low = q as i128 - ((rounded as u128) << k) as i128;
+    let t_low = 2 * low + i128::from(inexact);
+    if t_low != 0 && t_low.unsigned_abs() < 1 << 54 {
+        return None;
+    }
+    let scale = |x: f64, e: i64| (e.abs() < 900).then(|| x * 2f64.powi(e as i32));
+    let hi = scale(rounded, k - s)?;
+    let lo = scale(t_low as f64, -s - 1)?;
+    if !hi.is_normal() || (lo != 0.0 && !lo.is_normal()) {
+        return None;
+    }
+    Some(match sign {
+        Sign::Positive => (hi, lo),
+        Sign::Negative => (-hi, -lo),
+    })
 }
 
 /// The number types the moment equations are evaluated in: exact rationals (the linear scheme
@@ -255,12 +332,15 @@ impl Scalar for faer::fx128 {
     fn from_ratio(numerator: IBig, denominator: UBig) -> Self {
         // the leading part is the value rounded to f64, the trailing part the remainder
         // `(numerator - hi denominator) / denominator` rounded: as `from_rational`, without a gcd
-        let x = Relaxed::from_parts(numerator, denominator);
-        let hi = x.to_f64().value();
-        let rest = match Relaxed::try_from(hi) {
-            Ok(h) => (x - h).to_f64().value(),
-            Err(_) => hi,
-        };
+        let (hi, rest) = nearest_pair(&numerator, &denominator).unwrap_or_else(|| {
+            let x = Relaxed::from_parts(numerator, denominator);
+            let hi = x.to_f64().value();
+            let rest = match Relaxed::try_from(hi) {
+                Ok(h) => (x - h).to_f64().value(),
+                Err(_) => hi,
+            };
+            (hi, rest)
+        });
         <faer::fx128 as Real>::from_f64(hi) + <faer::fx128 as Real>::from_f64(rest)
     }
     fn to_f64(&self) -> f64 {
@@ -324,6 +404,71 @@ mod tests {
                 numerators: n(&[1, -3, 5]),
                 denominator: 4u8.into()
             }
+        );
+    }
+
+    /// The one-division rounding of a fraction to `(hi, lo)` is dashu's rounding of the
+    /// fraction and of its remainder, or declines: on fractions of 1 to 1500 bits, values exactly
+    /// halfway between two doubles (in `hi` and in `lo`), exact doubles, and a remainder far
+    /// below `2^-53 hi`.
+    #[test]
+    fn one_division_rounds_as_dashu() {
+        let reference = |n: &IBig, d: &UBig| {
+            let x = Relaxed::from_parts(n.clone(), d.clone());
+            let hi = x.to_f64().value();
+            (hi, (x - Relaxed::try_from(hi).unwrap()).to_f64().value())
+        };
+        let two = |k: usize| IBig::from(2u8).pow(k);
+        let mut cases: Vec<(IBig, UBig)> = vec![
+            (two(53) + IBig::ONE, UBig::from(2u8).pow(53)), // 1 + 2^-53: a tie in hi
+            (two(53) + IBig::from(3u8), UBig::from(2u8).pow(53)), // a tie the other way
+            // 1 + 2^-53 + 2^-200 / 3: a tie in the quotient's bits, broken by the remainder
+            (
+                (two(53) + IBig::ONE) * two(147) * 3 + IBig::ONE,
+                UBig::from(3u8) * UBig::from(2u8).pow(200),
+            ),
+            // 1 + 2^-60 + 2^-113: lo halfway between 2^-60 and its upper neighbour
+            (two(113) + two(53) + IBig::ONE, UBig::from(2u8).pow(113)),
+            (IBig::from(-7), UBig::from(8u8)), // exact
+            (two(200) + IBig::ONE, UBig::from(3u8)),
+        ];
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut word = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for bits in [1usize, 40, 64, 130, 500, 1500] {
+            for _ in 0..200 {
+                let sign = if word() % 2 == 0 { 1 } else { -1 };
+                let d_bits = bits / 2 + word() as usize % 90;
+                let mut big = |len: usize| -> UBig {
+                    let len = len.max(1);
+                    let words: Vec<u64> = (0..len.div_ceil(64)).map(|_| word()).collect();
+                    UBig::from_words(&words) >> (words.len() * 64 - len)
+                };
+                let n = IBig::from(big(bits)) * sign;
+                let d = big(d_bits) + UBig::ONE;
+                cases.push((n, d));
+            }
+        }
+        let mut declined = 0;
+        for (n, d) in &cases {
+            match nearest_pair(n, d) {
+                Some(pair) => assert_eq!(pair, reference(n, d), "{n} / {d}"),
+                None => declined += 1,
+            }
+        }
+        assert!(
+            declined < cases.len() / 50,
+            "{declined} of {} declined",
+            cases.len()
+        );
+        // the remainder of 1 + 2^-200 is far below 2^-53: declined, not misrounded
+        assert_eq!(
+            nearest_pair(&(two(200) + IBig::ONE), &UBig::from(2u8).pow(200)),
+            None
         );
     }
 
