@@ -36,7 +36,7 @@ fn high_order_build(c: &mut Criterion) {
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(30));
-    let cases = [16, 20, 24, 30]
+    let cases = [16, 20, 24, 30, 40]
         .map(|n| ("quadratic", Scope::Quadratic, n))
         .into_iter()
         .chain([("linear", Scope::Linear, 30)]);
@@ -148,7 +148,7 @@ fn solves(c: &mut Criterion) {
     group.finish();
 }
 
-/// Beyond the build (issue 12): the N = 20 tensor at one alpha evaluated exactly into
+/// Beyond the build (issue 12): the N = 20 tensor at one alpha (0.5, and the decimal 0.87) evaluated exactly into
 /// double-double (what every printed nonlinear row costs), and the nonlinear heated sweep of
 /// 101 alphas (`0:0.01:1`) and of one alpha from a tensor built once, d = 3.
 fn continuation(c: &mut Criterion) {
@@ -164,6 +164,11 @@ fn continuation(c: &mut Criterion) {
     let half = Restitution::parse("0.5").unwrap();
     group.bench_function("exact_evaluation_one_alpha", |b| {
         b.iter(|| black_box(&tensor).at::<sonine::faer::fx128>(&half))
+    });
+    // a decimal alpha, as the printed rows near alpha = 1 that are evaluated exactly
+    let decimal = Restitution::parse("0.87").unwrap();
+    group.bench_function("exact_evaluation_alpha_0.87", |b| {
+        b.iter(|| black_box(&tensor).at::<sonine::faer::fx128>(&decimal))
     });
     for (name, grid) in [("one_alpha_0.5", "0.5"), ("sweep_101_alphas", "0:0.01:1")] {
         let alphas = Restitution::parse_list(grid).unwrap();
