@@ -115,9 +115,10 @@ pub(super) struct GaussianMoments<'a, A: Arithmetic> {
     d1: Vec<Vec<A::Elem>>,
     /// Per `(a, b)` at `a * (N + 1) + b`, `D(a, b, e+f, e-f)` at `pair(e, f)`.
     d: Vec<Vec<A::Elem>>,
-    /// `F(a, b, e)` (`2e + 1` coefficients) at [`f_offset`], as far as made (`f_made`).
-    f: Vec<A::Elem>,
-    f_made: Vec<bool>,
+    /// `F(a, b, e)` (`2e + 1` coefficients) in the block of `(b, a + e)` at `e^2` (blocks
+    /// made on first use; [`f_block`]), and whether it is made.
+    f: Vec<Vec<A::Elem>>,
+    f_made: Vec<Vec<bool>>,
 }
 
 impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
@@ -149,8 +150,8 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
             binomial,
             d1: vec![Vec::new(); na * nb],
             d: vec![Vec::new(); na * nb],
-            f: vec![arithmetic.zero(); f_offset(order, 0, nb, 0)],
-            f_made: vec![false; f_offset(order, 0, nb, 0)],
+            f: vec![Vec::new(); nb * na],
+            f_made: vec![Vec::new(); nb * na],
         }
     }
 
@@ -166,9 +167,9 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
     /// [`GaussianMoments::prepare_gain_minus_loss`] for `(i, j, q)` and `(j, i, q)`.
     pub(super) fn symmetric_gain_minus_loss(&self, i: usize, j: usize, q: usize) -> Vec<A::Elem> {
         let f = |a: usize, b: usize, e: usize| {
-            let at = f_offset(self.order, a, b, e);
-            debug_assert!(self.f_made[at], "prepared");
-            &self.f[at..=at + 2 * e]
+            let block = f_block(self.order, a, b, e);
+            debug_assert!(self.f_made[block][e], "prepared");
+            &self.f[block][e * e..=e * e + 2 * e]
         };
         self.arithmetic.combination((1..=q).flat_map(|e| {
             let c = self.binomial[q][e];
@@ -179,8 +180,8 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
     /// `F(a,b,e) = E[A^a B^b δ^e]
     ///  = (-1)^e sum_f C(e,f) 2^-f D(a,b,e+f,e-f) (1+alpha)^e (1-alpha)^f`.
     fn f(&mut self, a: usize, b: usize, e: usize) {
-        let at = f_offset(self.order, a, b, e);
-        if self.f_made[at] {
+        let block = f_block(self.order, a, b, e);
+        if self.f_made[block].get(e) == Some(&true) {
             return;
         }
         self.prepare_d(a, b, e);
@@ -192,8 +193,13 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
             let c = if e % 2 == 1 { arithmetic.neg(c) } else { c };
             (c, self.alpha_basis[pair(e, f)].as_slice())
         }));
-        self.f[at..=at + 2 * e].copy_from_slice(&total);
-        self.f_made[at] = true;
+        if self.f[block].is_empty() {
+            let n = self.order + 1;
+            self.f[block] = vec![arithmetic.zero(); n * n];
+            self.f_made[block] = vec![false; n];
+        }
+        self.f[block][e * e..=e * e + 2 * e].copy_from_slice(&total);
+        self.f_made[block][e] = true;
     }
 
     /// `D(a, b, 0, 0) = E[A^a B^b]`, from [`GaussianMoments::prepare_d`].
@@ -232,12 +238,12 @@ impl<'a, A: Arithmetic> GaussianMoments<'a, A> {
     }
 }
 
-/// Where `F(a, b, e)` begins in [`GaussianMoments`]' table: at
-/// `(b (2N + 1) + a + e) (N + 1)^2 + e^2`, so that the `F(a, b, e)` with the same `b` and
-/// `a + e` — what one `W_q[i][j]` reads, `a + e = i + q` — are contiguous, `e = 0, 1, ..` with
-/// `2e + 1` coefficients each. Keys: `b, e <= N`, `a + e <= 2N`.
-fn f_offset(order: usize, a: usize, b: usize, e: usize) -> usize {
-    (b * (2 * order + 1) + a + e) * (order + 1).pow(2) + e * e
+/// The block of [`GaussianMoments`]' `F` table that holds `F(a, b, e)`: one per `(b, a + e)`,
+/// at `b (2N + 1) + a + e`, so that the `F(a, b, e)` one `W_q[i][j]` reads (`a + e = i + q`)
+/// are contiguous, `e = 0, 1, ..` with `2e + 1` coefficients each (`(N + 1)^2` in all). Keys:
+/// `b, e <= N`, `a + e <= 2N`.
+fn f_block(order: usize, a: usize, b: usize, e: usize) -> usize {
+    b * (2 * order + 1) + a + e
 }
 
 /// Where `Ê(r, s, e, f)` lies in the table of [`e_hat_table`]: at
