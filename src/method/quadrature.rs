@@ -57,8 +57,8 @@ impl<R: Real> FrameRules<R> {
         let t = GaussRule::<R>::laguerre(nodes.min((3 * order + 2) / 2), R::from_f64(0.0));
         let half = R::from_f64(0.5);
         let mut u = GaussRule {
-            nodes: Vec::with_capacity(2 * nodes),
-            weights: Vec::with_capacity(2 * nodes),
+            nodes: Vec::with_capacity(2 * t.nodes.len()),
+            weights: Vec::with_capacity(2 * t.nodes.len()),
         };
         for (x, w) in t.nodes.iter().zip(&t.weights) {
             for sign in [1.0, -1.0] {

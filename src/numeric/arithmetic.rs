@@ -18,6 +18,10 @@ pub(crate) trait Arithmetic: Sync {
     /// An element.
     type Elem: Copy + Send + Sync + std::fmt::Debug;
 
+    /// A sum of products being formed: the arithmetic may keep it unreduced and reduce it once,
+    /// in [`Arithmetic::sum_value`].
+    type Sum: Copy;
+
     /// The image of a rational whose denominator divides a power of the base `b`.
     fn rational(&self, x: &RBig) -> Self::Elem;
 
@@ -33,15 +37,30 @@ pub(crate) trait Arithmetic: Sync {
     /// `a b`.
     fn mul(&self, a: Self::Elem, b: Self::Elem) -> Self::Elem;
 
-    /// `acc + a b`.
-    fn mul_add(&self, acc: Self::Elem, a: Self::Elem, b: Self::Elem) -> Self::Elem;
-
     /// `-a`.
     fn neg(&self, a: Self::Elem) -> Self::Elem;
 
+    /// The empty sum of products.
+    fn empty_sum(&self) -> Self::Sum;
+
+    /// `sum += a b`.
+    fn add_product(&self, sum: &mut Self::Sum, a: Self::Elem, b: Self::Elem);
+
+    /// The element a sum of products stands for.
+    fn sum_value(&self, sum: Self::Sum) -> Self::Elem;
+
+    /// `acc + a b`.
+    fn mul_add(&self, acc: Self::Elem, a: Self::Elem, b: Self::Elem) -> Self::Elem {
+        self.add(acc, self.mul(a, b))
+    }
+
     /// `sum_t x_t y_t`.
     fn dot(&self, pairs: impl Iterator<Item = (Self::Elem, Self::Elem)>) -> Self::Elem {
-        pairs.fold(self.zero(), |acc, (x, y)| self.mul_add(acc, x, y))
+        let mut sum = self.empty_sum();
+        for (x, y) in pairs {
+            self.add_product(&mut sum, x, y);
+        }
+        self.sum_value(sum)
     }
 
     /// `sum_t c_t p_t` for polynomials `p_t` in alpha (coefficients in increasing powers), as
@@ -53,15 +72,15 @@ pub(crate) trait Arithmetic: Sync {
     where
         Self::Elem: 'p,
     {
-        let mut acc = Vec::new();
+        let mut sums = Vec::new();
         for (c, p) in terms {
-            if acc.len() < p.len() {
-                acc.resize(p.len(), self.zero());
+            if sums.len() < p.len() {
+                sums.resize(p.len(), self.empty_sum());
             }
-            for (a, &x) in acc.iter_mut().zip(p) {
-                *a = self.mul_add(*a, c, x);
+            for (sum, &x) in sums.iter_mut().zip(p) {
+                self.add_product(sum, c, x);
             }
         }
-        acc
+        sums.into_iter().map(|sum| self.sum_value(sum)).collect()
     }
 }

@@ -97,6 +97,7 @@ impl Majorant {
 
 impl Arithmetic for Majorant {
     type Elem = Bound;
+    type Sum = Bound;
 
     fn add(&self, a: Bound, b: Bound) -> Bound {
         let (high, low) = if a.log2 >= b.log2 {
@@ -151,12 +152,20 @@ impl Arithmetic for Majorant {
         }
     }
 
-    fn mul_add(&self, acc: Bound, a: Bound, b: Bound) -> Bound {
-        self.add(acc, self.mul(a, b))
-    }
-
     fn neg(&self, a: Bound) -> Bound {
         a
+    }
+
+    fn empty_sum(&self) -> Bound {
+        self.zero()
+    }
+
+    fn add_product(&self, sum: &mut Bound, a: Bound, b: Bound) {
+        *sum = self.mul_add(*sum, a, b);
+    }
+
+    fn sum_value(&self, sum: Bound) -> Bound {
+        sum
     }
 }
 

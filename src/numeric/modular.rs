@@ -35,17 +35,9 @@ pub(crate) struct Modular {
 /// A sum of products of elements, exact: 128-bit products added into 192 bits (`carries`
 /// counts the overflows of `low`), reduced once at the end.
 #[derive(Clone, Copy, Debug, Default)]
-struct WideSum {
+pub(crate) struct WideSum {
     low: u128,
     carries: u64,
-}
-
-impl WideSum {
-    fn add_product(&mut self, a: u64, b: u64) {
-        let (low, carry) = self.low.overflowing_add(u128::from(a) * u128::from(b));
-        self.low = low;
-        self.carries += u64::from(carry);
-    }
 }
 
 impl Modular {
@@ -116,6 +108,7 @@ impl Modular {
 
 impl Arithmetic for Modular {
     type Elem = u64;
+    type Sum = WideSum;
 
     fn rational(&self, x: &RBig) -> u64 {
         let den = self
@@ -145,33 +138,22 @@ impl Arithmetic for Modular {
         self.reducer.mul(&a, &b)
     }
 
-    fn mul_add(&self, acc: u64, a: u64, b: u64) -> u64 {
-        self.reducer.add(&acc, &self.reducer.mul(&a, &b))
-    }
-
     fn neg(&self, a: u64) -> u64 {
         self.reducer.neg(a)
     }
 
-    fn dot(&self, pairs: impl Iterator<Item = (u64, u64)>) -> u64 {
-        let mut sum = WideSum::default();
-        for (x, y) in pairs {
-            sum.add_product(x, y);
-        }
-        self.reduce(sum)
+    fn empty_sum(&self) -> WideSum {
+        WideSum::default()
     }
 
-    fn combination<'p>(&self, terms: impl IntoIterator<Item = (u64, &'p [u64])>) -> Vec<u64> {
-        let mut sums: Vec<WideSum> = Vec::new();
-        for (c, p) in terms {
-            if sums.len() < p.len() {
-                sums.resize(p.len(), WideSum::default());
-            }
-            for (sum, &x) in sums.iter_mut().zip(p) {
-                sum.add_product(c, x);
-            }
-        }
-        sums.into_iter().map(|sum| self.reduce(sum)).collect()
+    fn add_product(&self, sum: &mut WideSum, a: u64, b: u64) {
+        let (low, carry) = sum.low.overflowing_add(u128::from(a) * u128::from(b));
+        sum.low = low;
+        sum.carries += u64::from(carry);
+    }
+
+    fn sum_value(&self, sum: WideSum) -> u64 {
+        self.reduce(sum)
     }
 }
 

@@ -117,9 +117,6 @@ impl AlphaPoly {
             }
             g = (&g).gcd(&n.unsigned_abs());
         }
-        if numerators.is_empty() {
-            g = denominator.clone();
-        }
         let divisor = IBig::from(g.clone());
         AlphaPoly {
             numerators: numerators.into_iter().map(|n| n / &divisor).collect(),
@@ -275,6 +272,18 @@ fn nearest_pair(n: &IBig, d: &UBig) -> Option<(f64, f64)> {
     })
 }
 
+/// [`nearest_pair`] by `dashu`'s rounding: the fraction to `f64`, then the remainder (`hi` again
+/// where `hi` is not finite).
+fn nearest_pair_by_dashu(numerator: IBig, denominator: UBig) -> (f64, f64) {
+    let x = Relaxed::from_parts(numerator, denominator);
+    let hi = x.to_f64().value();
+    let rest = match Relaxed::try_from(hi) {
+        Ok(h) => (x - h).to_f64().value(),
+        Err(_) => hi,
+    };
+    (hi, rest)
+}
+
 /// The number types the moment equations are evaluated in: exact rationals (the linear scheme
 /// at rational alpha), `f64` (Newton's method) and double-double `fx128` (refinement).
 pub trait Scalar:
@@ -332,15 +341,8 @@ impl Scalar for faer::fx128 {
     fn from_ratio(numerator: IBig, denominator: UBig) -> Self {
         // the leading part is the value rounded to f64, the trailing part the remainder
         // `(numerator - hi denominator) / denominator` rounded: as `from_rational`, without a gcd
-        let (hi, rest) = nearest_pair(&numerator, &denominator).unwrap_or_else(|| {
-            let x = Relaxed::from_parts(numerator, denominator);
-            let hi = x.to_f64().value();
-            let rest = match Relaxed::try_from(hi) {
-                Ok(h) => (x - h).to_f64().value(),
-                Err(_) => hi,
-            };
-            (hi, rest)
-        });
+        let (hi, rest) = nearest_pair(&numerator, &denominator)
+            .unwrap_or_else(|| nearest_pair_by_dashu(numerator, denominator));
         <faer::fx128 as Real>::from_f64(hi) + <faer::fx128 as Real>::from_f64(rest)
     }
     fn to_f64(&self) -> f64 {
@@ -413,11 +415,6 @@ mod tests {
     /// below `2^-53 hi`.
     #[test]
     fn one_division_rounds_as_dashu() {
-        let reference = |n: &IBig, d: &UBig| {
-            let x = Relaxed::from_parts(n.clone(), d.clone());
-            let hi = x.to_f64().value();
-            (hi, (x - Relaxed::try_from(hi).unwrap()).to_f64().value())
-        };
         let two = |k: usize| IBig::from(2u8).pow(k);
         let mut cases: Vec<(IBig, UBig)> = vec![
             (two(53) + IBig::ONE, UBig::from(2u8).pow(53)), // 1 + 2^-53: a tie in hi
@@ -456,7 +453,11 @@ mod tests {
         let mut declined = 0;
         for (n, d) in &cases {
             match nearest_pair(n, d) {
-                Some(pair) => assert_eq!(pair, reference(n, d), "{n} / {d}"),
+                Some(pair) => assert_eq!(
+                    pair,
+                    nearest_pair_by_dashu(n.clone(), d.clone()),
+                    "{n} / {d}"
+                ),
                 None => declined += 1,
             }
         }

@@ -309,8 +309,11 @@ impl Layout {
         let mut row = vec![None; n * n];
         for (t, (k, l)) in self.entry_pairs().enumerate() {
             // over the common denominator b^E scale k! l!, E the largest exponent
-            let top = bounds[t].iter().map(|b| b.denominator as usize).max();
-            let top = top.unwrap_or(0);
+            let top = bounds[t]
+                .iter()
+                .map(|b| b.denominator as usize)
+                .max()
+                .unwrap_or(0);
             let divisor = IBig::from(scale) * factorial_int(k) * factorial_int(l);
             let numerators: Vec<IBig> = bounds[t]
                 .iter()
