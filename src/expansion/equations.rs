@@ -131,18 +131,29 @@ pub struct MomentEquations<T> {
 }
 
 /// The alpha-independent parts of the moment equations of one state: the right-hand sides
-/// `L_q` and the scales `s_q`, exact. Built once per (dimension, order, state) and shared by the
-/// equations at every alpha.
+/// `L_q` and the scales `s_q`, exact (`T = RBig`) or converted once to the arithmetic of the
+/// equations ([`RightHandSides::to`]). Built once per (dimension, order, state) and shared by
+/// the equations at every alpha.
 #[derive(Clone, Debug)]
-pub struct RightHandSides {
+pub struct RightHandSides<T = RBig> {
     state: State,
     /// `rhs[q-2][i]`, `q = 2..N`.
-    rhs: Vec<Vec<RBig>>,
+    rhs: Vec<Vec<T>>,
     /// `s_q`, `q = 2..N`.
-    scale: Vec<RBig>,
+    scale: Vec<T>,
 }
 
 impl RightHandSides {
+    /// The same, each value the nearest of `T`.
+    pub fn to<T: Scalar>(&self) -> RightHandSides<T> {
+        let convert = |v: &[RBig]| -> Vec<T> { v.iter().map(T::from_rational).collect() };
+        RightHandSides {
+            state: self.state,
+            rhs: self.rhs.iter().map(|r| convert(r)).collect(),
+            scale: convert(&self.scale),
+        }
+    }
+
     /// `L_q` and `s_q` of `state` for `d` and `truncation`.
     pub fn new(dim: &Dimension, truncation: crate::params::Truncation, state: State) -> Self {
         let order = truncation.order();
@@ -189,14 +200,14 @@ impl<T: Scalar> MomentEquations<T> {
         scheme: Scheme,
     ) -> Result<Self> {
         let sides = RightHandSides::new(dim, moments.truncation, state);
-        Self::assemble(moments, &sides, scheme)
+        Self::assemble(moments.clone(), &sides.to(), scheme)
     }
 
     /// The equations from collision moments at one alpha and the right-hand sides of their
-    /// state (of the same truncation).
+    /// state (of the same truncation, in the same arithmetic).
     pub fn assemble(
-        moments: &CollisionMoments<T>,
-        sides: &RightHandSides,
+        moments: CollisionMoments<T>,
+        sides: &RightHandSides<T>,
         scheme: Scheme,
     ) -> Result<Self> {
         if scheme == Scheme::Nonlinear && moments.scope == Scope::Linear {
@@ -205,15 +216,14 @@ impl<T: Scalar> MomentEquations<T> {
                 "the nonlinear scheme needs a tensor built with Scope::Quadratic",
             ));
         }
-        let convert = |v: &[RBig]| -> Vec<T> { v.iter().map(T::from_rational).collect() };
         Ok(MomentEquations {
             state: sides.state,
             scheme,
-            mu: moments.mu.clone(),
-            cooling: moments.cooling.clone(),
-            frequency: moments.frequency.clone(),
-            rhs: sides.rhs.iter().map(|r| convert(r)).collect(),
-            scale: convert(&sides.scale),
+            mu: moments.mu,
+            cooling: moments.cooling,
+            frequency: moments.frequency,
+            rhs: sides.rhs.clone(),
+            scale: sides.scale.clone(),
         })
     }
 
@@ -246,7 +256,7 @@ impl<T: Scalar> MomentEquations<T> {
 
     /// `a^T M a` and `M a` for one matrix.
     fn quadratic(m: &[Vec<T>], a: &[T]) -> (T, Vec<T>) {
-        let ma: Vec<T> = m.iter().map(|row| dot(row, a)).collect();
+        let ma = T::mat_vec(m, a);
         (dot(&ma, a), ma)
     }
 
@@ -256,23 +266,8 @@ impl<T: Scalar> MomentEquations<T> {
     /// If `x` does not hold the [`MomentEquations::unknowns`] coefficients `a_2 .. a_N`.
     pub fn residual(&self, x: &[T]) -> Vec<T> {
         match self.scheme {
-            Scheme::Nonlinear => {
-                let a = self.full(x);
-                let (mu2, _) = Self::quadratic(&self.mu[0], &a);
-                (0..self.unknowns())
-                    .map(|e| {
-                        let (mup, _) = Self::quadratic(&self.mu[e + 1], &a);
-                        self.scale[e].clone() * (mup - mu2.clone() * dot(&self.rhs[e], &a))
-                    })
-                    .collect()
-            }
-            Scheme::Linear => {
-                let (r0, j0) = self.linearization();
-                r0.into_iter()
-                    .zip(&j0)
-                    .map(|(r, row)| r + dot(row, x))
-                    .collect()
-            }
+            Scheme::Nonlinear => self.nonlinear(x, false).0,
+            Scheme::Linear => self.linear(x).0,
         }
     }
 
@@ -282,27 +277,61 @@ impl<T: Scalar> MomentEquations<T> {
     /// If `x` does not hold the [`MomentEquations::unknowns`] coefficients `a_2 .. a_N`.
     pub fn jacobian(&self, x: &[T]) -> Vec<Vec<T>> {
         match self.scheme {
-            Scheme::Nonlinear => {
-                let a = self.full(x);
-                let (mu2, m2a) = Self::quadratic(&self.mu[0], &a);
-                let two = T::from_rational(&RBig::from(2));
-                (0..self.unknowns())
-                    .map(|e| {
-                        let (_, mpa) = Self::quadratic(&self.mu[e + 1], &a);
-                        let l = dot(&self.rhs[e], &a);
-                        (1..a.len())
-                            .map(|i| {
-                                self.scale[e].clone()
-                                    * (two.clone() * mpa[i].clone()
-                                        - two.clone() * m2a[i].clone() * l.clone()
-                                        - mu2.clone() * self.rhs[e][i].clone())
-                            })
-                            .collect()
-                    })
-                    .collect()
-            }
+            Scheme::Nonlinear => self.nonlinear(x, true).1,
             Scheme::Linear => self.linearization().1,
         }
+    }
+
+    /// [`MomentEquations::residual`] and [`MomentEquations::jacobian`] at `x` together, the
+    /// products `M_{2q} a` formed once for both (the same values as the two apart).
+    ///
+    /// # Panics
+    /// If `x` does not hold the [`MomentEquations::unknowns`] coefficients `a_2 .. a_N`.
+    pub fn residual_and_jacobian(&self, x: &[T]) -> (Vec<T>, Vec<Vec<T>>) {
+        match self.scheme {
+            Scheme::Nonlinear => self.nonlinear(x, true),
+            Scheme::Linear => self.linear(x),
+        }
+    }
+
+    /// The linear scheme's residual `R(0) + J(0) x` and its Jacobian `J(0)`.
+    fn linear(&self, x: &[T]) -> (Vec<T>, Vec<Vec<T>>) {
+        let (r0, j0) = self.linearization();
+        let residual = r0
+            .into_iter()
+            .zip(&j0)
+            .map(|(r, row)| r + dot(row, x))
+            .collect();
+        (residual, j0)
+    }
+
+    /// The nonlinear scheme's residuals `R_q = s_q (a^T M_{2q} a - a^T M_2 a L_q(a))` and,
+    /// with `with_jacobian`, their derivatives `s_q (2 (M_{2q} a)_k - 2 (M_2 a)_k L_q(a) -
+    /// a^T M_2 a [L_q]_k)` (empty without).
+    fn nonlinear(&self, x: &[T], with_jacobian: bool) -> (Vec<T>, Vec<Vec<T>>) {
+        let a = self.full(x);
+        let (mu2, m2a) = Self::quadratic(&self.mu[0], &a);
+        let two = T::from_rational(&RBig::from(2));
+        let mut residual = Vec::with_capacity(self.unknowns());
+        let mut jacobian = Vec::with_capacity(if with_jacobian { self.unknowns() } else { 0 });
+        for e in 0..self.unknowns() {
+            let (mup, mpa) = Self::quadratic(&self.mu[e + 1], &a);
+            let l = dot(&self.rhs[e], &a);
+            if with_jacobian {
+                jacobian.push(
+                    (1..a.len())
+                        .map(|i| {
+                            self.scale[e].clone()
+                                * (two.clone() * mpa[i].clone()
+                                    - two.clone() * m2a[i].clone() * l.clone()
+                                    - mu2.clone() * self.rhs[e][i].clone())
+                        })
+                        .collect(),
+                );
+            }
+            residual.push(self.scale[e].clone() * (mup - mu2.clone() * l));
+        }
+        (residual, jacobian)
     }
 
     /// The size of the terms summed into each residual at `x`: `s_q (|a|^T |M_{2q}| |a| +

@@ -36,9 +36,7 @@ impl<T: Scalar> Lu<T> {
                     continue;
                 }
                 let factor = row[col].clone() / pivot_row[col].clone();
-                for (x, p) in row.iter_mut().zip(&pivot_row).skip(col + 1) {
-                    *x = x.clone() - factor.clone() * p.clone();
-                }
+                T::sub_scaled(&mut row[col + 1..], &factor, &pivot_row[col + 1..]);
                 row[col] = factor;
             }
         }
@@ -90,6 +88,41 @@ impl<T: Scalar> Lu<T> {
         }
         y
     }
+
+    /// The rows of `A^{-1}`: the solves of the unit vectors side by side (row `r` of every
+    /// right-hand side updated by one row operation), each column the same, value for value,
+    /// as [`Lu::solve`] of its unit vector.
+    pub(crate) fn inverse(&self) -> Vec<Vec<T>> {
+        let n = self.lu.len();
+        let one = T::from_rational(&dashu::rational::RBig::ONE);
+        let mut y: Vec<Vec<T>> = self
+            .permutation
+            .iter()
+            .map(|&i| {
+                (0..n)
+                    .map(|j| if i == j { one.clone() } else { T::zero() })
+                    .collect()
+            })
+            .collect();
+        for r in 0..n {
+            let (done, rest) = y.split_at_mut(r);
+            for (c, yc) in done.iter().enumerate() {
+                T::sub_scaled(&mut rest[0], &self.lu[r][c], yc);
+            }
+        }
+        for r in (0..n).rev() {
+            let (head, done) = y.split_at_mut(r + 1);
+            let yr = &mut head[r];
+            for (c, yc) in done.iter().enumerate() {
+                T::sub_scaled(yr, &self.lu[r][r + 1 + c], yc);
+            }
+            let pivot = &self.lu[r][r];
+            for v in yr.iter_mut() {
+                *v = v.clone() / pivot.clone();
+            }
+        }
+        y
+    }
 }
 
 /// Solve `A x = b`; `None` if `A` is singular.
@@ -123,6 +156,48 @@ mod tests {
         // det = 0 (2 5 - 1 0) - 2 (1 5 - 0 3) + 1 (1 0 - 1 3) = -13
         assert_eq!(Lu::factor(a_copy()).unwrap().determinant_sign(), -1.0);
         let singular = vec![vec![r(1), r(2)], vec![r(2), r(4)]];
+        let lu = Lu::factor(a_copy()).unwrap();
+        let inverse = lu.inverse();
+        for j in 0..3 {
+            let mut unit = vec![r(0); 3];
+            unit[j] = r(1);
+            let column: Vec<RBig> = inverse.iter().map(|row| row[j].clone()).collect();
+            assert_eq!(column, lu.solve(&unit));
+        }
         assert!(Lu::factor(singular).is_none());
+    }
+
+    /// In double-double (whose row operations are the written-out kernels), each column of the
+    /// inverse is bit for bit the solve of its unit vector.
+    #[test]
+    fn inverse_columns_are_the_solves_bit_for_bit() {
+        use faer::fx128;
+        let mut state = 0x2545f4914f6cdd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let n = 7;
+        let a: Vec<Vec<fx128>> = (0..n)
+            .map(|_| {
+                (0..n)
+                    .map(|_| qd::Quad(next(), 0.0) / qd::Quad(3.0, 0.0))
+                    .collect()
+            })
+            .collect();
+        let lu = Lu::factor(a).unwrap();
+        let inverse = lu.inverse();
+        for j in 0..n {
+            let mut unit = vec![fx128::ZERO; n];
+            unit[j] = fx128::ONE;
+            for (row, value) in inverse.iter().zip(lu.solve(&unit)) {
+                assert_eq!(
+                    (row[j].0.to_bits(), row[j].1.to_bits()),
+                    (value.0.to_bits(), value.1.to_bits())
+                );
+            }
+        }
     }
 }

@@ -2,15 +2,15 @@
 //! continuation step evaluates at one alpha.
 //!
 //! `p(x) = (..((c_D x + c_{D-1}) x + ..) x + c_0`, each step one double-double product and one
-//! sum with exactly the operations of faer's [`faer::fx128`] (the `qd` crate's `mul`, and
-//! `add_estimate` behind `+`), so the value is the same bit for bit. They are written out here
-//! because `qd`'s are out-of-line calls, each product calling the C library's `fma` three
-//! times, and each polynomial's chain of dependent steps leaves the CPU idle: 60 % of a
-//! continuation step at N = 20. Here they inline, eight polynomials run side by side, and on a
-//! CPU with AVX2 and fused multiply-add (detected at run time) each `fma` is one vector
-//! instruction; elsewhere the same code calls the library's `fma` (the same correctly rounded
-//! result). No crate offers a double-double Horner kernel.
+//! sum with exactly the operations of faer's [`faer::fx128`] (written out in `double_double`),
+//! so the value is the same bit for bit. Each polynomial's chain of dependent steps leaves the
+//! CPU idle (`qd`'s out-of-line operations were 60 % of a continuation step at N = 20): here
+//! eight polynomials run side by side, and on a CPU with AVX2 and fused multiply-add (detected
+//! at run time) each `fma` is one vector instruction; elsewhere the same code calls the
+//! library's `fma` (the same correctly rounded result). No crate offers a double-double Horner
+//! kernel.
 
+use crate::numeric::double_double::{add, mul};
 use faer::fx128;
 
 /// Lanes evaluated side by side: independent Horner chains, so that the long dependency chain
@@ -106,35 +106,6 @@ fn horner_body(group: &[Lanes], x: (f64, f64)) -> Lanes {
         }
     }
     (hi, lo)
-}
-
-/// `qd`'s double-double product: `a.0 b.0` exactly as a pair, the cross terms by `fma`.
-#[inline(always)]
-fn mul(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
-    let p = a.0 * b.0;
-    let e = a.0.mul_add(b.0, -p);
-    let e = a.0.mul_add(b.1, e);
-    let e = a.1.mul_add(b.0, e);
-    quick_two_sum(p, e)
-}
-
-/// `qd`'s `add_estimate`: the leading parts summed exactly, the trailing parts added to the
-/// error.
-#[inline(always)]
-fn add(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
-    let (large, small) = if a.0.abs() > b.0.abs() {
-        (a.0, b.0)
-    } else {
-        (b.0, a.0)
-    };
-    let (s, e) = quick_two_sum(large, small);
-    quick_two_sum(s, e + (a.1 + b.1))
-}
-
-#[inline(always)]
-fn quick_two_sum(large: f64, small: f64) -> (f64, f64) {
-    let s = large + small;
-    (s, small - (s - large))
 }
 
 #[cfg(test)]

@@ -4,12 +4,13 @@
 //! the Chinese remainder theorem, or on `bound`: majorants with their denominators;
 //! `pochhammer`: rising factorials), polynomials in alpha ([`poly`]) and
 //! their double-double Horner evaluation (`horner`), dense
-//! elimination in any of them (`dense`), Gauss rules accurate in the tails (`gauss`) and how
+//! elimination in any of them (`dense`, its double-double loops in `double_double`), Gauss rules accurate in the tails (`gauss`) and how
 //! a computed number is printed (`format`).
 
 pub(crate) mod arithmetic;
 pub(crate) mod bound;
 pub(crate) mod dense;
+pub(crate) mod double_double;
 pub(crate) mod format;
 pub(crate) mod gauss;
 pub(crate) mod horner;

@@ -314,6 +314,22 @@ pub trait Scalar:
     fn magnitude(&self) -> f64 {
         self.to_f64().abs()
     }
+    /// The matrix-vector product `m a`, each row's products summed from zero, left to right.
+    fn mat_vec(m: &[Vec<Self>], a: &[Self]) -> Vec<Self> {
+        m.iter()
+            .map(|row| {
+                row.iter()
+                    .zip(a)
+                    .fold(Self::zero(), |acc, (x, y)| acc + x.clone() * y.clone())
+            })
+            .collect()
+    }
+    /// `x_k <- x_k - f p_k` for each `k` (a row operation of elimination).
+    fn sub_scaled(x: &mut [Self], f: &Self, p: &[Self]) {
+        for (x, p) in x.iter_mut().zip(p) {
+            *x = x.clone() - f.clone() * p.clone();
+        }
+    }
 }
 
 impl Scalar for f64 {
@@ -347,6 +363,12 @@ impl Scalar for faer::fx128 {
     }
     fn to_f64(&self) -> f64 {
         self.0 + self.1
+    }
+    fn mat_vec(m: &[Vec<Self>], a: &[Self]) -> Vec<Self> {
+        crate::numeric::double_double::mat_vec(m, a)
+    }
+    fn sub_scaled(x: &mut [Self], f: &Self, p: &[Self]) {
+        crate::numeric::double_double::sub_scaled(x, f, p)
     }
 }
 

@@ -146,8 +146,9 @@ pub(super) fn assess<T: Scalar>(
         )))
     };
     let step = |xd: &[T]| -> Result<(Vec<T>, Lu<T>)> {
-        let lu = Lu::factor(eq.jacobian(xd)).ok_or_else(singular)?;
-        let rhs: Vec<T> = eq.residual(xd).into_iter().map(|v| -v).collect();
+        let (residual, jacobian) = eq.residual_and_jacobian(xd);
+        let lu = Lu::factor(jacobian).ok_or_else(singular)?;
+        let rhs: Vec<T> = residual.into_iter().map(|v| -v).collect();
         Ok((lu.solve(&rhs), lu))
     };
     let epsilon = 2f64.powi(-(bits.min(1000) as i32));
@@ -191,12 +192,11 @@ pub(super) fn assess<T: Scalar>(
         None => vec![0.0; n],
     };
     let (mut floor, mut entry_floor) = (vec![0.0f64; n], vec![0.0f64; n]);
+    let inverse = lu.inverse();
     for (j, (rho, e)) in rounding.iter().zip(&entries).enumerate() {
-        let mut unit = vec![T::zero(); n];
-        unit[j] = T::from_rational(&RBig::ONE);
-        for ((f, g), column) in floor.iter_mut().zip(&mut entry_floor).zip(lu.solve(&unit)) {
-            *f += column.magnitude() * rho;
-            *g += column.magnitude() * e;
+        for ((f, g), row) in floor.iter_mut().zip(&mut entry_floor).zip(&inverse) {
+            *f += row[j].magnitude() * rho;
+            *g += row[j].magnitude() * e;
         }
     }
     // the printed f64 differs from xd by its rounding; xd from the root by about δ

@@ -12,6 +12,7 @@ use crate::numeric::wide::{self, Wide};
 use crate::params::{Restitution, to_f64};
 use dashu::rational::RBig;
 use faer::fx128;
+use rayon::prelude::*;
 
 /// Continuation in alpha along the physical branch, from `alpha = 1` downwards.
 #[derive(Clone, Debug)]
@@ -63,18 +64,22 @@ impl Continuation {
         // parts the f64 equations, and the check in double-double where that bound costs the
         // assessment no digits ([`HORNER_COST_DIGITS`]); elsewhere the exact evaluation
         let (horner, bounds) = branch.tensor.at_double_double_bounded(alpha);
-        let approximate = MomentEquations::assemble(&horner, &branch.sides, Scheme::Nonlinear)?;
-        let entry_errors = MomentEquations::assemble(&bounds, &branch.sides, Scheme::Nonlinear)?;
-        let equations =
-            MomentEquations::assemble(&leading_parts(&horner), &branch.sides, Scheme::Nonlinear)?;
+        let equations = MomentEquations::assemble(
+            leading_parts(&horner),
+            &branch.f64_sides,
+            Scheme::Nonlinear,
+        )?;
+        let approximate =
+            MomentEquations::assemble(horner, &branch.double_double_sides, Scheme::Nonlinear)?;
+        let entry_errors = MomentEquations::assemble(bounds, &branch.f64_sides, Scheme::Nonlinear)?;
         let exact = std::cell::OnceCell::new();
         let checked = || -> Result<&MomentEquations<fx128>> {
             if let Some(checked) = exact.get() {
                 return Ok(checked);
             }
             let checked = MomentEquations::assemble(
-                &branch.tensor.at::<fx128>(alpha),
-                &branch.sides,
+                branch.tensor.at::<fx128>(alpha),
+                &branch.double_double_sides,
                 Scheme::Nonlinear,
             )?;
             Ok(exact.get_or_init(|| checked))
@@ -98,8 +103,8 @@ impl Continuation {
             }
             _ => wide::at_width(bits, || {
                 let wide = MomentEquations::<Wide>::assemble(
-                    &branch.tensor.at(alpha),
-                    &branch.sides,
+                    branch.tensor.at(alpha),
+                    &branch.sides.to(),
                     Scheme::Nonlinear,
                 )?;
                 assess(&wide, alpha, x, bits, true, None)
@@ -130,18 +135,31 @@ impl Continuation {
     }
 }
 
-/// The tensor and the right-hand sides of one continuation, shared by all its steps.
+/// The tensor and the right-hand sides of one continuation, shared by all its steps (the
+/// sides exact, and converted once to each arithmetic of the steps and rows).
 pub(super) struct Branch<'a> {
     tensor: &'a CollisionTensor,
     sides: RightHandSides,
+    f64_sides: RightHandSides<f64>,
+    double_double_sides: RightHandSides<fx128>,
 }
 
-impl Branch<'_> {
+impl<'a> Branch<'a> {
+    fn new(tensor: &'a CollisionTensor, state: State) -> Self {
+        let sides = RightHandSides::new(tensor.dim(), tensor.truncation(), state);
+        Branch {
+            tensor,
+            f64_sides: sides.to(),
+            double_double_sides: sides.to(),
+            sides,
+        }
+    }
+
     /// The `f64` equations at an intermediate alpha ([`CollisionTensor::at_rounded`]).
     fn equations(&self, alpha: &Restitution) -> Result<MomentEquations<f64>> {
         MomentEquations::assemble(
-            &self.tensor.at_rounded(alpha),
-            &self.sides,
+            self.tensor.at_rounded(alpha),
+            &self.f64_sides,
             Scheme::Nonlinear,
         )
     }
@@ -150,8 +168,8 @@ impl Branch<'_> {
     /// ([`CollisionTensor::at_double_double`]).
     fn double_double(&self, alpha: &Restitution) -> Result<MomentEquations<fx128>> {
         MomentEquations::assemble(
-            &self.tensor.at_double_double(alpha),
-            &self.sides,
+            self.tensor.at_double_double(alpha),
+            &self.double_double_sides,
             Scheme::Nonlinear,
         )
     }
@@ -299,12 +317,13 @@ impl Continuation {
     ) -> Result<Vec<Solution>> {
         let mut order: Vec<usize> = (0..alphas.len()).collect();
         order.sort_by(|&i, &j| alphas[j].cmp(&alphas[i]));
-        let mut out: Vec<Option<Solution>> = vec![None; alphas.len()];
+        // each requested alpha's point on the branch, or why there is none; the rows are
+        // finished (polished, refined, assessed) afterwards, in parallel: each depends on its
+        // point alone
+        let mut out: Vec<Option<std::result::Result<(Vec<f64>, u64), Status>>> =
+            vec![None; alphas.len()];
 
-        let branch = Branch {
-            tensor,
-            sides: RightHandSides::new(tensor.dim(), tensor.truncation(), state),
-        };
+        let branch = Branch::new(tensor, state);
         let unknowns = tensor.truncation().unknowns();
         let elastic = branch.equations(&Restitution::elastic())?;
         let origin = vec![0.0; unknowns];
@@ -389,16 +408,18 @@ impl Continuation {
                         })
                 }
             };
-            out[index] = Some(match solved {
-                Ok((x, iterations)) => self.finish(&branch, target, &x, iterations)?,
-                Err(status) => Solution::failed(target, status, 0),
-            });
+            out[index] = Some(solved);
         }
-        out.into_iter()
-            .map(|s| {
-                s.ok_or_else(|| SolveError::Numerical("continuation skipped a point".into()).into())
+        let rows: Vec<Result<Solution>> = out
+            .into_par_iter()
+            .zip(alphas)
+            .map(|(solved, target)| match solved {
+                Some(Ok((x, iterations))) => self.finish(&branch, target, &x, iterations),
+                Some(Err(status)) => Ok(Solution::failed(target, status, 0)),
+                None => Err(SolveError::Numerical("continuation skipped a point".into()).into()),
             })
-            .collect()
+            .collect();
+        rows.into_iter().collect()
     }
 
     /// The solution at `target` from the branch point `above` it (and the one `before`
