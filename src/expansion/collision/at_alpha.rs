@@ -5,7 +5,7 @@
 
 use super::{CollisionTensor, Scope};
 use crate::numeric::horner::Packed;
-use crate::numeric::poly::{AlphaPoly, AlphaPowers, Scalar};
+use crate::numeric::poly::{AlphaPoly, AlphaPowers, PackedPolys, Scalar};
 use crate::params::{Restitution, Truncation};
 use faer::fx128;
 use rayon::prelude::*;
@@ -36,6 +36,69 @@ pub(super) struct RoundedEntries {
     frequency: RoundedMatrix,
 }
 
+/// Every entry's numerators packed for the exact evaluation per moment (`entries[q-1]` as in
+/// [`CollisionTensor`]).
+#[derive(Clone, Debug)]
+pub(super) struct ExactEntries {
+    entries: Vec<ExactMatrix>,
+    cooling: ExactMatrix,
+    frequency: ExactMatrix,
+}
+
+/// The built entries of one symmetric matrix (upper triangle, row-major positions) and their
+/// polynomials' numerators in one buffer.
+#[derive(Clone, Debug)]
+struct ExactMatrix {
+    positions: Vec<usize>,
+    polynomials: PackedPolys,
+}
+
+impl ExactMatrix {
+    fn new(n: usize, entries: &[Option<AlphaPoly>]) -> Self {
+        let (positions, polynomials): (Vec<usize>, Vec<&AlphaPoly>) = built(n, entries).unzip();
+        ExactMatrix {
+            positions,
+            polynomials: PackedPolys::new(polynomials.into_iter()),
+        }
+    }
+
+    /// The `n × n` matrix at the alpha of `powers`, each entry the nearest `T` to its exact
+    /// value (zero where not built).
+    fn at<T: Scalar>(&self, n: usize, powers: &AlphaPowers) -> Vec<Vec<T>> {
+        symmetric(
+            n,
+            &self.positions,
+            self.polynomials.values(powers).into_iter(),
+        )
+    }
+}
+
+/// The built entries of a symmetric matrix stored row-major: their positions in the upper
+/// triangle, in order, and their polynomials.
+fn built(n: usize, entries: &[Option<AlphaPoly>]) -> impl Iterator<Item = (usize, &AlphaPoly)> {
+    entries
+        .iter()
+        .enumerate()
+        .filter(move |(k, _)| k % n >= k / n)
+        .filter_map(|(k, e)| e.as_ref().map(|p| (k, p)))
+}
+
+/// The symmetric `n × n` matrix with `values` at `positions` of its upper triangle (zero
+/// elsewhere).
+fn symmetric<T: Scalar>(
+    n: usize,
+    positions: &[usize],
+    values: impl Iterator<Item = T>,
+) -> Vec<Vec<T>> {
+    let mut m = vec![vec![T::zero(); n]; n];
+    for (&k, v) in positions.iter().zip(values) {
+        let (i, j) = (k / n, k % n);
+        m[j][i] = v.clone();
+        m[i][j] = v;
+    }
+    m
+}
+
 /// The built entries of one symmetric matrix (upper triangle, row-major positions), their
 /// polynomials, and the polynomials of the coefficients' magnitudes with each one's degree (for
 /// the bound on Horner's error).
@@ -57,11 +120,8 @@ const HORNER_ERROR_PER_DEGREE: f64 = 32.0;
 
 impl RoundedMatrix {
     fn new(n: usize, entries: &[Option<AlphaPoly>]) -> Self {
-        let (positions, polynomials): (Vec<usize>, Vec<Vec<fx128>>) = entries
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| k % n >= k / n)
-            .filter_map(|(k, e)| e.as_ref().map(|p| (k, p.coefficients_in::<fx128>())))
+        let (positions, polynomials): (Vec<usize>, Vec<Vec<fx128>>) = built(n, entries)
+            .map(|(k, p)| (k, p.coefficients_in::<fx128>()))
             .unzip();
         let magnitudes: Vec<Vec<fx128>> = polynomials
             .iter()
@@ -87,40 +147,17 @@ impl RoundedMatrix {
             .into_iter()
             .zip(&self.degrees)
             .map(|(size, degree)| HORNER_ERROR_PER_DEGREE * (*degree as f64 + 1.0) * unit * size.0);
-        self.symmetric(n, bounds)
+        symmetric(n, &self.positions, bounds)
     }
 
     /// The `n × n` matrix at `x` (zero where not built).
     fn at<T: Scalar>(&self, n: usize, x: fx128, out: impl Fn(fx128) -> T) -> Vec<Vec<T>> {
-        self.symmetric(n, self.polynomials.at(x).into_iter().map(out))
+        symmetric(
+            n,
+            &self.positions,
+            self.polynomials.at(x).into_iter().map(out),
+        )
     }
-
-    /// The symmetric `n × n` matrix with `values` at the built positions (zero elsewhere).
-    fn symmetric<T: Scalar>(&self, n: usize, values: impl Iterator<Item = T>) -> Vec<Vec<T>> {
-        let mut m = vec![vec![T::zero(); n]; n];
-        for (&k, v) in self.positions.iter().zip(values) {
-            let (i, j) = (k / n, k % n);
-            m[j][i] = v.clone();
-            m[i][j] = v;
-        }
-        m
-    }
-}
-
-/// The symmetric `n × n` matrices of `entries` (upper triangle stored, row-major), evaluated
-/// by `value` (zero where not built).
-fn matrix<P, T: Scalar>(n: usize, entries: &[Option<P>], value: impl Fn(&P) -> T) -> Vec<Vec<T>> {
-    let mut m = vec![vec![T::zero(); n]; n];
-    for i in 0..n {
-        for j in i..n {
-            if let Some(p) = &entries[i * n + j] {
-                let v = value(p);
-                m[j][i] = v.clone();
-                m[i][j] = v;
-            }
-        }
-    }
-    m
 }
 
 impl CollisionTensor {
@@ -128,21 +165,34 @@ impl CollisionTensor {
     pub fn at<T: Scalar>(&self, alpha: &Restitution) -> CollisionMoments<T> {
         let powers = AlphaPowers::new(alpha.value(), self.max_degree());
         let n = self.truncation.unknowns() + 1;
-        let evaluate =
-            |entries: &[Option<AlphaPoly>]| matrix(n, entries, |p| p.value::<T>(&powers));
+        let exact = self.exact();
         CollisionMoments {
             truncation: self.truncation,
             scope: self.scope,
             // the moments p = 2q are independent: one task each (rayon), unless the type's
             // precision is set per thread
             mu: if T::ANY_THREAD {
-                self.entries.par_iter().map(|row| evaluate(row)).collect()
+                exact.entries.par_iter().map(|m| m.at(n, &powers)).collect()
             } else {
-                self.entries.iter().map(|row| evaluate(row)).collect()
+                exact.entries.iter().map(|m| m.at(n, &powers)).collect()
             },
-            cooling: evaluate(&self.cooling),
-            frequency: evaluate(&self.frequency),
+            cooling: exact.cooling.at(n, &powers),
+            frequency: exact.frequency.at(n, &powers),
         }
+    }
+
+    /// The numerators packed for the exact evaluation (on first use).
+    fn exact(&self) -> &ExactEntries {
+        let n = self.truncation.unknowns() + 1;
+        self.exact.get_or_init(|| ExactEntries {
+            entries: self
+                .entries
+                .par_iter()
+                .map(|row| ExactMatrix::new(n, row))
+                .collect(),
+            cooling: ExactMatrix::new(n, &self.cooling),
+            frequency: ExactMatrix::new(n, &self.frequency),
+        })
     }
 
     /// The tensor at one alpha in double-double, by Horner's rule on coefficients converted

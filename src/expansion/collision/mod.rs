@@ -56,7 +56,7 @@ use crate::numeric::pochhammer::factorial;
 use crate::numeric::poly::AlphaPoly;
 use crate::params::{Dimension, Truncation};
 pub use at_alpha::CollisionMoments;
-use at_alpha::RoundedEntries;
+use at_alpha::{ExactEntries, RoundedEntries};
 use dashu::base::UnsignedAbs;
 use dashu::integer::IBig;
 use dashu::rational::RBig;
@@ -90,6 +90,8 @@ pub struct CollisionTensor {
     /// The entries' coefficients in double-double, converted on first use by
     /// [`CollisionTensor::at_double_double`].
     rounded: std::sync::OnceLock<RoundedEntries>,
+    /// The entries' numerators packed for [`CollisionTensor::at`], on first use.
+    exact: std::sync::OnceLock<ExactEntries>,
 }
 
 /// Which Sonine rows and columns a scope needs, and the scaled Sonine coefficients.
@@ -409,6 +411,7 @@ impl CollisionTensor {
             cooling,
             frequency,
             rounded: std::sync::OnceLock::new(),
+            exact: std::sync::OnceLock::new(),
         }
     }
 
