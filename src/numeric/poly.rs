@@ -354,7 +354,9 @@ fn nearest_pair(n: &IBig, d: &UBig) -> Option<(f64, f64)> {
     if t_low != 0 && t_low.unsigned_abs() < 1 << 54 {
         return None;
     }
-    let scale = |x: f64, e: i64| (e.abs() < 900).then(|| x * 2f64.powi(e as i32));
+    // 2^e from its bits (|e| < 900: a normal number), as `2f64.powi(e)` gives it exactly
+    let scale =
+        |x: f64, e: i64| (e.abs() < 900).then(|| x * f64::from_bits(((e + 1023) as u64) << 52));
     let hi = scale(rounded, k - s)?;
     let lo = scale(t_low as f64, -s - 1)?;
     if !hi.is_normal() || (lo != 0.0 && !lo.is_normal()) {
