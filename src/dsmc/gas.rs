@@ -213,6 +213,13 @@ impl<const D: usize> Gas<D> {
         (sonine.coefficients(&moments), v2)
     }
 
+    /// `count` collisions ([`Gas::collide`]), each one's energy loss added to `loss` in turn.
+    pub(super) fn collide_many<R: Rng>(&mut self, count: usize, rng: &mut R, loss: &mut f64) {
+        for _ in 0..count {
+            *loss += self.collide(rng);
+        }
+    }
+
     /// One accepted collision, by majorant thinning with the exact bound
     /// `|g_ab| <= |v_a| + |v_b|`:
     ///

@@ -33,12 +33,14 @@
 
 mod gas;
 mod histogram;
+mod lookahead;
 
 use crate::error::{Result, SonineError};
 use crate::expansion::derived::{beta_1, collision_prefactor};
 use crate::expansion::equations::State;
 use crate::params::{Dimension, Restitution};
 use gas::{Gas, SonineMoments};
+use lookahead::Lookahead;
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
@@ -56,6 +58,13 @@ pub const MAX_COLLISIONS_PER_PARTICLE: usize = 10_000_000;
 /// Collisions per particle, times `1 - alpha^2`, that the heated state relaxes at least
 /// ([`DsmcSetup::effective_relaxation`]).
 pub const HEATED_RELAXATION: f64 = 20.0;
+/// The size of the particle records from which the collisions' random stream prefetches the
+/// candidates ([`lookahead`]): beyond the last-level cache, where the reads wait on memory.
+/// Measured on this machine (16 MiB L3, d = 3, 32-byte records; `sonine dsmc --state hcs
+/// --replicas 1`): with the prefetch, 10^6 particles 0.60 of the time without, 5 × 10^5 (16 MB)
+/// 0.67, 2 × 10^5 (6.4 MB) 1.04, 10^5 1.04.
+const PREFETCH_BYTES: usize = 8 << 20;
+
 /// Upper end of the histogram of `c`.
 pub const HISTOGRAM_MAX: f64 = 6.0;
 
@@ -331,8 +340,11 @@ impl DsmcSetup {
             for step in 0..kicks {
                 let t0 = gas.time;
                 let count = sweep * (step + 1) / kicks - sweep * step / kicks;
-                for _ in 0..count {
-                    scaled_loss += gas.collide(rng);
+                if gas.n() * std::mem::size_of::<gas::Particle<D>>() >= PREFETCH_BYTES {
+                    let stream = &mut Lookahead::new(rng, &gas.particles);
+                    gas.collide_many(count, stream, &mut scaled_loss);
+                } else {
+                    gas.collide_many(count, rng, &mut scaled_loss);
                 }
                 collisions += count as u64;
                 since_kick = gas.time - t0;
