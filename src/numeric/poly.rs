@@ -8,16 +8,23 @@
 //! exactly where the equations are delicate.) No polynomial crate offers exact rational
 //! coefficients with this evaluation, hence this small module. Two pieces of it are written
 //! at the word level because `dashu`'s general operations cost most of an evaluation: the dot
-//! product of numerators and weights (schoolbook products added into two word buffers, no
-//! allocation per term) and the rounding of the fraction to double-double (one division to a
-//! 121-bit quotient and a sticky bit, where two conversions and a rational subtraction were
-//! needed; it declines, to that general route, where the quotient cannot decide).
+//! product of numerators and weights (`words`: schoolbook products added into two word
+//! buffers, no allocation per term, and many polynomials' numerators packed in one buffer) and
+//! the rounding of the fraction to double-double (`scalar`, beside the number types it rounds
+//! to: one division to a 121-bit quotient and a sticky bit, where two conversions and a
+//! rational subtraction were needed; it declines, to that general route, where the quotient
+//! cannot decide).
 
-use crate::numeric::real::Real;
+mod scalar;
+mod words;
+
+pub use scalar::Scalar;
+pub(crate) use words::PackedPolys;
+
 use dashu::base::{Gcd, UnsignedAbs};
 use dashu::integer::{IBig, UBig};
-use dashu::rational::{RBig, Relaxed};
-use std::ops::{Add, Div, Mul, Neg, Sub};
+use dashu::rational::RBig;
+use words::dot;
 
 /// `p(alpha) = sum_n numerators[n] alpha^n / denominator`.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -196,290 +203,6 @@ impl AlphaPoly {
     }
 }
 
-/// `sum_n x_n y_n` exactly (see [`dot_words`]).
-fn dot(xs: &[IBig], ys: &[IBig]) -> IBig {
-    let xs = xs.iter().map(|x| {
-        let (sign, words) = x.as_sign_words();
-        (sign == dashu::base::Sign::Negative, words)
-    });
-    dot_words(xs, ys, &mut Vec::new())
-}
-
-/// `sum_n x_n y_n` exactly, each `x_n` given by its sign (`true`: negative) and magnitude's
-/// words: schoolbook products of the words added into two buffers (the positive and the
-/// negative terms, in `scratch`, reused across calls) and one big integer made at the end,
-/// where `dashu` would allocate every product and every partial sum (most of an exact
-/// evaluation's time).
-fn dot_words<'a>(
-    xs: impl Iterator<Item = (bool, &'a [u64])> + Clone,
-    ys: &[IBig],
-    scratch: &mut Vec<u64>,
-) -> IBig {
-    let longest_x = xs.clone().map(|(_, x)| x.len()).max().unwrap_or(0);
-    let longest_y = ys
-        .iter()
-        .map(|y| y.as_sign_words().1.len())
-        .max()
-        .unwrap_or(0);
-    // D + 1 <= 2^64 terms add at most one word
-    let width = longest_x + longest_y + 1;
-    scratch.clear();
-    scratch.resize(2 * width, 0);
-    let (positive, negative) = scratch.split_at_mut(width);
-    for ((negative_x, x), y) in xs.zip(ys) {
-        let (sy, y) = y.as_sign_words();
-        let sum = if negative_x != (sy == dashu::base::Sign::Negative) {
-            &mut *negative
-        } else {
-            &mut *positive
-        };
-        for (i, &xi) in x.iter().enumerate() {
-            let mut carry = 0u64;
-            for (j, &yj) in y.iter().enumerate() {
-                let t =
-                    u128::from(xi) * u128::from(yj) + u128::from(sum[i + j]) + u128::from(carry);
-                sum[i + j] = t as u64;
-                carry = (t >> 64) as u64;
-            }
-            for word in &mut sum[i + y.len()..] {
-                if carry == 0 {
-                    break;
-                }
-                let (w, overflow) = word.overflowing_add(carry);
-                *word = w;
-                carry = u64::from(overflow);
-            }
-        }
-    }
-    IBig::from(UBig::from_words(positive)) - IBig::from(UBig::from_words(negative))
-}
-
-/// Many polynomials' numerators in one buffer of words, in the order they are evaluated (the
-/// terms of one polynomial after another), each term's sign and length and each polynomial's
-/// denominator beside: an exact evaluation of all of them at one alpha then reads memory in
-/// one stream. (Read from the polynomials' own `IBig`s, scattered over the heap, the cache
-/// misses were most of the evaluation's time.)
-#[derive(Clone, Debug)]
-pub(crate) struct PackedPolys {
-    words: Vec<u64>,
-    /// Per term, its length in words, negated for a negative numerator.
-    terms: Vec<i32>,
-    /// Per polynomial, its number of terms and its denominator.
-    polys: Vec<(usize, UBig)>,
-}
-
-impl PackedPolys {
-    /// Pack `polynomials`, in this order.
-    pub(crate) fn new<'a>(polynomials: impl Iterator<Item = &'a AlphaPoly>) -> Self {
-        let mut packed = PackedPolys {
-            words: Vec::new(),
-            terms: Vec::new(),
-            polys: Vec::new(),
-        };
-        for p in polynomials {
-            for n in &p.numerators {
-                let (sign, words) = n.as_sign_words();
-                let len = i32::try_from(words.len()).expect("a numerator of < 2^31 words");
-                packed.words.extend_from_slice(words);
-                packed.terms.push(if sign == dashu::base::Sign::Negative {
-                    -len
-                } else {
-                    len
-                });
-            }
-            packed
-                .polys
-                .push((p.numerators.len(), p.denominator.clone()));
-        }
-        packed
-    }
-
-    /// Each polynomial's value at the alpha of `powers`, the nearest `T` to the exact value:
-    /// the same as [`AlphaPoly::value`] of each.
-    pub(crate) fn values<T: Scalar>(&self, powers: &AlphaPowers) -> Vec<T> {
-        let mut scratch = Vec::new();
-        let (mut word, mut term) = (0, 0);
-        self.polys
-            .iter()
-            .map(|(count, denominator)| {
-                let terms = &self.terms[term..term + count];
-                let words = &self.words[word..];
-                term += count;
-                let xs = terms.iter().scan(0usize, move |offset, &t| {
-                    let len = t.unsigned_abs() as usize;
-                    let x = &words[*offset..*offset + len];
-                    *offset += len;
-                    Some((t < 0, x))
-                });
-                word += terms
-                    .iter()
-                    .map(|t| t.unsigned_abs() as usize)
-                    .sum::<usize>();
-                let top = count.saturating_sub(1);
-                let sum = dot_words(xs, powers.weights(top), &mut scratch);
-                T::from_ratio(sum, denominator * (&powers.den_powers[top]).unsigned_abs())
-            })
-            .collect()
-    }
-}
-
-/// `x = n / d` rounded to the nearest `f64`, `hi`, and `x - hi` rounded to the nearest `f64`,
-/// from one division: the quotient `q = floor(|n| 2^s / d)` of 121 or 122 bits (a `u128`) and
-/// whether the remainder is zero. A value is rounded from an integer `T` of at least 55 bits
-/// whose lowest bit is set when anything below it is not zero (the "sticky" bit: `T` then lies
-/// strictly between two neighbours that round alike). `None` where that does not hold
-/// (`x - hi` far below `2^-53 x`) or the exponents leave the normal range: the caller rounds
-/// the fraction itself.
-fn nearest_pair(n: &IBig, d: &UBig) -> Option<(f64, f64)> {
-    use dashu::base::{BitTest, DivRem, Sign};
-    if *n == IBig::ZERO {
-        return Some((0.0, 0.0));
-    }
-    let (sign, a) = (n.sign(), n.unsigned_abs());
-    let s = 121 + d.bit_len() as i64 - a.bit_len() as i64;
-    let (q, r) = if s >= 0 {
-        (a << s as usize).div_rem(d)
-    } else {
-        a.div_rem(d << (-s) as usize)
-    };
-    let q = u128::try_from(q).ok()?;
-    let inexact = r != UBig::ZERO;
-    // hi: the top 66 bits of q with the sticky bit
-    let k = 128 - q.leading_zeros() as i64 - 66;
-    let t = (q >> k) | u128::from(q & ((1u128 << k) - 1) != 0 || inexact);
-    let rounded = t as f64;
-    // x - hi = (q - H + r / d) 2^-s, H = rounded 2^k (an integer)
-    let low = q as i128 - ((rounded as u128) << k) as i128;
-    let t_low = 2 * low + i128::from(inexact);
-    if t_low != 0 && t_low.unsigned_abs() < 1 << 54 {
-        return None;
-    }
-    // 2^e from its bits (|e| < 900: a normal number), as `2f64.powi(e)` gives it exactly
-    let scale =
-        |x: f64, e: i64| (e.abs() < 900).then(|| x * f64::from_bits(((e + 1023) as u64) << 52));
-    let hi = scale(rounded, k - s)?;
-    let lo = scale(t_low as f64, -s - 1)?;
-    if !hi.is_normal() || (lo != 0.0 && !lo.is_normal()) {
-        return None;
-    }
-    Some(match sign {
-        Sign::Positive => (hi, lo),
-        Sign::Negative => (-hi, -lo),
-    })
-}
-
-/// [`nearest_pair`] by `dashu`'s rounding: the fraction to `f64`, then the remainder (`hi` again
-/// where `hi` is not finite).
-fn nearest_pair_by_dashu(numerator: IBig, denominator: UBig) -> (f64, f64) {
-    let x = Relaxed::from_parts(numerator, denominator);
-    let hi = x.to_f64().value();
-    let rest = match Relaxed::try_from(hi) {
-        Ok(h) => (x - h).to_f64().value(),
-        Err(_) => hi,
-    };
-    (hi, rest)
-}
-
-/// The number types the moment equations are evaluated in: exact rationals (the linear scheme
-/// at rational alpha), `f64` (Newton's method) and double-double `fx128` (refinement).
-pub trait Scalar:
-    Clone
-    + Send
-    + PartialEq
-    + std::fmt::Debug
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + Neg<Output = Self>
-{
-    /// Zero.
-    fn zero() -> Self;
-    /// Whether values may be made on any thread (false for a type whose precision is set per
-    /// thread, as the binary width of the solves in more than 106 bits).
-    const ANY_THREAD: bool = true;
-    /// The nearest value of an exact rational.
-    fn from_rational(x: &RBig) -> Self;
-    /// The nearest value of `numerator / denominator` (not necessarily in lowest terms).
-    fn from_ratio(numerator: IBig, denominator: UBig) -> Self {
-        Self::from_rational(&RBig::from_parts(numerator, denominator))
-    }
-    /// The nearest `f64`.
-    fn to_f64(&self) -> f64;
-    /// `|x|` as `f64`, for choosing pivots.
-    fn magnitude(&self) -> f64 {
-        self.to_f64().abs()
-    }
-    /// The matrix-vector product `m a`, each row's products summed from zero, left to right.
-    fn mat_vec(m: &[Vec<Self>], a: &[Self]) -> Vec<Self> {
-        m.iter()
-            .map(|row| {
-                row.iter()
-                    .zip(a)
-                    .fold(Self::zero(), |acc, (x, y)| acc + x.clone() * y.clone())
-            })
-            .collect()
-    }
-    /// `x_k <- x_k - f p_k` for each `k` (a row operation of elimination).
-    fn sub_scaled(x: &mut [Self], f: &Self, p: &[Self]) {
-        for (x, p) in x.iter_mut().zip(p) {
-            *x = x.clone() - f.clone() * p.clone();
-        }
-    }
-}
-
-impl Scalar for f64 {
-    fn zero() -> Self {
-        0.0
-    }
-    fn from_rational(x: &RBig) -> Self {
-        x.to_f64().value()
-    }
-    fn from_ratio(numerator: IBig, denominator: UBig) -> Self {
-        Relaxed::from_parts(numerator, denominator).to_f64().value()
-    }
-    fn to_f64(&self) -> f64 {
-        *self
-    }
-}
-
-impl Scalar for faer::fx128 {
-    fn zero() -> Self {
-        faer::fx128::ZERO
-    }
-    fn from_rational(x: &RBig) -> Self {
-        crate::numeric::real::from_rational(x)
-    }
-    fn from_ratio(numerator: IBig, denominator: UBig) -> Self {
-        // the leading part is the value rounded to f64, the trailing part the remainder
-        // `(numerator - hi denominator) / denominator` rounded: as `from_rational`, without a gcd
-        let (hi, rest) = nearest_pair(&numerator, &denominator)
-            .unwrap_or_else(|| nearest_pair_by_dashu(numerator, denominator));
-        <faer::fx128 as Real>::from_f64(hi) + <faer::fx128 as Real>::from_f64(rest)
-    }
-    fn to_f64(&self) -> f64 {
-        self.0 + self.1
-    }
-    fn mat_vec(m: &[Vec<Self>], a: &[Self]) -> Vec<Self> {
-        crate::numeric::double_double::mat_vec(m, a)
-    }
-    fn sub_scaled(x: &mut [Self], f: &Self, p: &[Self]) {
-        crate::numeric::double_double::sub_scaled(x, f, p)
-    }
-}
-
-impl Scalar for RBig {
-    fn zero() -> Self {
-        RBig::ZERO
-    }
-    fn from_rational(x: &RBig) -> Self {
-        x.clone()
-    }
-    fn to_f64(&self) -> f64 {
-        RBig::to_f64(self).value()
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -524,70 +247,6 @@ mod tests {
                 numerators: n(&[1, -3, 5]),
                 denominator: 4u8.into()
             }
-        );
-    }
-
-    /// The one-division rounding of a fraction to `(hi, lo)` is dashu's rounding of the
-    /// fraction and of its remainder, or declines: on fractions of 1 to 1500 bits, values exactly
-    /// halfway between two doubles (in `hi` and in `lo`), exact doubles, and a remainder far
-    /// below `2^-53 hi`.
-    #[test]
-    fn one_division_rounds_as_dashu() {
-        let two = |k: usize| IBig::from(2u8).pow(k);
-        let mut cases: Vec<(IBig, UBig)> = vec![
-            (two(53) + IBig::ONE, UBig::from(2u8).pow(53)), // 1 + 2^-53: a tie in hi
-            (two(53) + IBig::from(3u8), UBig::from(2u8).pow(53)), // a tie the other way
-            // 1 + 2^-53 + 2^-200 / 3: a tie in the quotient's bits, broken by the remainder
-            (
-                (two(53) + IBig::ONE) * two(147) * 3 + IBig::ONE,
-                UBig::from(3u8) * UBig::from(2u8).pow(200),
-            ),
-            // 1 + 2^-60 + 2^-113: lo halfway between 2^-60 and its upper neighbour
-            (two(113) + two(53) + IBig::ONE, UBig::from(2u8).pow(113)),
-            (IBig::from(-7), UBig::from(8u8)), // exact
-            (two(200) + IBig::ONE, UBig::from(3u8)),
-        ];
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut word = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
-        for bits in [1usize, 40, 64, 130, 500, 1500] {
-            for _ in 0..200 {
-                let sign = if word() % 2 == 0 { 1 } else { -1 };
-                let d_bits = bits / 2 + word() as usize % 90;
-                let mut big = |len: usize| -> UBig {
-                    let len = len.max(1);
-                    let words: Vec<u64> = (0..len.div_ceil(64)).map(|_| word()).collect();
-                    UBig::from_words(&words) >> (words.len() * 64 - len)
-                };
-                let n = IBig::from(big(bits)) * sign;
-                let d = big(d_bits) + UBig::ONE;
-                cases.push((n, d));
-            }
-        }
-        let mut declined = 0;
-        for (n, d) in &cases {
-            match nearest_pair(n, d) {
-                Some(pair) => assert_eq!(
-                    pair,
-                    nearest_pair_by_dashu(n.clone(), d.clone()),
-                    "{n} / {d}"
-                ),
-                None => declined += 1,
-            }
-        }
-        assert!(
-            declined < cases.len() / 50,
-            "{declined} of {} declined",
-            cases.len()
-        );
-        // the remainder of 1 + 2^-200 is far below 2^-53: declined, not misrounded
-        assert_eq!(
-            nearest_pair(&(two(200) + IBig::ONE), &UBig::from(2u8).pow(200)),
-            None
         );
     }
 
@@ -636,39 +295,6 @@ mod tests {
             {
                 let reference = crate::numeric::real::from_rational::<faer::fx128>(c);
                 assert_eq!((dd.0, dd.1), (reference.0, reference.1));
-            }
-        }
-    }
-
-    /// Packed, the polynomials evaluate to the same values as each alone: multi-word and
-    /// single-word numerators of both signs, a constant, the zero polynomial, in one buffer.
-    #[test]
-    fn packed_values_are_each_polynomials_value() {
-        let long: Vec<RBig> = (0..=24)
-            .map(|n| {
-                let sign = if n % 3 == 0 { -1 } else { 1 };
-                RBig::from(IBig::from(sign) * IBig::from(10u8).pow(5 * n + 1)) / RBig::from(7 + n)
-            })
-            .collect();
-        let polynomials = [
-            AlphaPoly::from_coefficients(&long),
-            AlphaPoly::from_coefficients(&[]),
-            AlphaPoly::from_coefficients(&[r(-5, 9), r(2, 7), r(0, 1), r(-1, 3)]),
-            AlphaPoly::from_coefficients(&[r(1, 3)]),
-        ];
-        let packed = PackedPolys::new(polynomials.iter());
-        for alpha in [r(37, 100), r(999, 1000), r(0, 1), r(1, 1)] {
-            let powers = AlphaPowers::new(&alpha, 24);
-            let exact: Vec<RBig> = packed.values(&powers);
-            let expected: Vec<RBig> = polynomials.iter().map(|p| p.eval(&powers)).collect();
-            assert_eq!(exact, expected, "alpha = {alpha}");
-            let rounded: Vec<faer::fx128> = packed.values(&powers);
-            for (dd, p) in rounded.iter().zip(&polynomials) {
-                let reference: faer::fx128 = p.value(&powers);
-                assert_eq!(
-                    (dd.0.to_bits(), dd.1.to_bits()),
-                    (reference.0.to_bits(), reference.1.to_bits())
-                );
             }
         }
     }
