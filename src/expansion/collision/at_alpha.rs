@@ -27,28 +27,59 @@ pub struct CollisionMoments<T> {
     pub frequency: Vec<Vec<T>>,
 }
 
-/// Every entry's coefficients in double-double, packed for Horner's rule per moment (`entries[q-1]`
-/// as in [`CollisionTensor`]).
+/// One value per matrix of the tensor (`entries[q-1]` as in [`CollisionTensor`], the cooling
+/// rate's, the collision frequency's), each made from that matrix's entries once: the packed
+/// coefficients of Horner's rule ([`RoundedMatrix`]) or of the exact evaluation
+/// ([`ExactMatrix`]).
 #[derive(Clone, Debug)]
-pub(super) struct RoundedEntries {
-    entries: Vec<RoundedMatrix>,
-    cooling: RoundedMatrix,
-    frequency: RoundedMatrix,
+pub(super) struct PerMatrix<M> {
+    entries: Vec<M>,
+    cooling: M,
+    frequency: M,
 }
 
-/// Every entry's numerators packed for the exact evaluation per moment (`entries[q-1]` as in
-/// [`CollisionTensor`]).
-#[derive(Clone, Debug)]
-pub(super) struct ExactEntries {
-    entries: Vec<ExactMatrix>,
-    cooling: ExactMatrix,
-    frequency: ExactMatrix,
+impl<M: Sync> PerMatrix<M> {
+    /// The collision moments whose every matrix is `value` of its own (the moments in
+    /// parallel when `parallel`).
+    fn moments<T: Send>(
+        &self,
+        tensor: &CollisionTensor,
+        parallel: bool,
+        value: impl Fn(&M) -> Vec<Vec<T>> + Sync,
+    ) -> CollisionMoments<T> {
+        CollisionMoments {
+            truncation: tensor.truncation,
+            scope: tensor.scope,
+            mu: if parallel {
+                self.entries.par_iter().map(&value).collect()
+            } else {
+                self.entries.iter().map(&value).collect()
+            },
+            cooling: value(&self.cooling),
+            frequency: value(&self.frequency),
+        }
+    }
+}
+
+impl CollisionTensor {
+    /// [`PerMatrix`] of `make` (the moments in parallel).
+    fn per_matrix<M: Send>(
+        &self,
+        make: impl Fn(usize, &[Option<AlphaPoly>]) -> M + Sync,
+    ) -> PerMatrix<M> {
+        let n = self.truncation.unknowns() + 1;
+        PerMatrix {
+            entries: self.entries.par_iter().map(|row| make(n, row)).collect(),
+            cooling: make(n, &self.cooling),
+            frequency: make(n, &self.frequency),
+        }
+    }
 }
 
 /// The built entries of one symmetric matrix (upper triangle, row-major positions) and their
 /// polynomials' numerators in one buffer.
 #[derive(Clone, Debug)]
-struct ExactMatrix {
+pub(super) struct ExactMatrix {
     positions: Vec<usize>,
     polynomials: PackedPolys,
 }
@@ -103,7 +134,7 @@ fn symmetric<T: Scalar>(
 /// polynomials, and the polynomials of the coefficients' magnitudes with each one's degree (for
 /// the bound on Horner's error).
 #[derive(Clone, Debug)]
-struct RoundedMatrix {
+pub(super) struct RoundedMatrix {
     positions: Vec<usize>,
     polynomials: Packed,
     magnitudes: Packed,
@@ -165,34 +196,10 @@ impl CollisionTensor {
     pub fn at<T: Scalar>(&self, alpha: &Restitution) -> CollisionMoments<T> {
         let powers = AlphaPowers::new(alpha.value(), self.max_degree());
         let n = self.truncation.unknowns() + 1;
-        let exact = self.exact();
-        CollisionMoments {
-            truncation: self.truncation,
-            scope: self.scope,
-            // the moments p = 2q are independent: one task each (rayon), unless the type's
-            // precision is set per thread
-            mu: if T::ANY_THREAD {
-                exact.entries.par_iter().map(|m| m.at(n, &powers)).collect()
-            } else {
-                exact.entries.iter().map(|m| m.at(n, &powers)).collect()
-            },
-            cooling: exact.cooling.at(n, &powers),
-            frequency: exact.frequency.at(n, &powers),
-        }
-    }
-
-    /// The numerators packed for the exact evaluation (on first use).
-    fn exact(&self) -> &ExactEntries {
-        let n = self.truncation.unknowns() + 1;
-        self.exact.get_or_init(|| ExactEntries {
-            entries: self
-                .entries
-                .par_iter()
-                .map(|row| ExactMatrix::new(n, row))
-                .collect(),
-            cooling: ExactMatrix::new(n, &self.cooling),
-            frequency: ExactMatrix::new(n, &self.frequency),
-        })
+        let exact = self.exact.get_or_init(|| self.per_matrix(ExactMatrix::new));
+        // the moments p = 2q are independent: one task each (rayon), unless the type's
+        // precision is set per thread
+        exact.moments(self, T::ANY_THREAD, |m| m.at(n, &powers))
     }
 
     /// The tensor at one alpha in double-double, by Horner's rule on coefficients converted
@@ -220,35 +227,16 @@ impl CollisionTensor {
         alpha: &Restitution,
     ) -> (CollisionMoments<fx128>, CollisionMoments<f64>) {
         let values = self.at_double_double(alpha);
-        let rounded = self.rounded();
         let n = self.truncation.unknowns() + 1;
         let x: fx128 = crate::numeric::real::from_rational(alpha.value());
-        let errors = CollisionMoments {
-            truncation: self.truncation,
-            scope: self.scope,
-            mu: rounded
-                .entries
-                .par_iter()
-                .map(|row| row.errors(n, x))
-                .collect(),
-            cooling: rounded.cooling.errors(n, x),
-            frequency: rounded.frequency.errors(n, x),
-        };
+        let errors = self.rounded().moments(self, true, |m| m.errors(n, x));
         (values, errors)
     }
 
     /// The coefficients in double-double, packed (converted on first use).
-    fn rounded(&self) -> &RoundedEntries {
-        let n = self.truncation.unknowns() + 1;
-        self.rounded.get_or_init(|| RoundedEntries {
-            entries: self
-                .entries
-                .par_iter()
-                .map(|row| RoundedMatrix::new(n, row))
-                .collect(),
-            cooling: RoundedMatrix::new(n, &self.cooling),
-            frequency: RoundedMatrix::new(n, &self.frequency),
-        })
+    fn rounded(&self) -> &PerMatrix<RoundedMatrix> {
+        self.rounded
+            .get_or_init(|| self.per_matrix(RoundedMatrix::new))
     }
 
     fn horner<T: Scalar>(
@@ -257,19 +245,8 @@ impl CollisionTensor {
         out: impl Fn(fx128) -> T + Sync,
     ) -> CollisionMoments<T> {
         let n = self.truncation.unknowns() + 1;
-        let rounded = self.rounded();
         let x: fx128 = crate::numeric::real::from_rational(alpha.value());
-        CollisionMoments {
-            truncation: self.truncation,
-            scope: self.scope,
-            mu: rounded
-                .entries
-                .par_iter()
-                .map(|row| row.at(n, x, &out))
-                .collect(),
-            cooling: rounded.cooling.at(n, x, &out),
-            frequency: rounded.frequency.at(n, x, &out),
-        }
+        self.rounded().moments(self, true, |m| m.at(n, x, &out))
     }
 }
 

@@ -56,7 +56,7 @@ use crate::numeric::pochhammer::factorial;
 use crate::numeric::poly::AlphaPoly;
 use crate::params::{Dimension, Truncation};
 pub use at_alpha::CollisionMoments;
-use at_alpha::{ExactEntries, RoundedEntries};
+use at_alpha::{ExactMatrix, PerMatrix, RoundedMatrix};
 use dashu::base::UnsignedAbs;
 use dashu::integer::IBig;
 use dashu::rational::RBig;
@@ -89,9 +89,9 @@ pub struct CollisionTensor {
     frequency: Vec<Option<AlphaPoly>>,
     /// The entries' coefficients in double-double, converted on first use by
     /// [`CollisionTensor::at_double_double`].
-    rounded: std::sync::OnceLock<RoundedEntries>,
+    rounded: std::sync::OnceLock<PerMatrix<RoundedMatrix>>,
     /// The entries' numerators packed for [`CollisionTensor::at`], on first use.
-    exact: std::sync::OnceLock<ExactEntries>,
+    exact: std::sync::OnceLock<PerMatrix<ExactMatrix>>,
 }
 
 /// Which Sonine rows and columns a scope needs, and the scaled Sonine coefficients.
