@@ -1,14 +1,13 @@
 //! Continuation in alpha along the physical branch of the nonlinear equations, from
-//! `alpha = 1` down, and the row of each requested alpha.
+//! `alpha = 1` down, and each requested alpha solved from the branch point above it (its
+//! printed row is finished in `row`).
 
 use super::assess::{distance, norm};
+use super::branch::{Branch, double_double_sign};
 use super::*;
 use crate::error::{Result, SolveError};
-use crate::expansion::collision::{CollisionMoments, CollisionTensor};
-use crate::expansion::derived::Derived;
-use crate::expansion::equations::{MomentEquations, RightHandSides, Scheme, State};
-use crate::numeric::dense::Lu;
-use crate::numeric::wide::{self, Wide};
+use crate::expansion::collision::CollisionTensor;
+use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::params::{Restitution, to_f64};
 use dashu::rational::RBig;
 use faer::fx128;
@@ -38,179 +37,6 @@ impl Default for Continuation {
             max_iters: 40,
             precision: Precision::Double,
         }
-    }
-}
-
-impl Continuation {
-    /// The row for a converged `x` at `alpha`: taken on by `f64` Newton to its residual's
-    /// rounding floor (the continuation's tolerance, 1e-13, left ill-conditioned rows up to five
-    /// digits short of what `f64` holds: d = 2 HCS, N = 3, alpha = 0.99 had 8.9 digits, now
-    /// 14.1), then assessed (and, in double-double or where the adaptive precision asks for it,
-    /// refined) in double-double on the tensor evaluated by Horner with a bound on each entry's
-    /// error, or, where that bound would cost the row more than [`HORNER_COST_DIGITS`] digits,
-    /// on the exact tensor (near alpha = 1, where the entries' polynomials cancel). A row whose
-    /// largest error bar exceeds a tenth of the size of the solution, `max(max_k |a_k|, 1e-4 (1
-    /// - alpha))`, is [`Status::Unresolved`], without coefficients: judged on absolute errors
-    /// against the size of the solution, so that a coefficient crossing zero (`a_2` near
-    /// `1/sqrt 2`) is printed.
-    fn finish(
-        &self,
-        branch: &Branch,
-        alpha: &Restitution,
-        x: &[f64],
-        iterations: u64,
-    ) -> Result<Solution> {
-        // the tensor by double-double Horner with a bound on each entry's error: its leading
-        // parts the f64 equations, and the check in double-double where that bound costs the
-        // assessment no digits ([`HORNER_COST_DIGITS`]); elsewhere the exact evaluation
-        let (horner, bounds) = branch.tensor.at_double_double_bounded(alpha);
-        let equations = MomentEquations::assemble(
-            leading_parts(&horner),
-            &branch.f64_sides,
-            Scheme::Nonlinear,
-        )?;
-        let approximate =
-            MomentEquations::assemble(horner, &branch.double_double_sides, Scheme::Nonlinear)?;
-        let entry_errors = MomentEquations::assemble(bounds, &branch.f64_sides, Scheme::Nonlinear)?;
-        let exact = std::cell::OnceCell::new();
-        let checked = || -> Result<&MomentEquations<fx128>> {
-            if let Some(checked) = exact.get() {
-                return Ok(checked);
-            }
-            let checked = MomentEquations::assemble(
-                branch.tensor.at::<fx128>(alpha),
-                &branch.double_double_sides,
-                Scheme::Nonlinear,
-            )?;
-            Ok(exact.get_or_init(|| checked))
-        };
-        // the continuation's tolerance is the branch's; a printed row is taken on to the
-        // rounding floor of the f64 residual (Newton until a step no longer halves it)
-        let polished = newton_to_floor(&equations, x.to_vec(), 0.0, 1e-11, self.max_iters);
-        let (x, iterations) = match polished.failure {
-            None => (polished.x.as_slice(), iterations + polished.iterations),
-            Some(_) => (x, iterations),
-        };
-        let at = |bits: usize| match bits {
-            53 | 106 => {
-                let refine = bits == 106;
-                let row = assess(&approximate, alpha, x, 106, refine, Some(&entry_errors))?;
-                if row.entry_cost <= HORNER_COST_DIGITS {
-                    Ok(row)
-                } else {
-                    assess(checked()?, alpha, x, 106, refine, None)
-                }
-            }
-            _ => wide::at_width(bits, || {
-                let wide = MomentEquations::<Wide>::assemble(
-                    branch.tensor.at(alpha),
-                    &branch.sides.to(),
-                    Scheme::Nonlinear,
-                )?;
-                assess(&wide, alpha, x, bits, true, None)
-            }),
-        };
-        let (assessed, bits) = match self.precision.bits() {
-            Some(bits) => (at(bits)?, bits),
-            None => adaptive(at)?,
-        };
-        let solution = Solution {
-            alpha: alpha.clone(),
-            status: Status::Converged,
-            derived: Some(Derived::of(
-                &equations,
-                &assessed.x,
-                branch.tensor.dim(),
-                alpha,
-            )),
-            residual: Some(max_norm(&equations.residual(&assessed.x))),
-            coefficients: Some(assessed.x),
-            rational: None,
-            iterations: iterations + assessed.iterations,
-            errors: Some(assessed.errors),
-            digits: Some(assessed.digits),
-            bits: Some(bits),
-        };
-        Ok(unresolved(&solution, alpha).unwrap_or(solution))
-    }
-}
-
-/// The tensor and the right-hand sides of one continuation, shared by all its steps (the
-/// sides exact, and converted once to each arithmetic of the steps and rows).
-pub(super) struct Branch<'a> {
-    tensor: &'a CollisionTensor,
-    sides: RightHandSides,
-    f64_sides: RightHandSides<f64>,
-    double_double_sides: RightHandSides<fx128>,
-}
-
-impl<'a> Branch<'a> {
-    fn new(tensor: &'a CollisionTensor, state: State) -> Self {
-        let sides = RightHandSides::new(tensor.dim(), tensor.truncation(), state);
-        Branch {
-            tensor,
-            f64_sides: sides.to(),
-            double_double_sides: sides.to(),
-            sides,
-        }
-    }
-
-    /// The `f64` equations at an intermediate alpha ([`CollisionTensor::at_rounded`]).
-    fn equations(&self, alpha: &Restitution) -> Result<MomentEquations<f64>> {
-        MomentEquations::assemble(
-            self.tensor.at_rounded(alpha),
-            &self.f64_sides,
-            Scheme::Nonlinear,
-        )
-    }
-
-    /// The double-double equations at an intermediate alpha
-    /// ([`CollisionTensor::at_double_double`]).
-    fn double_double(&self, alpha: &Restitution) -> Result<MomentEquations<fx128>> {
-        MomentEquations::assemble(
-            self.tensor.at_double_double(alpha),
-            &self.double_double_sides,
-            Scheme::Nonlinear,
-        )
-    }
-
-    /// The sign of the Jacobian's determinant at `x` (0 if singular): from the `f64` LU, or,
-    /// where its pivots span more than [`F64_SIGN_PIVOTS`] (the sign is then rounding), from
-    /// the double-double one.
-    fn determinant_sign(
-        &self,
-        equations: &MomentEquations<f64>,
-        alpha: &Restitution,
-        x: &[f64],
-    ) -> Result<f64> {
-        match Lu::factor(equations.jacobian(x)) {
-            Some(lu) if lu.pivot_ratio() > F64_SIGN_PIVOTS => Ok(lu.determinant_sign()),
-            _ => Ok(double_double_sign(&self.double_double(alpha)?, x).unwrap_or(0.0)),
-        }
-    }
-}
-
-/// The digits a printed row's assessment may lose to the bound on double-double Horner's
-/// error before the tensor is evaluated exactly there instead.
-pub(super) const HORNER_COST_DIGITS: f64 = 0.05;
-
-/// The smallest ratio of `f64` LU pivots at which the determinant's sign is taken from them.
-pub(super) const F64_SIGN_PIVOTS: f64 = 1e-8;
-
-/// The `f64` moments whose entries are the leading parts of double-double moments converted
-/// from exact rationals (the correctly rounded entries).
-pub(super) fn leading_parts(moments: &CollisionMoments<fx128>) -> CollisionMoments<f64> {
-    let lead = |m: &Vec<Vec<fx128>>| -> Vec<Vec<f64>> {
-        m.iter()
-            .map(|row| row.iter().map(|v| v.0).collect())
-            .collect()
-    };
-    CollisionMoments {
-        truncation: moments.truncation,
-        scope: moments.scope,
-        mu: moments.mu.iter().map(lead).collect(),
-        cooling: lead(&moments.cooling),
-        frequency: lead(&moments.frequency),
     }
 }
 
@@ -531,12 +357,6 @@ pub(super) const STALL_RESIDUAL: f64 = 1e-8;
 /// How far (relative) [`double_double_newton`] may move from its start: about the secant
 /// predictor's error at the largest step, far below the distance to any other root.
 pub(super) const DOUBLE_DOUBLE_NEWTON_REACH: f64 = 1e-3;
-
-/// The sign of the Jacobian's determinant at `x` in double-double (`None` if singular).
-pub(super) fn double_double_sign(equations: &MomentEquations<fx128>, x: &[f64]) -> Option<f64> {
-    let x: Vec<fx128> = x.iter().map(|v| fx128::from_f64(*v)).collect();
-    Lu::factor(equations.jacobian(&x)).map(|lu| lu.determinant_sign())
-}
 
 /// Correct digits at which [`double_double_newton`] counts as converged.
 pub(super) const DOUBLE_DOUBLE_NEWTON_DIGITS: f64 = 8.0;

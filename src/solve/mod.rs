@@ -25,12 +25,14 @@ use crate::params::{Dimension, Restitution, Truncation};
 use faer::fx128;
 
 mod assess;
+mod branch;
 mod continuation;
 pub mod fold;
 mod moments;
 mod newton;
 mod precision;
 pub mod roots;
+mod row;
 mod solution;
 pub mod verdict;
 
