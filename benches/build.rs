@@ -103,12 +103,22 @@ fn dsmc(c: &mut Criterion) {
     let heated = sonine::dsmc::DsmcSetup {
         state: State::Heated,
         alpha: Restitution::parse("0.5").unwrap(),
-        ..setup
+        ..setup.clone()
     };
     assert_eq!(heated.effective_relaxation(), 27);
     group.throughput(criterion::Throughput::Elements(67 * 5000));
     group.bench_function("d3_heated_alpha_0.5_one_core_335k_collisions", |b| {
         b.iter(|| heated.run().unwrap())
+    });
+    // beyond the last-level cache (32 MB of records): 10^6 particles x 40 collisions per
+    // particle plus 1 of relaxation, 41 sweeps of 5 x 10^5 collisions
+    let large = sonine::dsmc::DsmcSetup {
+        particles: 1_000_000,
+        ..setup
+    };
+    group.throughput(criterion::Throughput::Elements(41 * 500_000));
+    group.bench_function("d3_one_core_1e6_particles_20.5M_collisions", |b| {
+        b.iter(|| large.run().unwrap())
     });
     group.finish();
 }
