@@ -141,14 +141,6 @@ impl Continuation {
         state: State,
         alphas: &[Restitution],
     ) -> Result<Vec<Solution>> {
-        let mut order: Vec<usize> = (0..alphas.len()).collect();
-        order.sort_by(|&i, &j| alphas[j].cmp(&alphas[i]));
-        // each requested alpha's point on the branch, or why there is none; the rows are
-        // finished (polished, refined, assessed) afterwards, in parallel: each depends on its
-        // point alone
-        let mut out: Vec<Option<std::result::Result<(Vec<f64>, u64), Status>>> =
-            vec![None; alphas.len()];
-
         let branch = Branch::new(tensor, state);
         let unknowns = tensor.truncation().unknowns();
         let elastic = branch.equations(&Restitution::elastic())?;
@@ -170,82 +162,114 @@ impl Continuation {
                 })
                 .collect();
         }
-        // the last three branch points, newest last
+        // the branch points, from alpha = 1 down to the lowest alpha asked for, or to where
+        // the branch is lost (and whether it ends in a located fold)
         let mut points = vec![BranchPoint {
             alpha: RBig::ONE,
             det_sign,
             x: origin,
             iterations: 0,
         }];
-        // where the branch ends, and whether it ends in a located fold
         let mut lost: Option<Status> = None;
         let mut step = self.max_step.clone();
-
-        for &index in &order {
-            let target = &alphas[index];
-            // the branch followed to at or below the target
-            while lost.is_none() && &points[points.len() - 1].alpha > target.value() {
-                let current = &points[points.len() - 1];
-                let h = if current.alpha < step {
-                    current.alpha.clone()
-                } else {
-                    step.clone()
-                };
-                let next = &current.alpha - &h;
-                let previous = points.len().checked_sub(2).map(|k| &points[k]);
-                match self.step(&branch, current, previous, &next)? {
-                    Step::Accepted(point) => {
-                        points.push(point);
-                        if points.len() > 3 {
-                            points.remove(0);
-                        }
-                        if h == step && step < self.max_step {
-                            step = &step * RBig::from(2);
-                        }
+        let lowest = alphas.iter().map(Restitution::value).min();
+        while let Some(lowest) = lowest {
+            let current = &points[points.len() - 1];
+            if lost.is_some() || &current.alpha <= lowest {
+                break;
+            }
+            let h = if current.alpha < step {
+                current.alpha.clone()
+            } else {
+                step.clone()
+            };
+            let next = &current.alpha - &h;
+            let previous = points.len().checked_sub(2).map(|k| &points[k]);
+            match self.step(&branch, current, previous, &next)? {
+                Step::Accepted(point) => {
+                    points.push(point);
+                    if h == step && step < self.max_step {
+                        step = &step * RBig::from(2);
                     }
-                    Step::Rejected(why) => {
-                        step = &h / RBig::from(2);
-                        if step < self.min_step {
-                            lost = Some(self.branch_end(tensor, state, current, &why)?);
-                        }
+                }
+                Step::Rejected(why) => {
+                    step = &h / RBig::from(2);
+                    if step < self.min_step {
+                        lost = Some(self.branch_end(tensor, state, current, &why)?);
                     }
                 }
             }
-            let newest = points.len() - 1;
-            let (above, solved) = match &lost {
-                // the branch exists down to its fold: the alphas between the last point
-                // followed and the fold are solved from that point
-                Some(Status::BranchLost { at }) if target.to_f64() >= *at => (newest, None),
-                Some(status) => (newest, Some(Err(beyond_reach(status, target)))),
-                None if &points[newest].alpha == target.value() => (
-                    newest,
-                    Some(Ok((points[newest].x.clone(), points[newest].iterations))),
-                ),
-                None => (newest - 1, None),
-            };
-            let solved = match solved {
-                Some(solved) => solved,
-                None => {
-                    let before = above.checked_sub(1).map(|k| &points[k]);
-                    self.solve_from(&branch, &points[above], before, target)?
-                        .map_err(|reason| match &lost {
-                            Some(status) => beyond_reach(status, target),
-                            None => Status::NotConverged { reason },
-                        })
-                }
-            };
-            out[index] = Some(solved);
         }
-        let rows: Vec<Result<Solution>> = out
-            .into_par_iter()
-            .zip(alphas)
-            .map(|(solved, target)| match solved {
-                Some(Ok((x, iterations))) => self.finish(&branch, target, &x, iterations),
-                Some(Err(status)) => Ok(Solution::failed(target, status, 0)),
-                None => Err(SolveError::Numerical("continuation skipped a point".into()).into()),
-            })
+        // each requested alpha solved from the branch point just above it and its row
+        // finished (polished, refined, assessed), in parallel: each depends on its branch
+        // points alone
+        let rows: Vec<Result<Solution>> = alphas
+            .par_iter()
+            .map(|target| self.row_from(&branch, &points, lost.as_ref(), target))
             .collect();
-        rows.into_iter().collect()
+        // the first failure in the order the alphas lie on the branch, from alpha = 1 down
+        let mut order: Vec<usize> = (0..alphas.len()).collect();
+        order.sort_by(|&i, &j| alphas[j].cmp(&alphas[i]));
+        let mut rows: Vec<Option<Result<Solution>>> = rows.into_iter().map(Some).collect();
+        if let Some(&first) = order.iter().find(|&&i| matches!(rows[i], Some(Err(_)))) {
+            if let Some(Err(error)) = rows[first].take() {
+                return Err(error);
+            }
+        }
+        rows.into_iter()
+            .map(|row| {
+                row.unwrap_or_else(|| {
+                    Err(SolveError::Numerical("continuation skipped a point".into()).into())
+                })
+            })
+            .collect()
+    }
+
+    /// The row at `target` from the branch `points` (from alpha = 1 down; `lost`: where and
+    /// how the branch ended above the lowest alpha asked for, if it did): the point itself
+    /// where one lies at `target`, else [`Continuation::solve_from`] the point just above it,
+    /// then [`Continuation::finish`]; below a lost branch the status that says so.
+    fn row_from(
+        &self,
+        branch: &Branch,
+        points: &[BranchPoint],
+        lost: Option<&Status>,
+        target: &Restitution,
+    ) -> Result<Solution> {
+        let newest = points.len() - 1;
+        // the first point at or below the target: the branch reached it before any loss
+        let (above, solved, lost) = match points.iter().position(|p| &p.alpha <= target.value()) {
+            Some(k) if &points[k].alpha == target.value() => (
+                k,
+                Some(Ok((points[k].x.clone(), points[k].iterations))),
+                None,
+            ),
+            Some(k) => (k - 1, None, None),
+            // the branch exists down to its fold: the alphas between the last point followed
+            // and the fold are solved from that point
+            None => match lost {
+                Some(Status::BranchLost { at }) if target.to_f64() >= *at => (newest, None, lost),
+                Some(status) => (newest, Some(Err(beyond_reach(status, target))), lost),
+                None => {
+                    return Err(SolveError::Numerical("continuation skipped a point".into()).into());
+                }
+            },
+        };
+        let solved = match solved {
+            Some(solved) => solved,
+            None => {
+                let before = above.checked_sub(1).map(|k| &points[k]);
+                self.solve_from(branch, &points[above], before, target)?
+                    .map_err(|reason| match lost {
+                        Some(status) => beyond_reach(status, target),
+                        None => Status::NotConverged { reason },
+                    })
+            }
+        };
+        match solved {
+            Ok((x, iterations)) => self.finish(branch, target, &x, iterations),
+            Err(status) => Ok(Solution::failed(target, status, 0)),
+        }
     }
 
     /// The solution at `target` from the branch point `above` it (and the one `before`
