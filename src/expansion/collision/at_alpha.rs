@@ -61,6 +61,18 @@ impl<M: Sync> PerMatrix<M> {
     }
 }
 
+/// The value of `cell`, made by `make` on first use — outside the cell's lock: `make` runs
+/// rayon tasks, and a thread waiting for them takes up other tasks, one of which may ask for the
+/// same cell (the rows of a continuation do), which inside the lock would be a reentrant
+/// initialization, a deadlock. Two threads asking first both make it; one value is kept.
+fn made_once<M>(cell: &std::sync::OnceLock<M>, make: impl FnOnce() -> M) -> &M {
+    if let Some(value) = cell.get() {
+        return value;
+    }
+    let value = make();
+    cell.get_or_init(|| value)
+}
+
 impl CollisionTensor {
     /// [`PerMatrix`] of `make` (the moments in parallel).
     fn per_matrix<M: Send>(
@@ -196,7 +208,7 @@ impl CollisionTensor {
     pub fn at<T: Scalar>(&self, alpha: &Restitution) -> CollisionMoments<T> {
         let powers = AlphaPowers::new(alpha.value(), self.max_degree());
         let n = self.truncation.unknowns() + 1;
-        let exact = self.exact.get_or_init(|| self.per_matrix(ExactMatrix::new));
+        let exact = made_once(&self.exact, || self.per_matrix(ExactMatrix::new));
         // the moments p = 2q are independent: one task each (rayon), unless the type's
         // precision is set per thread
         exact.moments(self, T::ANY_THREAD, |m| m.at(n, &powers))
@@ -235,8 +247,7 @@ impl CollisionTensor {
 
     /// The coefficients in double-double, packed (converted on first use).
     fn rounded(&self) -> &PerMatrix<RoundedMatrix> {
-        self.rounded
-            .get_or_init(|| self.per_matrix(RoundedMatrix::new))
+        made_once(&self.rounded, || self.per_matrix(RoundedMatrix::new))
     }
 
     fn horner<T: Scalar>(
