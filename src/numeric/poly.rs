@@ -24,7 +24,6 @@ pub(crate) use words::PackedPolys;
 use dashu::base::{Gcd, UnsignedAbs};
 use dashu::integer::{IBig, UBig};
 use dashu::rational::RBig;
-use words::dot;
 
 /// `p(alpha) = sum_n numerators[n] alpha^n / denominator`.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -173,10 +172,9 @@ impl AlphaPoly {
 
     /// The exact value as an unreduced fraction.
     fn ratio(&self, powers: &AlphaPowers) -> (IBig, UBig) {
-        let top = self.degree();
-        let sum = dot(&self.numerators, powers.weights(top));
-        let den = &self.denominator * (&powers.den_powers[top]).unsigned_abs();
-        (sum, den)
+        let xs = words::signed_words(&self.numerators);
+        let count = self.numerators.len();
+        words::fraction(xs, count, &self.denominator, powers, &mut Vec::new())
     }
 
     /// Exact quotient by `1 - alpha^2`, or `None` when it does not divide.

@@ -5,13 +5,27 @@ use super::{AlphaPoly, AlphaPowers, Scalar};
 use dashu::base::UnsignedAbs;
 use dashu::integer::{IBig, UBig};
 
-/// `sum_n x_n y_n` exactly (see [`dot_words`]).
-pub(super) fn dot(xs: &[IBig], ys: &[IBig]) -> IBig {
-    let xs = xs.iter().map(|x| {
+/// The value at the alpha `num/den` of `powers` of the polynomial with `count` numerators
+/// `xs` (sign, words) over `denominator`, as an unreduced fraction: `sum_n x_n num^n
+/// den^(D-n) / (denominator den^D)`, `D = count - 1` (0 for the zero polynomial).
+pub(super) fn fraction<'a>(
+    xs: impl Iterator<Item = (bool, &'a [u64])> + Clone,
+    count: usize,
+    denominator: &UBig,
+    powers: &AlphaPowers,
+    scratch: &mut Vec<u64>,
+) -> (IBig, UBig) {
+    let top = count.saturating_sub(1);
+    let sum = dot_words(xs, powers.weights(top), scratch);
+    (sum, denominator * (&powers.den_powers[top]).unsigned_abs())
+}
+
+/// The numerators `xs` as (sign, words) terms.
+pub(super) fn signed_words(xs: &[IBig]) -> impl Iterator<Item = (bool, &[u64])> + Clone {
+    xs.iter().map(|x| {
         let (sign, words) = x.as_sign_words();
         (sign == dashu::base::Sign::Negative, words)
-    });
-    dot_words(xs, ys, &mut Vec::new())
+    })
 }
 
 /// `sum_n x_n y_n` exactly, each `x_n` given by its sign (`true`: negative) and magnitude's
@@ -86,15 +100,10 @@ impl PackedPolys {
             polys: Vec::new(),
         };
         for p in polynomials {
-            for n in &p.numerators {
-                let (sign, words) = n.as_sign_words();
+            for (negative, words) in signed_words(&p.numerators) {
                 let len = i32::try_from(words.len()).expect("a numerator of < 2^31 words");
                 packed.words.extend_from_slice(words);
-                packed.terms.push(if sign == dashu::base::Sign::Negative {
-                    -len
-                } else {
-                    len
-                });
+                packed.terms.push(if negative { -len } else { len });
             }
             packed
                 .polys
@@ -124,9 +133,9 @@ impl PackedPolys {
                     .iter()
                     .map(|t| t.unsigned_abs() as usize)
                     .sum::<usize>();
-                let top = count.saturating_sub(1);
-                let sum = dot_words(xs, powers.weights(top), &mut scratch);
-                T::from_ratio(sum, denominator * (&powers.den_powers[top]).unsigned_abs())
+                let (numerator, denominator) =
+                    fraction(xs, *count, denominator, powers, &mut scratch);
+                T::from_ratio(numerator, denominator)
             })
             .collect()
     }
