@@ -73,29 +73,20 @@ impl<T: Scalar> Lu<T> {
 
     /// `A^{-1} b`.
     pub(crate) fn solve(&self, b: &[T]) -> Vec<T> {
-        let n = b.len();
-        let mut y: Vec<T> = self.permutation.iter().map(|&i| b[i].clone()).collect();
-        for r in 0..n {
-            for c in 0..r {
-                y[r] = y[r].clone() - self.lu[r][c].clone() * y[c].clone();
-            }
-        }
-        for r in (0..n).rev() {
-            for c in r + 1..n {
-                y[r] = y[r].clone() - self.lu[r][c].clone() * y[c].clone();
-            }
-            y[r] = y[r].clone() / self.lu[r][r].clone();
-        }
-        y
+        let rows = self
+            .permutation
+            .iter()
+            .map(|&i| vec![b[i].clone()])
+            .collect();
+        self.substitute(rows).into_iter().flatten().collect()
     }
 
-    /// The rows of `A^{-1}`: the solves of the unit vectors side by side (row `r` of every
-    /// right-hand side updated by one row operation), each column the same, value for value,
-    /// as [`Lu::solve`] of its unit vector.
+    /// The rows of `A^{-1}`: the solves of the unit vectors side by side, each column the
+    /// same, value for value, as [`Lu::solve`] of its unit vector.
     pub(crate) fn inverse(&self) -> Vec<Vec<T>> {
         let n = self.lu.len();
         let one = T::from_rational(&dashu::rational::RBig::ONE);
-        let mut y: Vec<Vec<T>> = self
+        let rows = self
             .permutation
             .iter()
             .map(|&i| {
@@ -104,6 +95,13 @@ impl<T: Scalar> Lu<T> {
                     .collect()
             })
             .collect();
+        self.substitute(rows)
+    }
+
+    /// Forward and back substitution of permuted right-hand sides held by rows (`y[r]`: the
+    /// `r`-th component of each), row `r` of all of them updated by one row operation.
+    fn substitute(&self, mut y: Vec<Vec<T>>) -> Vec<Vec<T>> {
+        let n = y.len();
         for r in 0..n {
             let (done, rest) = y.split_at_mut(r);
             for (c, yc) in done.iter().enumerate() {
@@ -155,22 +153,23 @@ mod tests {
         assert_eq!(solve_dense(a, b), Some(x));
         // det = 0 (2 5 - 1 0) - 2 (1 5 - 0 3) + 1 (1 0 - 1 3) = -13
         assert_eq!(Lu::factor(a_copy()).unwrap().determinant_sign(), -1.0);
-        let singular = vec![vec![r(1), r(2)], vec![r(2), r(4)]];
-        let lu = Lu::factor(a_copy()).unwrap();
-        let inverse = lu.inverse();
-        for j in 0..3 {
-            let mut unit = vec![r(0); 3];
-            unit[j] = r(1);
-            let column: Vec<RBig> = inverse.iter().map(|row| row[j].clone()).collect();
-            assert_eq!(column, lu.solve(&unit));
+        // the inverse, exactly: A A^{-1} = I
+        let inverse = Lu::factor(a_copy()).unwrap().inverse();
+        for (i, row) in a_copy().iter().enumerate() {
+            for j in 0..3 {
+                let entry = (0..3).fold(r(0), |acc, k| acc + &row[k] * &inverse[k][j]);
+                assert_eq!(entry, r(i64::from(i == j)));
+            }
         }
+        let singular = vec![vec![r(1), r(2)], vec![r(2), r(4)]];
         assert!(Lu::factor(singular).is_none());
     }
 
-    /// In double-double (whose row operations are the written-out kernels), each column of the
-    /// inverse is bit for bit the solve of its unit vector.
+    /// In double-double (whose row operations are the written-out kernels), the solves and each
+    /// column of the inverse are bit for bit the forward and back substitution written in
+    /// `fx128`'s own operations.
     #[test]
-    fn inverse_columns_are_the_solves_bit_for_bit() {
+    fn substitution_is_fx128_arithmetic_bit_for_bit() {
         use faer::fx128;
         let mut state = 0x2545f4914f6cdd1du64;
         let mut next = move || {
@@ -188,16 +187,35 @@ mod tests {
             })
             .collect();
         let lu = Lu::factor(a).unwrap();
+        let reference = |b: &[fx128]| -> Vec<fx128> {
+            let mut y: Vec<fx128> = lu.permutation.iter().map(|&i| b[i]).collect();
+            for r in 0..n {
+                for c in 0..r {
+                    y[r] = y[r] - lu.lu[r][c] * y[c];
+                }
+            }
+            for r in (0..n).rev() {
+                for c in r + 1..n {
+                    y[r] = y[r] - lu.lu[r][c] * y[c];
+                }
+                y[r] = y[r] / lu.lu[r][r];
+            }
+            y
+        };
+        let bits = |x: &fx128| (x.0.to_bits(), x.1.to_bits());
         let inverse = lu.inverse();
         for j in 0..n {
             let mut unit = vec![fx128::ZERO; n];
             unit[j] = fx128::ONE;
-            for (row, value) in inverse.iter().zip(lu.solve(&unit)) {
-                assert_eq!(
-                    (row[j].0.to_bits(), row[j].1.to_bits()),
-                    (value.0.to_bits(), value.1.to_bits())
-                );
+            let expected = reference(&unit);
+            for ((row, solved), e) in inverse.iter().zip(lu.solve(&unit)).zip(&expected) {
+                assert_eq!(bits(&row[j]), bits(e));
+                assert_eq!(bits(&solved), bits(e));
             }
+        }
+        let b: Vec<fx128> = (0..n).map(|_| qd::Quad(next(), 0.0)).collect();
+        for (solved, e) in lu.solve(&b).iter().zip(reference(&b)) {
+            assert_eq!(bits(solved), bits(&e));
         }
     }
 }
