@@ -203,26 +203,17 @@ impl Continuation {
         // each requested alpha solved from the branch point just above it and its row
         // finished (polished, refined, assessed), in parallel: each depends on its branch
         // points alone
-        let rows: Vec<Result<Solution>> = alphas
+        let mut rows: Vec<Result<Solution>> = alphas
             .par_iter()
             .map(|target| self.row_from(&branch, &points, lost.as_ref(), target))
             .collect();
         // the first failure in the order the alphas lie on the branch, from alpha = 1 down
         let mut order: Vec<usize> = (0..alphas.len()).collect();
         order.sort_by(|&i, &j| alphas[j].cmp(&alphas[i]));
-        let mut rows: Vec<Option<Result<Solution>>> = rows.into_iter().map(Some).collect();
-        if let Some(&first) = order.iter().find(|&&i| matches!(rows[i], Some(Err(_)))) {
-            if let Some(Err(error)) = rows[first].take() {
-                return Err(error);
-            }
+        if let Some(first) = order.into_iter().find(|&i| rows[i].is_err()) {
+            rows.swap_remove(first)?;
         }
-        rows.into_iter()
-            .map(|row| {
-                row.unwrap_or_else(|| {
-                    Err(SolveError::Numerical("continuation skipped a point".into()).into())
-                })
-            })
-            .collect()
+        rows.into_iter().collect()
     }
 
     /// The row at `target` from the branch `points` (from alpha = 1 down; `lost`: where and
