@@ -156,12 +156,28 @@ mod tests {
     }
 
     /// The same values, bit for bit, as faer's `fx128` arithmetic: full blocks of rows, a
-    /// remainder, terms that cancel, an empty matrix.
+    /// remainder, terms that cancel, an empty matrix, rows of unequal lengths.
     #[test]
     fn mat_vec_is_fx128_arithmetic_bit_for_bit() {
-        for (rows, columns) in [(19, 20), (4, 7), (3, 1), (9, 0), (0, 5)] {
+        // (rows, columns, ragged: row r one entry longer than the vector every third row, and
+        // shorter by r % 3 otherwise)
+        for (rows, columns, ragged) in [
+            (19, 20, false),
+            (4, 7, false),
+            (3, 1, false),
+            (9, 0, false),
+            (0, 5, false),
+            (9, 6, true),
+        ] {
             let a = numbers(columns, 0x9e3779b97f4a7c15);
-            let m: Vec<Vec<fx128>> = (0..rows).map(|r| numbers(columns, 17 + r as u64)).collect();
+            let length = |r: usize| match (ragged, r % 3) {
+                (false, _) => columns,
+                (true, 0) => columns + 1,
+                (true, k) => columns - k,
+            };
+            let m: Vec<Vec<fx128>> = (0..rows)
+                .map(|r| numbers(length(r), 17 + r as u64))
+                .collect();
             let values = mat_vec(&m, &a);
             assert_eq!(values.len(), rows);
             for (row, value) in m.iter().zip(&values) {
