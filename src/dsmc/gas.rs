@@ -7,7 +7,7 @@ use crate::error::Result;
 use crate::expansion::basis::SonineBasis;
 use crate::params::{Dimension, Truncation};
 use rand::Rng;
-use rand_distr::StandardNormal;
+use rand_distr::{Distribution, StandardNormal};
 
 /// The cooling state's rescalings between two full recentrings (mean velocity removed): the
 /// rescalings amplify the rounding-level mean velocity, by at most about `1.2` per sweep
@@ -74,6 +74,14 @@ pub(super) struct Particle<const D: usize> {
 /// `2^-32`: a 32-bit word as a uniform number in `[0, 1)`.
 const UNIT_32: f64 = 1.0 / 4_294_967_296.0;
 
+/// A standard normal draw, `rand_distr`'s ziggurat called as `Distribution::sample`: called
+/// through `Rng::sample` (which wraps it) it was not inlined into the loops, and the heated
+/// state's white-noise kicks took 1.45 times as long (`farm-bench`, the same numbers drawn).
+#[inline(always)]
+fn normal<R: Rng>(rng: &mut R) -> f64 {
+    StandardNormal.sample(rng)
+}
+
 pub(super) fn dot<const D: usize>(x: &[f64; D], y: &[f64; D]) -> f64 {
     x.iter().zip(y).map(|(a, b)| a * b).sum()
 }
@@ -84,9 +92,7 @@ impl<const D: usize> Gas<D> {
         let mut gas = Gas {
             particles: (0..n)
                 .map(|_| Particle {
-                    v: std::array::from_fn(|_| {
-                        rng.sample::<f64, _>(StandardNormal) * std::f64::consts::FRAC_1_SQRT_2
-                    }),
+                    v: std::array::from_fn(|_| normal(rng) * std::f64::consts::FRAC_1_SQRT_2),
                     speed: 0.0,
                 })
                 .collect(),
@@ -167,16 +173,15 @@ impl<const D: usize> Gas<D> {
     }
 
     /// Heated state: a white-noise kick of variance `xi_0^2 dt = dt` per component to every
-    /// velocity (`eq:fp`), then the total momentum removed. Its own function, so that the
-    /// normal generator is inlined into its loop (inlined into the sweep, it was not, and
-    /// the heated run was 20 % slower); fusing the kicks with [`Gas::recenter`]'s first pass
-    /// was measured 15 % slower too.
+    /// velocity (`eq:fp`), then the total momentum removed. Kept out of the sweep (inlined
+    /// there, the heated run was measured 3 to 20 % slower), and apart from
+    /// [`Gas::recenter`] (fusing the kicks with its first pass was 15 % slower).
     #[inline(never)]
     pub(super) fn kick<R: Rng>(&mut self, rng: &mut R, dt: f64) {
         let sd = dt.sqrt();
         for p in self.particles.iter_mut() {
             for x in p.v.iter_mut() {
-                *x += sd * rng.sample::<f64, _>(StandardNormal);
+                *x += sd * normal(rng);
             }
         }
         self.recenter(None);
@@ -287,7 +292,7 @@ impl<const D: usize> Gas<D> {
                 let sign = if rng.random::<bool>() { 1.0 } else { -1.0 };
                 std::array::from_fn(|k| if k == 0 { -sign * g[1] } else { sign * g[0] })
             }
-            _ => std::array::from_fn(|_| rng.sample(StandardNormal)),
+            _ => std::array::from_fn(|_| normal(rng)),
         };
         let tg = dot(&t, &g);
         let normal = g2 * dot(&t, &t) - tg * tg;
