@@ -1,9 +1,10 @@
 //! The tensor and the right-hand sides one continuation shares over all its steps and rows:
-//! the equations at any alpha, in `f64` or double-double, and the sign of their Jacobian's
-//! determinant, which tells the physical branch from the others.
+//! the equations at any alpha, in `f64` or double-double, from the tensor evaluated there once,
+//! and the sign of their Jacobian's determinant, which tells the physical branch from the
+//! others.
 
 use crate::error::Result;
-use crate::expansion::collision::CollisionTensor;
+use crate::expansion::collision::{CollisionMoments, CollisionTensor};
 use crate::expansion::equations::{MomentEquations, RightHandSides, Scheme, State};
 use crate::numeric::dense::Lu;
 use crate::params::Restitution;
@@ -29,10 +30,20 @@ impl<'a> Branch<'a> {
         }
     }
 
-    /// The `f64` equations at an intermediate alpha ([`CollisionTensor::at_rounded`]).
-    pub(super) fn equations(&self, alpha: &Restitution) -> Result<MomentEquations<f64>> {
+    /// The tensor at `alpha`, to be evaluated there on first use.
+    pub(super) fn at(&self, alpha: Restitution) -> AtAlpha<'a> {
+        AtAlpha {
+            tensor: self.tensor,
+            alpha,
+            horner: std::cell::OnceCell::new(),
+        }
+    }
+
+    /// The `f64` equations at an intermediate alpha: the double-double Horner tensor rounded
+    /// to `f64` ([`CollisionTensor::at_rounded`]).
+    pub(super) fn equations(&self, at: &AtAlpha) -> Result<MomentEquations<f64>> {
         MomentEquations::assemble(
-            self.tensor.at_rounded(alpha),
+            at.horner().map(|v| v.0 + v.1),
             &self.f64_sides,
             Scheme::Nonlinear,
         )
@@ -40,9 +51,9 @@ impl<'a> Branch<'a> {
 
     /// The double-double equations at an intermediate alpha
     /// ([`CollisionTensor::at_double_double`]).
-    pub(super) fn double_double(&self, alpha: &Restitution) -> Result<MomentEquations<fx128>> {
+    pub(super) fn double_double(&self, at: &AtAlpha) -> Result<MomentEquations<fx128>> {
         MomentEquations::assemble(
-            self.tensor.at_double_double(alpha),
+            at.horner().clone(),
             &self.double_double_sides,
             Scheme::Nonlinear,
         )
@@ -54,13 +65,30 @@ impl<'a> Branch<'a> {
     pub(super) fn determinant_sign(
         &self,
         equations: &MomentEquations<f64>,
-        alpha: &Restitution,
+        at: &AtAlpha,
         x: &[f64],
     ) -> Result<f64> {
         match Lu::factor(equations.jacobian(x)) {
             Some(lu) if lu.pivot_ratio() > F64_SIGN_PIVOTS => Ok(lu.determinant_sign()),
-            _ => Ok(double_double_sign(&self.double_double(alpha)?, x).unwrap_or(0.0)),
+            _ => Ok(double_double_sign(&self.double_double(at)?, x).unwrap_or(0.0)),
         }
+    }
+}
+
+/// The tensor at one alpha by double-double Horner ([`CollisionTensor::at_double_double`]),
+/// evaluated on first use and then shared by everything done there: a requested alpha's step,
+/// its `f64` and double-double equations and its printed row (three evaluations before).
+pub(super) struct AtAlpha<'a> {
+    tensor: &'a CollisionTensor,
+    pub(super) alpha: Restitution,
+    horner: std::cell::OnceCell<CollisionMoments<fx128>>,
+}
+
+impl AtAlpha<'_> {
+    /// The tensor's entries at this alpha in double-double.
+    pub(super) fn horner(&self) -> &CollisionMoments<fx128> {
+        self.horner
+            .get_or_init(|| self.tensor.at_double_double(&self.alpha))
     }
 }
 

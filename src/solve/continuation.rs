@@ -3,7 +3,7 @@
 //! printed row is finished in `row`).
 
 use super::assess::{distance, norm};
-use super::branch::{Branch, double_double_sign};
+use super::branch::{AtAlpha, Branch, double_double_sign};
 use super::*;
 use crate::error::{Result, SolveError};
 use crate::expansion::collision::CollisionTensor;
@@ -59,18 +59,19 @@ enum Step {
 }
 
 impl Continuation {
-    /// One step from `current` (and `previous`, for the secant predictor) to `alpha`: Newton
-    /// in `f64` from the prediction (polished in double-double where `f64` stalls), accepted
-    /// where it converged near the prediction with the Jacobian determinant's sign unchanged.
+    /// One step from `current` (and `previous`, for the secant predictor) to the alpha of
+    /// `next`: Newton in `f64` from the prediction (polished in double-double where `f64`
+    /// stalls), accepted where it converged near the prediction with the Jacobian
+    /// determinant's sign unchanged.
     fn step(
         &self,
         branch: &Branch,
         current: &BranchPoint,
         previous: Option<&BranchPoint>,
-        alpha: &RBig,
+        next: &AtAlpha,
     ) -> Result<Step> {
-        let next = Restitution::new(alpha.clone())?;
-        let equations = branch.equations(&next)?;
+        let alpha = next.alpha.value();
+        let equations = branch.equations(next)?;
         let guess = predict(current, previous, alpha);
         let mut outcome = newton_to_floor(
             &equations,
@@ -90,8 +91,8 @@ impl Continuation {
             } else {
                 guess.clone()
             };
-            let dd = branch.double_double(&next)?;
-            outcome = double_double_newton(&dd, &next, start);
+            let dd = branch.double_double(next)?;
+            outcome = double_double_newton(&dd, &next.alpha, start);
             if outcome.converged() {
                 sign = double_double_sign(&dd, &outcome.x);
             }
@@ -111,7 +112,7 @@ impl Continuation {
         }
         let sign = match sign {
             Some(sign) => sign,
-            None => branch.determinant_sign(&equations, &next, &outcome.x)?,
+            None => branch.determinant_sign(&equations, next, &outcome.x)?,
         };
         if sign != current.det_sign {
             return Ok(Step::Rejected(
@@ -143,9 +144,9 @@ impl Continuation {
     ) -> Result<Vec<Solution>> {
         let branch = Branch::new(tensor, state);
         let unknowns = tensor.truncation().unknowns();
-        let elastic = branch.equations(&Restitution::elastic())?;
+        let elastic = branch.at(Restitution::elastic());
         let origin = vec![0.0; unknowns];
-        let det_sign = branch.determinant_sign(&elastic, &Restitution::elastic(), &origin)?;
+        let det_sign = branch.determinant_sign(&branch.equations(&elastic)?, &elastic, &origin)?;
         if det_sign == 0.0 || det_sign.is_nan() {
             // d = 1: elastic rods only exchange velocities, every distribution is stationary and
             // the Jacobian at (alpha = 1, a = 0) is singular — there is no branch to start from.
@@ -156,7 +157,7 @@ impl Continuation {
                     let moments = tensor.at::<f64>(a);
                     let s = solve_moments(&moments, tensor.dim(), state, Scheme::Nonlinear, a)?;
                     match &s.coefficients {
-                        Some(x) => self.finish(&branch, a, x, s.iterations),
+                        Some(x) => self.finish(&branch, &branch.at(a.clone()), x, s.iterations),
                         None => Ok(s),
                     }
                 })
@@ -183,7 +184,7 @@ impl Continuation {
             } else {
                 step.clone()
             };
-            let next = &current.alpha - &h;
+            let next = branch.at(Restitution::new(&current.alpha - &h)?);
             let previous = points.len().checked_sub(2).map(|k| &points[k]);
             match self.step(&branch, current, previous, &next)? {
                 Step::Accepted(point) => {
@@ -246,11 +247,12 @@ impl Continuation {
                 }
             },
         };
+        let at = branch.at(target.clone());
         let solved = match solved {
             Some(solved) => solved,
             None => {
                 let before = above.checked_sub(1).map(|k| &points[k]);
-                self.solve_from(branch, &points[above], before, target)?
+                self.solve_from(branch, &points[above], before, &at)?
                     .map_err(|reason| match lost {
                         Some(status) => beyond_reach(status, target),
                         None => Status::NotConverged { reason },
@@ -258,33 +260,41 @@ impl Continuation {
             }
         };
         match solved {
-            Ok((x, iterations)) => self.finish(branch, target, &x, iterations),
+            Ok((x, iterations)) => self.finish(branch, &at, &x, iterations),
             Err(status) => Ok(Solution::failed(target, status, 0)),
         }
     }
 
-    /// The solution at `target` from the branch point `above` it (and the one `before`
-    /// that, for the secant predictor): in one predicted step or, where that is rejected, in
-    /// halves down to [`Continuation::min_step`]. Returns the coefficients and Newton's
-    /// iterations, or why it failed.
+    /// The solution at the alpha of `target` from the branch point `above` it (and the one
+    /// `before` that, for the secant predictor): in one predicted step or, where that is
+    /// rejected, in halves down to [`Continuation::min_step`]. Returns the coefficients and
+    /// Newton's iterations, or why it failed.
     fn solve_from(
         &self,
         branch: &Branch,
         above: &BranchPoint,
         before: Option<&BranchPoint>,
-        target: &Restitution,
+        target: &AtAlpha,
     ) -> Result<std::result::Result<(Vec<f64>, u64), String>> {
         let (mut current, mut previous) = (above.clone(), before.cloned());
-        let mut h = &current.alpha - target.value();
+        let target_alpha = target.alpha.value();
+        let mut h = &current.alpha - target_alpha;
         loop {
             let next = &current.alpha - &h;
-            match self.step(branch, &current, previous.as_ref(), &next)? {
+            let between;
+            let next = if &next == target_alpha {
+                target
+            } else {
+                between = branch.at(Restitution::new(next)?);
+                &between
+            };
+            match self.step(branch, &current, previous.as_ref(), next)? {
                 Step::Accepted(point) => {
-                    if &point.alpha == target.value() {
+                    if &point.alpha == target_alpha {
                         return Ok(Ok((point.x, point.iterations)));
                     }
                     previous = Some(std::mem::replace(&mut current, point));
-                    let gap = &current.alpha - target.value();
+                    let gap = &current.alpha - target_alpha;
                     if gap < h {
                         h = gap;
                     }

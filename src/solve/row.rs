@@ -3,14 +3,12 @@
 //! error, or on the tensor evaluated exactly where that bound would cost digits, or in a wider
 //! arithmetic where the adaptive precision asks for it.
 
-use super::branch::Branch;
+use super::branch::{AtAlpha, Branch};
 use super::*;
 use crate::error::Result;
-use crate::expansion::collision::CollisionMoments;
 use crate::expansion::derived::Derived;
 use crate::expansion::equations::{MomentEquations, Scheme};
 use crate::numeric::wide::{self, Wide};
-use crate::params::Restitution;
 use faer::fx128;
 
 impl Continuation {
@@ -28,22 +26,25 @@ impl Continuation {
     pub(super) fn finish(
         &self,
         branch: &Branch,
-        alpha: &Restitution,
+        at: &AtAlpha,
         x: &[f64],
         iterations: u64,
     ) -> Result<Solution> {
+        let alpha = &at.alpha;
         // the tensor by double-double Horner with a bound on each entry's error: its leading
         // parts the f64 equations, and the check in double-double where that bound costs the
         // assessment no digits ([`HORNER_COST_DIGITS`]); elsewhere the exact evaluation
-        let (horner, bounds) = branch.tensor.at_double_double_bounded(alpha);
         let equations = MomentEquations::assemble(
-            leading_parts(&horner),
+            at.horner().map(|v| v.0),
             &branch.f64_sides,
             Scheme::Nonlinear,
         )?;
-        let approximate =
-            MomentEquations::assemble(horner, &branch.double_double_sides, Scheme::Nonlinear)?;
-        let entry_errors = MomentEquations::assemble(bounds, &branch.f64_sides, Scheme::Nonlinear)?;
+        let approximate = branch.double_double(at)?;
+        let entry_errors = MomentEquations::assemble(
+            branch.tensor.horner_error_bounds(alpha),
+            &branch.f64_sides,
+            Scheme::Nonlinear,
+        )?;
         let exact = std::cell::OnceCell::new();
         let checked = || -> Result<&MomentEquations<fx128>> {
             if let Some(checked) = exact.get() {
@@ -110,20 +111,3 @@ impl Continuation {
 /// The digits a printed row's assessment may lose to the bound on double-double Horner's
 /// error before the tensor is evaluated exactly there instead.
 pub(super) const HORNER_COST_DIGITS: f64 = 0.05;
-
-/// The `f64` moments whose entries are the leading parts of double-double moments converted
-/// from exact rationals (the correctly rounded entries).
-pub(super) fn leading_parts(moments: &CollisionMoments<fx128>) -> CollisionMoments<f64> {
-    let lead = |m: &Vec<Vec<fx128>>| -> Vec<Vec<f64>> {
-        m.iter()
-            .map(|row| row.iter().map(|v| v.0).collect())
-            .collect()
-    };
-    CollisionMoments {
-        truncation: moments.truncation,
-        scope: moments.scope,
-        mu: moments.mu.iter().map(lead).collect(),
-        cooling: lead(&moments.cooling),
-        frequency: lead(&moments.frequency),
-    }
-}

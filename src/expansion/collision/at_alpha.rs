@@ -27,6 +27,22 @@ pub struct CollisionMoments<T> {
     pub frequency: Vec<Vec<T>>,
 }
 
+impl<T> CollisionMoments<T> {
+    /// The moments with `f` applied to every entry.
+    pub(crate) fn map<U>(&self, f: impl Fn(&T) -> U) -> CollisionMoments<U> {
+        let matrix = |m: &Vec<Vec<T>>| -> Vec<Vec<U>> {
+            m.iter().map(|row| row.iter().map(&f).collect()).collect()
+        };
+        CollisionMoments {
+            truncation: self.truncation,
+            scope: self.scope,
+            mu: self.mu.iter().map(matrix).collect(),
+            cooling: matrix(&self.cooling),
+            frequency: matrix(&self.frequency),
+        }
+    }
+}
+
 /// One value per matrix of the tensor (`entries[q-1]` as in [`CollisionTensor`], the cooling
 /// rate's, the collision frequency's), each made from that matrix's entries once: the packed
 /// coefficients of Horner's rule ([`RoundedMatrix`]) or of the exact evaluation
@@ -230,19 +246,14 @@ impl CollisionTensor {
         self.horner(alpha, |v| v.0 + v.1)
     }
 
-    /// [`CollisionTensor::at_double_double`] with a bound on each entry's error (the second
-    /// moments, in `f64`, indexed alike): `32 (D + 1) 2^-106 sum_k |c_k| alpha^k` for an entry
-    /// of degree `D` with coefficients `c_k`, what lets a printed row's assessment do without
-    /// the exact evaluation where that bound costs it no digits.
-    pub(crate) fn at_double_double_bounded(
-        &self,
-        alpha: &Restitution,
-    ) -> (CollisionMoments<fx128>, CollisionMoments<f64>) {
-        let values = self.at_double_double(alpha);
+    /// A bound on the error of each entry of [`CollisionTensor::at_double_double`] (in `f64`,
+    /// indexed alike): `32 (D + 1) 2^-106 sum_k |c_k| alpha^k` for an entry of degree `D` with
+    /// coefficients `c_k`, what lets a printed row's assessment do without the exact
+    /// evaluation where that bound costs it no digits.
+    pub(crate) fn horner_error_bounds(&self, alpha: &Restitution) -> CollisionMoments<f64> {
         let n = self.truncation.unknowns() + 1;
         let x: fx128 = crate::numeric::real::from_rational(alpha.value());
-        let errors = self.rounded().moments(self, true, |m| m.errors(n, x));
-        (values, errors)
+        self.rounded().moments(self, true, |m| m.errors(n, x))
     }
 
     /// The coefficients in double-double, packed (converted on first use).
@@ -277,7 +288,10 @@ mod tests {
         let mut tightest = f64::INFINITY;
         for alpha in ["0", "0.3", "0.77", "0.99", "1"] {
             let alpha = Restitution::parse(alpha).unwrap();
-            let (values, bounds) = tensor.at_double_double_bounded(&alpha);
+            let (values, bounds) = (
+                tensor.at_double_double(&alpha),
+                tensor.horner_error_bounds(&alpha),
+            );
             let exact = tensor.at::<RBig>(&alpha);
             let matrices = values
                 .mu
