@@ -74,9 +74,9 @@ pub(super) struct Particle<const D: usize> {
 /// `2^-32`: a 32-bit word as a uniform number in `[0, 1)`.
 const UNIT_32: f64 = 1.0 / 4_294_967_296.0;
 
-/// A standard normal draw, `rand_distr`'s ziggurat called as `Distribution::sample`: called
-/// through `Rng::sample` (which wraps it) it was not inlined into the loops, and the heated
-/// state's white-noise kicks took 1.45 times as long (`farm-bench`, the same numbers drawn).
+/// A standard normal draw, `rand_distr`'s ziggurat called as `Distribution::sample`, inlined:
+/// called through `Rng::sample` (which wraps it) it was not inlined into the white-noise
+/// kicks' loop, and they took 1.45 times as long (`farm-bench`, the same numbers drawn).
 #[inline(always)]
 fn normal<R: Rng>(rng: &mut R) -> f64 {
     StandardNormal.sample(rng)
@@ -292,7 +292,9 @@ impl<const D: usize> Gas<D> {
                 let sign = if rng.random::<bool>() { 1.0 } else { -1.0 };
                 std::array::from_fn(|k| if k == 0 { -sign * g[1] } else { sign * g[0] })
             }
-            _ => std::array::from_fn(|_| normal(rng)),
+            // through `Rng::sample`, a call: inlined ([`normal`]), the collision was measured
+            // 5 % slower (criterion `dsmc/d3_one_core_205k_collisions`, 25.5 against 24.0 ms)
+            _ => std::array::from_fn(|_| rng.sample(StandardNormal)),
         };
         let tg = dot(&t, &g);
         let normal = g2 * dot(&t, &t) - tg * tg;
