@@ -82,6 +82,16 @@ pub fn to_f64(x: &RBig) -> f64 {
     x.to_f64().value()
 }
 
+/// A refused value as its message shows it: its `f64` where that is the value exactly, else the
+/// exact fraction (an alpha just above 1 is not "1").
+fn shown(x: &RBig) -> String {
+    let nearest = to_f64(x);
+    match RBig::try_from(nearest) {
+        Ok(exact) if &exact == x => nearest.to_string(),
+        _ => x.to_string(),
+    }
+}
+
 /// Spatial dimension `d >= 1` (any rational; physics cares about 2 and 3).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Dimension(RBig);
@@ -94,7 +104,7 @@ impl Dimension {
                 "dim",
                 format!(
                     "the dimension must lie in [1, {MAX_DIMENSION}], got {}",
-                    to_f64(&d)
+                    shown(&d)
                 ),
             ));
         }
@@ -144,7 +154,7 @@ impl Restitution {
         if alpha < RBig::ZERO || alpha > RBig::ONE {
             return Err(ParameterError::new(
                 "alpha",
-                format!("alpha must lie in [0, 1], got {}", to_f64(&alpha)),
+                format!("alpha must lie in [0, 1], got {}", shown(&alpha)),
             ));
         }
         Ok(Restitution(alpha))
@@ -290,6 +300,29 @@ mod tests {
         assert!(parse_rational("nan").is_none());
         assert!(parse_rational("").is_none());
         assert!(parse_rational("1/0").is_none());
+    }
+
+    /// A refused value is shown as what it is: an `f64` where it is one, else exactly (not
+    /// rounded into the range it lies outside of).
+    #[test]
+    fn refused_values_are_shown_exactly() {
+        let message = |r: Result<Restitution>| r.unwrap_err().to_string();
+        assert!(message(Restitution::parse("1.5")).ends_with("got 1.5"));
+        assert!(
+            message(Restitution::parse("1.00000000000000000001"))
+                .ends_with("got 100000000000000000001/100000000000000000000")
+        );
+        assert!(
+            message(Restitution::parse("-1e-30"))
+                .ends_with("got -1/1000000000000000000000000000000")
+        );
+        let dim = Dimension::parse("0.99999999999999999999")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            dim.ends_with("got 99999999999999999999/100000000000000000000"),
+            "{dim}"
+        );
     }
 
     #[test]
