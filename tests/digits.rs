@@ -92,7 +92,7 @@ fn the_zero_crossing_prints_a_value_at_every_order() {
             let (a, errors) = (s.coefficients.unwrap(), s.errors.unwrap());
             let size = a
                 .iter()
-                .fold(1e-4 * (1.0 - 0.7071067811865476), |m: f64, v| {
+                .fold(1e-4 * (1.0 - std::f64::consts::FRAC_1_SQRT_2), |m: f64, v| {
                     m.max(v.abs())
                 });
             assert!(
