@@ -278,6 +278,53 @@ impl Truncation {
     }
 }
 
+impl TryFrom<u32> for Dimension {
+    type Error = ParameterError;
+    /// A whole dimension ([`Dimension::integer`]).
+    fn try_from(d: u32) -> Result<Self> {
+        Dimension::integer(d)
+    }
+}
+
+impl std::str::FromStr for Dimension {
+    type Err = ParameterError;
+    /// `3`, `2`, `5/2`, ... ([`Dimension::parse`]).
+    fn from_str(text: &str) -> Result<Self> {
+        Dimension::parse(text)
+    }
+}
+
+impl TryFrom<&str> for Dimension {
+    type Error = ParameterError;
+    fn try_from(text: &str) -> Result<Self> {
+        Dimension::parse(text)
+    }
+}
+
+impl TryFrom<f64> for Restitution {
+    type Error = ParameterError;
+    /// The exact binary value of the `f64` ([`Restitution::from_f64`]; `0.5` is 1/2, but `0.3`
+    /// is the double nearest 3/10 — pass `"0.3"` for the decimal).
+    fn try_from(alpha: f64) -> Result<Self> {
+        Restitution::from_f64(alpha)
+    }
+}
+
+impl std::str::FromStr for Restitution {
+    type Err = ParameterError;
+    /// A decimal or a fraction in `[0, 1]` ([`Restitution::parse`]).
+    fn from_str(text: &str) -> Result<Self> {
+        Restitution::parse(text)
+    }
+}
+
+impl TryFrom<&str> for Restitution {
+    type Error = ParameterError;
+    fn try_from(text: &str) -> Result<Self> {
+        Restitution::parse(text)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -332,52 +379,5 @@ mod tests {
         assert_eq!(grid[100], Restitution::elastic());
         assert!(Restitution::parse_list("0,1.5").is_err());
         assert!(Restitution::parse_list("0:0:1").is_err());
-    }
-}
-
-impl TryFrom<u32> for Dimension {
-    type Error = ParameterError;
-    /// A whole dimension ([`Dimension::integer`]).
-    fn try_from(d: u32) -> Result<Self> {
-        Dimension::integer(d)
-    }
-}
-
-impl std::str::FromStr for Dimension {
-    type Err = ParameterError;
-    /// `3`, `2`, `5/2`, ... ([`Dimension::parse`]).
-    fn from_str(text: &str) -> Result<Self> {
-        Dimension::parse(text)
-    }
-}
-
-impl TryFrom<&str> for Dimension {
-    type Error = ParameterError;
-    fn try_from(text: &str) -> Result<Self> {
-        Dimension::parse(text)
-    }
-}
-
-impl TryFrom<f64> for Restitution {
-    type Error = ParameterError;
-    /// The exact binary value of the `f64` ([`Restitution::from_f64`]; `0.5` is 1/2, but `0.3`
-    /// is the double nearest 3/10 — pass `"0.3"` for the decimal).
-    fn try_from(alpha: f64) -> Result<Self> {
-        Restitution::from_f64(alpha)
-    }
-}
-
-impl std::str::FromStr for Restitution {
-    type Err = ParameterError;
-    /// A decimal or a fraction in `[0, 1]` ([`Restitution::parse`]).
-    fn from_str(text: &str) -> Result<Self> {
-        Restitution::parse(text)
-    }
-}
-
-impl TryFrom<&str> for Restitution {
-    type Error = ParameterError;
-    fn try_from(text: &str) -> Result<Self> {
-        Restitution::parse(text)
     }
 }

@@ -90,11 +90,10 @@ fn the_zero_crossing_prints_a_value_at_every_order() {
             // coefficient vanishes: the scale of a_2 nearby, 1e-4 (1 - alpha), as the solver's
             // own rule)
             let (a, errors) = (s.coefficients.unwrap(), s.errors.unwrap());
-            let size = a
-                .iter()
-                .fold(1e-4 * (1.0 - std::f64::consts::FRAC_1_SQRT_2), |m: f64, v| {
-                    m.max(v.abs())
-                });
+            let size = a.iter().fold(
+                1e-4 * (1.0 - std::f64::consts::FRAC_1_SQRT_2),
+                |m: f64, v| m.max(v.abs()),
+            );
             assert!(
                 errors[0] < 1e-9 * size,
                 "N = {order}: {:e} against {size:e}",

@@ -35,10 +35,10 @@ fn module_named(segments: &[&str]) -> Option<String> {
             _ => first.to_string(),
         });
     }
-    if first == "solve" {
-        if let Some(second) = segments.get(1).filter(|s| SOLVE_MODULES.contains(s)) {
-            return Some(format!("solve::{second}"));
-        }
+    if first == "solve"
+        && let Some(second) = segments.get(1).filter(|s| SOLVE_MODULES.contains(s))
+    {
+        return Some(format!("solve::{second}"));
     }
     Some(first.to_string())
 }
@@ -108,10 +108,11 @@ fn imports() -> BTreeMap<String, BTreeSet<String>> {
             .join("\n");
         let edges = graph.entry(module.clone()).or_default();
         let mut named = |segments: Vec<&str>| {
-            if let Some(target) = module_named(&segments) {
-                if target != module && target.chars().next().unwrap().is_lowercase() {
-                    edges.insert(target);
-                }
+            if let Some(target) = module_named(&segments)
+                && target != module
+                && target.chars().next().unwrap().is_lowercase()
+            {
+                edges.insert(target);
             }
         };
         for (at, _) in text.match_indices("crate::") {

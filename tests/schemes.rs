@@ -31,7 +31,7 @@ fn nonlinear_residuals_are_below_1e_12_exactly() {
         for state in [State::Cooling, State::Heated] {
             for order in 2..=6 {
                 let e = expansion(d, state, Scheme::Nonlinear, order);
-                let tensor = CollisionTensor::build(&e.dim(), e.truncation(), Scope::Quadratic);
+                let tensor = CollisionTensor::build(e.dim(), e.truncation(), Scope::Quadratic);
                 let solutions = e.solve_with(&tensor, &grid).unwrap();
                 for s in solutions {
                     // The heated branch exists everywhere; the cooling one at least for alpha >= 0.5.
@@ -120,7 +120,7 @@ fn exact_linear_solve_matches_faer() {
         for state in [State::Cooling, State::Heated] {
             let order = 8;
             let e = expansion(d, state, Scheme::Linear, order);
-            let tensor = CollisionTensor::build(&e.dim(), e.truncation(), Scope::Linear);
+            let tensor = CollisionTensor::build(e.dim(), e.truncation(), Scope::Linear);
             for alpha in alphas("0.1,0.5,0.9") {
                 let exact = e
                     .solve_with(&tensor, std::slice::from_ref(&alpha))
@@ -157,7 +157,7 @@ fn order_two_nonlinear_is_the_physical_root_of_the_cubic() {
     for d in [2, 3] {
         for state in [State::Cooling, State::Heated] {
             let e = expansion(d, state, Scheme::Nonlinear, 2);
-            let tensor = CollisionTensor::build(&e.dim(), e.truncation(), Scope::Quadratic);
+            let tensor = CollisionTensor::build(e.dim(), e.truncation(), Scope::Quadratic);
             for alpha in alphas("0,0.3,0.7,0.99") {
                 let newton = e
                     .solve_with(&tensor, std::slice::from_ref(&alpha))
@@ -249,7 +249,7 @@ fn order_two_nonlinear_is_the_physical_root_of_the_cubic() {
 #[test]
 fn cooling_branch_loss_is_reported_and_is_a_fold() {
     let e = expansion(3, State::Cooling, Scheme::Nonlinear, 6);
-    let tensor = CollisionTensor::build(&e.dim(), e.truncation(), Scope::Quadratic);
+    let tensor = CollisionTensor::build(e.dim(), e.truncation(), Scope::Quadratic);
     let lost = e.solve_with(&tensor, &alphas("0")).unwrap().remove(0);
     let Status::BranchLost { at } = lost.status else {
         panic!("expected a lost branch, got {:?}", lost.status)
@@ -368,7 +368,7 @@ fn a_row_is_the_same_whichever_alphas_are_solved_with_it() {
         let e = expansion(3, state, Scheme::Nonlinear, 8)
             .with_precision(precision)
             .unwrap();
-        let tensor = CollisionTensor::build(&e.dim(), e.truncation(), Scope::Quadratic);
+        let tensor = CollisionTensor::build(e.dim(), e.truncation(), Scope::Quadratic);
         let alone = e.solve_with(&tensor, &alphas("0.5")).unwrap().remove(0);
         let among = e
             .solve_with(&tensor, &alphas("0.2,0.505,0.37,0.5,0.5037,0.9"))

@@ -26,6 +26,9 @@ fn csv(write: impl FnOnce(&mut Vec<u8>) -> sonine::Result<()>) -> sonine::Result
     Ok(String::from_utf8_lossy(&out).into_owned())
 }
 
+/// One row's exact `a_2 .. a_N`, each as `(numerator, denominator)` strings.
+type ExactRow = Vec<(String, String)>;
+
 /// Solve the moment equations (the `solve` command). Returns `(csv, exact)`: the table, and for
 /// the exact linear scheme the rationals `a_2 .. a_N` per row as `(numerator, denominator)`
 /// strings (`None` for rows without them).
@@ -46,7 +49,7 @@ fn solve(
     precision: Option<String>,
     basis: String,
     tail_scale: Option<String>,
-) -> PyResult<(String, Vec<Option<Vec<(String, String)>>>)> {
+) -> PyResult<(String, Vec<Option<ExactRow>>)> {
     let request = SolveRequest {
         dim,
         state,
@@ -97,7 +100,12 @@ fn convergence(
         let state = state.parse::<sonine::expansion::equations::State>()?;
         let alphas = Restitution::parse_list(&alpha)?;
         let truncation = sonine::request::order(&order)?;
-        let study = sonine::analysis::convergence::OrderStudy::run(&dim, state, &alphas, truncation.order())?;
+        let study = sonine::analysis::convergence::OrderStudy::run(
+            &dim,
+            state,
+            &alphas,
+            truncation.order(),
+        )?;
         csv(|out| study.write(out))
     })
     .map_err(to_py)

@@ -91,7 +91,7 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
     let zero_of = |order: usize| -> crate::error::Result<f64> {
         let e = expansion(&d3, State::Cooling, Scheme::Linear, order)?;
         let tensor = crate::expansion::collision::CollisionTensor::build(
-            &e.dim(),
+            e.dim(),
             e.truncation(),
             e.scheme().scope(),
         );

@@ -122,7 +122,7 @@ impl StabilityRow {
         let alphas = std::slice::from_ref(&case.alpha);
         let start = Instant::now();
         let tensor = CollisionTensor::build(
-            &case.expansion.dim(),
+            case.expansion.dim(),
             case.expansion.truncation(),
             case.expansion.scheme().scope(),
         );

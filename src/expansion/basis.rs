@@ -178,7 +178,7 @@ mod tests {
             let basis = SonineBasis::new(&dim, Truncation::new(8).unwrap());
             for n in 0..=9 {
                 let form = moment_form(&dim, 8, n);
-                for k in 0..=8 {
+                for (k, expected) in form.iter().enumerate() {
                     let sum = basis
                         .coefficients(k)
                         .iter()
@@ -186,7 +186,7 @@ mod tests {
                         .fold(RBig::ZERO, |acc, (i, s)| {
                             acc + s * basis.gaussian_moment(n + i)
                         });
-                    assert_eq!(form[k], sum, "d = {d}, n = {n}, k = {k}");
+                    assert_eq!(*expected, sum, "d = {d}, n = {n}, k = {k}");
                 }
             }
         }

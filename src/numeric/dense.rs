@@ -157,7 +157,10 @@ mod tests {
         let inverse = Lu::factor(a_copy()).unwrap().inverse();
         for (i, row) in a_copy().iter().enumerate() {
             for j in 0..3 {
-                let entry = (0..3).fold(r(0), |acc, k| acc + &row[k] * &inverse[k][j]);
+                let entry = row
+                    .iter()
+                    .zip(&inverse)
+                    .fold(r(0), |acc, (a, column)| acc + a * &column[j]);
                 assert_eq!(entry, r(i64::from(i == j)));
             }
         }
@@ -198,7 +201,7 @@ mod tests {
                 for c in r + 1..n {
                     y[r] = y[r] - lu.lu[r][c] * y[c];
                 }
-                y[r] = y[r] / lu.lu[r][r];
+                y[r] /= lu.lu[r][r];
             }
             y
         };

@@ -127,7 +127,7 @@ mod tests {
             .map(|p| {
                 (0..(p * 7) % 41)
                     .map(|k| {
-                        let big = next() * 10f64.powi(k as i32 % 9);
+                        let big = next() * 10f64.powi(k % 9);
                         qd::Quad(big, big * next() * 1e-17)
                     })
                     .collect()

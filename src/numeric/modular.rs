@@ -163,7 +163,7 @@ fn is_prime(n: u64) -> bool {
     if n < 2 {
         return false;
     }
-    if let Some(&p) = WITNESSES.iter().find(|&&p| n % p == 0) {
+    if let Some(&p) = WITNESSES.iter().find(|&&p| n.is_multiple_of(p)) {
         return n == p;
     }
     let m = Montgomery::<u64>::new(n);

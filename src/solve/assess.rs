@@ -58,7 +58,9 @@ pub(super) fn unresolved(solution: &Solution, alpha: &Restitution) -> Option<Sol
     let (x, errors) = (solution.coefficients.as_ref()?, solution.errors.as_ref());
     let largest = errors.map_or(f64::INFINITY, |e| e.iter().fold(0.0f64, |m, v| m.max(*v)));
     let digits = solution.digits.unwrap_or(0.0);
-    (!(largest <= 0.1 * solution_size(x, alpha))).then(|| Solution {
+    // a NaN bar is not resolved either
+    let resolved = largest <= 0.1 * solution_size(x, alpha);
+    (!resolved).then(|| Solution {
         digits: Some(digits),
         ..Solution::failed(alpha, Status::Unresolved { digits }, solution.iterations)
     })

@@ -57,6 +57,10 @@ pub struct Expansion {
     precision: Precision,
 }
 
+/// Where an approximate row's Newton starts: the exact branch's root (`None`: from the linear
+/// solution), or the row the exact branch gives instead, where it has no solution.
+type Start = std::result::Result<Option<Vec<f64>>, Box<Solution>>;
+
 impl Expansion {
     /// The expansion of `state` to order `order` in dimension `dim` (a `u32`, a `&str` such as
     /// `"5/2"`, or a [`Dimension`]), with the CLI's defaults: the paper's linear scheme, the
@@ -198,7 +202,7 @@ impl Expansion {
                     .zip(&branch)
                     .map(|(a, branch)| {
                         let start = match branch {
-                            Err(lost) => return Ok(lost.clone()),
+                            Err(lost) => return Ok(Solution::clone(lost)),
                             Ok(start) => start.as_deref(),
                         };
                         let built = approximate.moments(&self.dim, self.truncation, scope, a)?;
@@ -251,7 +255,7 @@ impl Expansion {
         &self,
         exact: Option<&CollisionTensor>,
         alphas: &[Restitution],
-    ) -> Result<Vec<std::result::Result<Option<Vec<f64>>, Solution>>> {
+    ) -> Result<Vec<Start>> {
         if self.scheme == Scheme::Linear {
             return Ok(vec![Ok(None); alphas.len()]);
         }
@@ -268,7 +272,7 @@ impl Expansion {
             .into_iter()
             .map(|row| match row.coefficients {
                 Some(x) => Ok(Some(x)),
-                None => Err(row),
+                None => Err(Box::new(row)),
             })
             .collect())
     }

@@ -182,13 +182,12 @@ mod tests {
                     }
                 }
             }
-            for i in 0..k1 {
-                for j in 0..k1 {
+            for (i, row) in gram.iter().enumerate() {
+                for (j, entry) in row.iter().enumerate() {
                     let expected = if i == j { 1.0 } else { 0.0 };
                     assert!(
-                        (gram[i][j] - expected).abs() < 1e-13,
-                        "{state:?}: <P_{i}, P_{j}> = {}",
-                        gram[i][j]
+                        (entry - expected).abs() < 1e-13,
+                        "{state:?}: <P_{i}, P_{j}> = {entry}"
                     );
                 }
             }

@@ -211,10 +211,10 @@ impl TailTensor {
                         let s1 = z1 - 0.5 * lambda * g;
                         let (x1, x1s) = (z1 * z1, s1 * s1);
                         let (mut p1, mut p1s) = (1.0, 1.0);
-                        for n in 1..=q_max {
+                        for e in &mut e1[1..=q_max] {
                             p1 *= x1;
                             p1s *= x1s;
-                            e1[n] = w * (p1s - p1);
+                            *e = w * (p1s - p1);
                         }
                         for n in 1..=q_max {
                             let row = &mut f[n * k1..(n + 1) * k1];

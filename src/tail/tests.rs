@@ -40,7 +40,7 @@ fn gaussian_weight_reproduces_the_exact_tensor() {
                 / (2.0 * std::f64::consts::PI).sqrt();
             let indices: Vec<usize> = std::iter::once(0).chain(2..=order).collect();
             let convert = |j: usize, k: usize, value: f64| {
-                let sign = if (j + k) % 2 == 0 { 1.0 } else { -1.0 };
+                let sign = if (j + k).is_multiple_of(2) { 1.0 } else { -1.0 };
                 value
                     * std::f64::consts::PI.powf(-df)
                     * sign

@@ -80,10 +80,10 @@ pub(crate) fn run(
     if let Some(p) = &out {
         flags.push(("out", p));
     }
-    if over == "method" {
-        if let Some(p) = &summary_path {
-            flags.push(("out", p));
-        }
+    if over == "method"
+        && let Some(p) = &summary_path
+    {
+        flags.push(("out", p));
     }
     if let Some(p) = &plot {
         flags.push(("plot", p));

@@ -115,6 +115,11 @@ struct Images<E> {
     frequency: Vec<Vec<E>>,
 }
 
+/// The monomial moments of one pair of positions `(i, j)` (one matrix entry's terms), as
+/// [`CollisionTensor`]'s transform takes them.
+type Monomial<'a, A> =
+    dyn Fn(&GaussianMoments<A>, usize, usize) -> Vec<<A as Arithmetic>::Elem> + 'a;
+
 impl Layout {
     /// The pairs `(k, l)`, `l >= k`, the scope needs, row by row.
     fn entry_pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
@@ -177,7 +182,7 @@ impl Layout {
         &self,
         moments: &GaussianMoments<A>,
         sonine: &[Vec<A::Elem>],
-        monomial: &dyn Fn(&GaussianMoments<A>, usize, usize) -> Vec<A::Elem>,
+        monomial: &Monomial<'_, A>,
     ) -> Vec<Vec<A::Elem>> {
         let arithmetic = moments.arithmetic;
         // the symmetric monomial matrix, at `i.min(j) * n_monomials + i.max(j)`
