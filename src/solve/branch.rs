@@ -77,7 +77,8 @@ impl<'a> Branch<'a> {
 
 /// The tensor at one alpha by double-double Horner ([`CollisionTensor::at_double_double`]),
 /// evaluated on first use and then shared by everything done there: a requested alpha's step,
-/// its `f64` and double-double equations and its printed row (three evaluations before).
+/// its `f64` and double-double equations and its printed row (each evaluated it before: twice
+/// on every printed row).
 pub(super) struct AtAlpha<'a> {
     tensor: &'a CollisionTensor,
     pub(super) alpha: Restitution,
