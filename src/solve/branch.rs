@@ -43,7 +43,7 @@ impl<'a> Branch<'a> {
     /// to `f64` ([`CollisionTensor::at_rounded`]).
     pub(super) fn equations(&self, at: &AtAlpha) -> Result<MomentEquations<f64>> {
         MomentEquations::assemble(
-            at.horner().map(|v| v.0 + v.1),
+            at.horner().nearest_f64(),
             &self.f64_sides,
             Scheme::Nonlinear,
         )

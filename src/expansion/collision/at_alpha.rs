@@ -43,6 +43,14 @@ impl<T> CollisionMoments<T> {
     }
 }
 
+impl CollisionMoments<fx128> {
+    /// Each entry rounded to `f64` (`hi + lo`): [`CollisionTensor::at_rounded`] of moments
+    /// already evaluated by [`CollisionTensor::at_double_double`].
+    pub(crate) fn nearest_f64(&self) -> CollisionMoments<f64> {
+        self.map(|v| v.0 + v.1)
+    }
+}
+
 /// One value per matrix of the tensor (`entries[q-1]` as in [`CollisionTensor`], the cooling
 /// rate's, the collision frequency's), each made from that matrix's entries once: the packed
 /// coefficients of Horner's rule ([`RoundedMatrix`]) or of the exact evaluation
@@ -210,12 +218,8 @@ impl RoundedMatrix {
     }
 
     /// The `n × n` matrix at `x` (zero where not built).
-    fn at<T: Scalar>(&self, n: usize, x: fx128, out: impl Fn(fx128) -> T) -> Vec<Vec<T>> {
-        symmetric(
-            n,
-            &self.positions,
-            self.polynomials.at(x).into_iter().map(out),
-        )
+    fn at(&self, n: usize, x: fx128) -> Vec<Vec<fx128>> {
+        symmetric(n, &self.positions, self.polynomials.at(x).into_iter())
     }
 }
 
@@ -237,13 +241,15 @@ impl CollisionTensor {
     /// ulp (see [`CollisionTensor::at_rounded`]), and the printed rows are evaluated exactly in
     /// any case.
     pub fn at_double_double(&self, alpha: &Restitution) -> CollisionMoments<fx128> {
-        self.horner(alpha, |v| v)
+        let n = self.truncation.unknowns() + 1;
+        let x: fx128 = crate::numeric::real::from_rational(alpha.value());
+        self.rounded().moments(self, true, |m| m.at(n, x))
     }
 
     /// [`CollisionTensor::at_double_double`] rounded to `f64`: equal to `at::<f64>`, the exact
     /// value rounded once, entry by entry (`tests/collision_tensor.rs`).
     pub fn at_rounded(&self, alpha: &Restitution) -> CollisionMoments<f64> {
-        self.horner(alpha, |v| v.0 + v.1)
+        self.at_double_double(alpha).nearest_f64()
     }
 
     /// A bound on the error of each entry of [`CollisionTensor::at_double_double`] (in `f64`,
@@ -259,16 +265,6 @@ impl CollisionTensor {
     /// The coefficients in double-double, packed (converted on first use).
     fn rounded(&self) -> &PerMatrix<RoundedMatrix> {
         made_once(&self.rounded, || self.per_matrix(RoundedMatrix::new))
-    }
-
-    fn horner<T: Scalar>(
-        &self,
-        alpha: &Restitution,
-        out: impl Fn(fx128) -> T + Sync,
-    ) -> CollisionMoments<T> {
-        let n = self.truncation.unknowns() + 1;
-        let x: fx128 = crate::numeric::real::from_rational(alpha.value());
-        self.rounded().moments(self, true, |m| m.at(n, x, &out))
     }
 }
 
