@@ -249,7 +249,7 @@ impl<T: Scalar> MomentEquations<T> {
             "MomentEquations: x must hold a_2 .. a_N"
         );
         let mut a = Vec::with_capacity(x.len() + 1);
-        a.push(T::from_rational(&RBig::ONE));
+        a.push(T::from_double(1.0));
         a.extend_from_slice(x);
         a
     }
@@ -311,7 +311,7 @@ impl<T: Scalar> MomentEquations<T> {
     fn nonlinear(&self, x: &[T], with_jacobian: bool) -> (Vec<T>, Vec<Vec<T>>) {
         let a = self.full(x);
         let (mu2, m2a) = Self::quadratic(&self.mu[0], &a);
-        let two = T::from_rational(&RBig::from(2));
+        let two = T::from_double(2.0);
         let mut residual = Vec::with_capacity(self.unknowns());
         let mut jacobian = Vec::with_capacity(if with_jacobian { self.unknowns() } else { 0 });
         for e in 0..self.unknowns() {
@@ -372,7 +372,7 @@ impl<T: Scalar> MomentEquations<T> {
 
     /// `R(0)` and `J(0)`: the linear scheme is `J(0) x = -R(0)`.
     pub fn linearization(&self) -> (Vec<T>, Vec<Vec<T>>) {
-        let two = T::from_rational(&RBig::from(2));
+        let two = T::from_double(2.0);
         let m2 = &self.mu[0];
         let r0 = (0..self.unknowns())
             .map(|e| {
@@ -416,7 +416,7 @@ impl<T: Scalar> MomentEquations<T> {
         let value = match self.scheme {
             Scheme::Nonlinear => Self::quadratic(g, &a).0,
             Scheme::Linear => {
-                let two = T::from_rational(&RBig::from(2));
+                let two = T::from_double(2.0);
                 g[0][0].clone() + two * dot(&g[0][1..], x)
             }
         };

@@ -31,11 +31,12 @@ impl<T: Scalar> Lu<T> {
                 parity = -parity;
             }
             let pivot_row = a[col].clone();
-            for row in a.iter_mut().skip(col + 1) {
+            let mut factors: Vec<T> = a[col + 1..].iter().map(|row| row[col].clone()).collect();
+            T::div_all(&mut factors, &pivot_row[col]);
+            for (row, factor) in a.iter_mut().skip(col + 1).zip(factors) {
                 if row[col] == T::zero() {
                     continue;
                 }
-                let factor = row[col].clone() / pivot_row[col].clone();
                 T::sub_scaled(&mut row[col + 1..], &factor, &pivot_row[col + 1..]);
                 row[col] = factor;
             }
@@ -114,10 +115,7 @@ impl<T: Scalar> Lu<T> {
             for (c, yc) in done.iter().enumerate() {
                 T::sub_scaled(yr, &self.lu[r][r + 1 + c], yc);
             }
-            let pivot = &self.lu[r][r];
-            for v in yr.iter_mut() {
-                *v = v.clone() / pivot.clone();
-            }
+            T::div_all(yr, &self.lu[r][r]);
         }
         y
     }

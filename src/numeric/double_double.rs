@@ -1,9 +1,9 @@
 //! The operations of faer's [`faer::fx128`] (the `qd` crate's double-double) written out, and
-//! the loops of dense linear algebra on them: a matrix times a vector and a row update
-//! `x - f p`.
+//! the loops of dense linear algebra on them: a matrix times a vector, a row update
+//! `x - f p` and a row divided by a pivot.
 //!
-//! Each product and sum has exactly the operations of `qd`'s `mul` and `add_estimate` (behind
-//! `*` and `+`; `-` adds the negation), in the same order, so every value is the same bit for
+//! Each product, sum and quotient has exactly the operations of `qd`'s `mul`, `add_estimate`
+//! and `__div__` (behind `*`, `+` and `/`; `-` adds the negation), in the same order, so every value is the same bit for
 //! bit as the generic code on `fx128` (tests below). They are written out because `qd`'s are
 //! out-of-line calls, each product calling the C library's `fma` three times, and a dot
 //! product is one chain of dependent sums (about fifteen dependent operations each) that
@@ -42,6 +42,38 @@ pub(crate) fn add(a: Pair, b: Pair) -> Pair {
     };
     let (s, e) = quick_two_sum(large, small);
     quick_two_sum(s, e + (a.1 + b.1))
+}
+
+/// `qd`'s `add_accurate`: both parts summed exactly (two-sums ordered by magnitude).
+#[inline(always)]
+fn add_accurate(a: Pair, b: Pair) -> Pair {
+    let (s0, e1) = ordered_two_sum(a.0, b.0);
+    let (s1, e2) = ordered_two_sum(a.1, b.1);
+    let (s0, e1) = quick_two_sum(s0, e1 + s1);
+    quick_two_sum(s0, e1 + e2)
+}
+
+/// `qd`'s quotient: three `f64` quotients, each remainder by `mul` and `add_accurate`.
+#[inline(always)]
+fn div(a: Pair, b: Pair) -> Pair {
+    let q0 = a.0 / b.0;
+    let p = mul(b, (q0, 0.0));
+    let r = add_accurate(a, (-p.0, -p.1));
+    let q1 = r.0 / b.0;
+    let p = mul(b, (q1, 0.0));
+    let r = add_accurate(r, (-p.0, -p.1));
+    let update = r.0 / b.0;
+    add_accurate(quick_two_sum(q0, q1), (update, 0.0))
+}
+
+/// `qd`'s `two_sum`: the larger magnitude first, then [`quick_two_sum`].
+#[inline(always)]
+fn ordered_two_sum(a: f64, b: f64) -> Pair {
+    if a.abs() > b.abs() {
+        quick_two_sum(a, b)
+    } else {
+        quick_two_sum(b, a)
+    }
 }
 
 #[inline(always)]
@@ -131,6 +163,32 @@ fn sub_scaled_body(x: &mut [fx128], f: &fx128, p: &[fx128]) {
     }
 }
 
+/// `x_k <- x_k / d` for each `k`, as `x / d` on `fx128`.
+pub(crate) fn div_all(x: &mut [fx128], d: &fx128) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU has the `fma` instruction (checked just above)
+        return unsafe { div_all_fma(x, d) };
+    }
+    div_all_body(x, d)
+}
+
+/// [`div_all_body`] compiled with the `fma` instruction.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+unsafe fn div_all_fma(x: &mut [fx128], d: &fx128) {
+    div_all_body(x, d)
+}
+
+#[inline(always)]
+fn div_all_body(x: &mut [fx128], d: &fx128) {
+    let d = pair(d);
+    for x in x.iter_mut() {
+        let q = div(pair(x), d);
+        *x = qd::Quad(q.0, q.1);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,6 +257,22 @@ mod tests {
         sub_scaled(&mut x, &f, &p);
         for (value, reference) in x.iter().zip(&reference) {
             assert_eq!(bits(value), bits(reference));
+        }
+    }
+
+    /// The written-out quotient is `fx128`'s `/` bit for bit, on quotients of mixed signs and
+    /// magnitudes, one exact.
+    #[test]
+    fn div_all_is_fx128_arithmetic_bit_for_bit() {
+        let mut x = numbers(41, 13);
+        x.push(qd::Quad(6.0, 0.0));
+        for d in numbers(5, 17).into_iter().chain([qd::Quad(3.0, 0.0)]) {
+            let reference: Vec<fx128> = x.iter().map(|x| *x / d).collect();
+            let mut quotients = x.clone();
+            div_all(&mut quotients, &d);
+            for (value, reference) in quotients.iter().zip(&reference) {
+                assert_eq!(bits(value), bits(reference));
+            }
         }
     }
 }

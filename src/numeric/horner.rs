@@ -1,5 +1,6 @@
 //! Horner's rule in double-double, for the thousands of polynomials in alpha that a
-//! continuation step evaluates at one alpha.
+//! continuation step evaluates at one alpha, and in triple-double with the bound on its error
+//! (for the exactly rounded entries of a printed row, [`crate::numeric::triple_double`]).
 //!
 //! `p(x) = (..((c_D x + c_{D-1}) x + ..) x + c_0`, each step one double-double product and one
 //! sum with exactly the operations of faer's [`faer::fx128`] (written out in `double_double`),
@@ -11,29 +12,43 @@
 //! kernel.
 
 use crate::numeric::double_double::{add, mul};
+use crate::numeric::triple_double::{self, Triple};
 use faer::fx128;
 
-/// Lanes evaluated side by side: independent Horner chains, so that the long dependency chain
-/// of each double-double step (about fifteen dependent operations) overlaps with the others'
-/// and the lanes fill the CPU's vector registers (two of four doubles with AVX2).
-const LANES: usize = 8;
+/// Double-double lanes evaluated side by side: independent Horner chains, so that the long
+/// dependency chain of each step (about fifteen dependent operations) overlaps with the
+/// others' and the lanes fill the CPU's vector registers (three of four doubles with AVX2;
+/// against eight lanes, twelve took 0.2 instead of 0.25-0.4 ms for the N = 20 tensor on one
+/// core, sixteen 0.33 ms: they no longer fit the sixteen registers).
+const DOUBLE_DOUBLE_LANES: usize = 12;
 
-/// Many polynomials, packed for evaluation at one `x` at a time: sorted by degree into groups of
-/// [`LANES`], each group's coefficients stored from the top, lane by lane (a shorter polynomial
-/// padded with leading zeros, which leave Horner's `0` exactly `+0`: the same value bit for bit
-/// as its own evaluation).
+/// Triple-double lanes side by side (twelve were slower than eight: 0.7 against 0.65 ms for
+/// the N = 20 tensor's nearest double-doubles on one core).
+const TRIPLE_DOUBLE_LANES: usize = 8;
+
+/// Polynomials in double-double, packed.
+pub(crate) type DoubleDoublePolys = Packed<2, DOUBLE_DOUBLE_LANES>;
+
+/// Polynomials in triple-double, packed.
+pub(crate) type TripleDoublePolys = Packed<3, TRIPLE_DOUBLE_LANES>;
+
+/// Many polynomials with coefficients of `PARTS` doubles each (double- or triple-double),
+/// packed for evaluation at one `x` at a time: sorted by degree into groups of `LANES`, each
+/// group's coefficients stored from the top, lane by lane (a shorter polynomial padded with
+/// leading zeros, which leave Horner's `0` exactly `+0`: the same value bit for bit as its own
+/// evaluation).
 #[derive(Clone, Debug)]
-pub(crate) struct Packed {
+pub(crate) struct Packed<const PARTS: usize, const LANES: usize> {
     /// `order[g * LANES + l]`: the polynomial in lane `l` of group `g` (`None`: an empty lane).
     order: Vec<Option<usize>>,
-    /// Per group, its coefficients from the top degree down, leading and trailing parts.
-    groups: Vec<Vec<([f64; LANES], [f64; LANES])>>,
+    /// Per group, its coefficients from the top degree down, part by part.
+    groups: Vec<Vec<[[f64; LANES]; PARTS]>>,
     len: usize,
 }
 
-impl Packed {
+impl<const PARTS: usize, const LANES: usize> Packed<PARTS, LANES> {
     /// Pack `polynomials` (coefficients in increasing powers of `x`).
-    pub(crate) fn new(polynomials: &[Vec<fx128>]) -> Self {
+    pub(crate) fn new(polynomials: &[Vec<[f64; PARTS]>]) -> Self {
         let mut by_degree: Vec<usize> = (0..polynomials.len()).collect();
         by_degree.sort_by_key(|&k| polynomials[k].len());
         let mut order = Vec::new();
@@ -44,12 +59,13 @@ impl Packed {
                 .map(|&k| polynomials[k].len())
                 .max()
                 .unwrap_or(0);
-            let mut group = vec![([0.0; LANES], [0.0; LANES]); top];
+            let mut group = vec![[[0.0; LANES]; PARTS]; top];
             for (lane, &k) in chunk.iter().enumerate() {
                 let p = &polynomials[k];
                 for (power, c) in p.iter().enumerate() {
-                    let row = &mut group[top - 1 - power];
-                    (row.0[lane], row.1[lane]) = (c.0, c.1);
+                    for (row, part) in group[top - 1 - power].iter_mut().zip(c) {
+                        row[lane] = *part;
+                    }
                 }
             }
             order.extend((0..LANES).map(|lane| chunk.get(lane).copied()));
@@ -62,15 +78,18 @@ impl Packed {
         }
     }
 
-    /// Every polynomial at `x`, in the order given to [`Packed::new`]: Horner's rule in
-    /// double-double with the operations of faer's `fx128`.
-    pub(crate) fn at(&self, x: fx128) -> Vec<fx128> {
-        let mut out = vec![qd::Quad(0.0, 0.0); self.len];
+    /// `lane_values` of each group, in the order given to [`Packed::new`] (`zero` until set).
+    fn values<T: Copy>(
+        &self,
+        zero: T,
+        lane_values: impl Fn(&[[[f64; LANES]; PARTS]]) -> [T; LANES],
+    ) -> Vec<T> {
+        let mut out = vec![zero; self.len];
         for (g, group) in self.groups.iter().enumerate() {
-            let (hi, lo) = horner_group(group, (x.0, x.1));
-            for lane in 0..LANES {
+            let values = lane_values(group);
+            for (lane, value) in values.into_iter().enumerate() {
                 if let Some(k) = self.order[g * LANES + lane] {
-                    out[k] = qd::Quad(hi[lane], lo[lane]);
+                    out[k] = value;
                 }
             }
         }
@@ -78,9 +97,30 @@ impl Packed {
     }
 }
 
-type Lanes = ([f64; LANES], [f64; LANES]);
+impl DoubleDoublePolys {
+    /// Every polynomial at `x`, in the order given to [`Packed::new`]: Horner's rule in
+    /// double-double with the operations of faer's `fx128`.
+    pub(crate) fn at(&self, x: fx128) -> Vec<fx128> {
+        self.values(fx128::ZERO, |group| {
+            let (hi, lo) = horner_group(group, (x.0, x.1));
+            std::array::from_fn(|lane| qd::Quad(hi[lane], lo[lane]))
+        })
+    }
+}
 
-fn horner_group(group: &[Lanes], x: (f64, f64)) -> Lanes {
+impl TripleDoublePolys {
+    /// Every polynomial at `x` by Horner's rule in triple-double, each with `sum_k |c_k|
+    /// |x|^k` (in `f64`, rounded up by a relative `2^-40`, far above its rounding), what the
+    /// bound on its error is a multiple of ([`triple_double`]).
+    pub(crate) fn at_triple(&self, x: Triple) -> Vec<(Triple, f64)> {
+        self.values(([0.0; 3], 0.0), |group| triple_group(group, x))
+    }
+}
+
+/// A group's values: leading and trailing parts per lane.
+type Parts<const LANES: usize> = ([f64; LANES], [f64; LANES]);
+
+fn horner_group<const LANES: usize>(group: &[[[f64; LANES]; 2]], x: (f64, f64)) -> Parts<LANES> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
         // SAFETY: the CPU has the `avx2` and `fma` instructions (checked just above)
@@ -92,20 +132,62 @@ fn horner_group(group: &[Lanes], x: (f64, f64)) -> Lanes {
 /// [`horner_body`] compiled with the `avx2` and `fma` instructions.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn horner_group_avx2(group: &[Lanes], x: (f64, f64)) -> Lanes {
+unsafe fn horner_group_avx2<const LANES: usize>(
+    group: &[[[f64; LANES]; 2]],
+    x: (f64, f64),
+) -> Parts<LANES> {
     horner_body(group, x)
 }
 
 #[inline(always)]
-fn horner_body(group: &[Lanes], x: (f64, f64)) -> Lanes {
+fn horner_body<const LANES: usize>(group: &[[[f64; LANES]; 2]], x: (f64, f64)) -> Parts<LANES> {
     let (mut hi, mut lo) = ([0.0f64; LANES], [0.0f64; LANES]);
-    for (c_hi, c_lo) in group {
+    for [c_hi, c_lo] in group {
         for lane in 0..LANES {
             let product = mul((hi[lane], lo[lane]), x);
             (hi[lane], lo[lane]) = add(product, (c_hi[lane], c_lo[lane]));
         }
     }
     (hi, lo)
+}
+
+fn triple_group<const LANES: usize>(
+    group: &[[[f64; LANES]; 3]],
+    x: Triple,
+) -> [(Triple, f64); LANES] {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU has the `avx2` and `fma` instructions (checked just above)
+        return unsafe { triple_group_avx2(group, x) };
+    }
+    triple_body(group, x)
+}
+
+/// [`triple_body`] compiled with the `avx2` and `fma` instructions.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn triple_group_avx2<const LANES: usize>(
+    group: &[[[f64; LANES]; 3]],
+    x: Triple,
+) -> [(Triple, f64); LANES] {
+    triple_body(group, x)
+}
+
+#[inline(always)]
+fn triple_body<const LANES: usize>(
+    group: &[[[f64; LANES]; 3]],
+    x: Triple,
+) -> [(Triple, f64); LANES] {
+    let (mut value, mut size) = ([[0.0f64; 3]; LANES], [0.0f64; LANES]);
+    let x_size = x[0].abs();
+    for c in group {
+        for lane in 0..LANES {
+            value[lane] =
+                triple_double::mul_add(value[lane], x, [c[0][lane], c[1][lane], c[2][lane]]);
+            size[lane] = size[lane].mul_add(x_size, c[0][lane].abs());
+        }
+    }
+    std::array::from_fn(|lane| (value[lane], size[lane] * (1.0 + 2f64.powi(-40))))
 }
 
 #[cfg(test)]
@@ -133,7 +215,11 @@ mod tests {
                     .collect()
             })
             .collect();
-        let packed = Packed::new(&polynomials);
+        let parts: Vec<Vec<[f64; 2]>> = polynomials
+            .iter()
+            .map(|p| p.iter().map(|c| [c.0, c.1]).collect())
+            .collect();
+        let packed = DoubleDoublePolys::new(&parts);
         for _ in 0..20 {
             let x = qd::Quad(next() + 0.5, next() * 1e-17);
             let values = packed.at(x);
@@ -146,6 +232,10 @@ mod tests {
                 );
             }
         }
-        assert!(Packed::new(&[]).at(qd::Quad(0.3, 0.0)).is_empty());
+        assert!(
+            DoubleDoublePolys::new(&[])
+                .at(qd::Quad(0.3, 0.0))
+                .is_empty()
+        );
     }
 }

@@ -18,4 +18,5 @@ pub(crate) mod modular;
 pub(crate) mod pochhammer;
 pub mod poly;
 pub(crate) mod real;
+pub(crate) mod triple_double;
 pub(crate) mod wide;

@@ -147,6 +147,18 @@ impl AlphaPoly {
             .collect()
     }
 
+    /// The coefficients in increasing powers of alpha in triple-double
+    /// ([`crate::numeric::triple_double::from_ratio`]), `None` if one is outside the normal
+    /// range.
+    pub(crate) fn coefficients_in_triple_double(
+        &self,
+    ) -> Option<Vec<crate::numeric::triple_double::Triple>> {
+        self.numerators
+            .iter()
+            .map(|n| crate::numeric::triple_double::from_ratio(n, &self.denominator))
+            .collect()
+    }
+
     /// Degree (0 for constants and for the zero polynomial).
     pub fn degree(&self) -> usize {
         self.numerators.len().saturating_sub(1)

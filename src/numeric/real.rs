@@ -52,5 +52,11 @@ impl Real for faer::fx128 {
 pub fn from_rational<R: Real>(x: &dashu::rational::RBig) -> R {
     let hi = x.to_f64().value();
     let rest = x - dashu::rational::RBig::try_from(hi).unwrap_or(dashu::rational::RBig::ZERO);
-    R::from_f64(hi) + R::from_f64(rest.to_f64().value())
+    from_pair(hi, rest.to_f64().value())
+}
+
+/// `hi + rest` in `R`, from a value's nearest double `hi` and the nearest double `rest` to
+/// the remainder: how every exactly rounded double-double is made.
+pub(crate) fn from_pair<R: Real>(hi: f64, rest: f64) -> R {
+    R::from_f64(hi) + R::from_f64(rest)
 }

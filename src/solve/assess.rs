@@ -8,7 +8,6 @@ use crate::expansion::equations::MomentEquations;
 use crate::numeric::dense::Lu;
 use crate::numeric::poly::Scalar;
 use crate::params::Restitution;
-use dashu::rational::RBig;
 
 /// A solution checked (and, in double-double, refined) on the exact tensor.
 pub(super) struct Assessed {
@@ -140,8 +139,7 @@ pub(super) fn assess<T: Scalar>(
     refine: bool,
     entry_errors: Option<&MomentEquations<f64>>,
 ) -> Result<Assessed> {
-    let from_f64 = |v: f64| T::from_rational(&RBig::try_from(v).unwrap_or(RBig::ZERO));
-    let mut xd: Vec<T> = x.iter().map(|v| from_f64(*v)).collect();
+    let mut xd: Vec<T> = x.iter().map(|v| T::from_double(*v)).collect();
     let singular = || {
         SonineError::from(SolveError::Newton(format!(
             "singular Jacobian in extended precision at alpha = {alpha}"
@@ -215,7 +213,7 @@ pub(super) fn assess<T: Scalar>(
     let errors: Vec<f64> = newton
         .iter()
         .zip(xd.iter().zip(&out))
-        .map(|(n, (full, printed))| n + (full.clone() - from_f64(*printed)).magnitude())
+        .map(|(n, (full, printed))| n + (full.clone() - T::from_double(*printed)).magnitude())
         .collect();
     let digits = fewest_digits(&newton, &out);
     Ok(Assessed {

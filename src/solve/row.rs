@@ -1,7 +1,7 @@
 //! A printed row of the continuation: the branch point at a requested alpha polished in `f64`,
 //! refined and assessed in double-double on the tensor by Horner's rule with a bound on its
-//! error, or on the tensor evaluated exactly where that bound would cost digits, or in a wider
-//! arithmetic where the adaptive precision asks for it.
+//! error, or on the exact tensor rounded to double-double where that bound would cost digits,
+//! or in a wider arithmetic where the adaptive precision asks for it.
 
 use super::branch::{AtAlpha, Branch};
 use super::*;
@@ -33,7 +33,9 @@ impl Continuation {
         let alpha = &at.alpha;
         // the tensor by double-double Horner with a bound on each entry's error: its leading
         // parts the f64 equations, and the check in double-double where that bound costs the
-        // assessment no digits ([`HORNER_COST_DIGITS`]); elsewhere the exact evaluation
+        // assessment no digits ([`HORNER_COST_DIGITS`]); elsewhere the exact tensor rounded to
+        // double-double (by triple-double Horner where its bound decides the rounding, else
+        // evaluated exactly: the same numbers either way)
         let equations = MomentEquations::assemble(
             at.horner().map(|v| v.0),
             &branch.f64_sides,
@@ -51,7 +53,7 @@ impl Continuation {
                 return Ok(checked);
             }
             let checked = MomentEquations::assemble(
-                branch.tensor.at::<fx128>(alpha),
+                branch.tensor.at_nearest_double_double(alpha),
                 &branch.double_double_sides,
                 Scheme::Nonlinear,
             )?;

@@ -1,11 +1,13 @@
-//! The tensor at one alpha: every entry evaluated exactly ([`CollisionTensor::at`]) or by
-//! Horner's rule in double-double on coefficients converted once (for the many intermediate
-//! alphas of a continuation), as the [`CollisionMoments`] the moment equations are assembled
-//! from.
+//! The tensor at one alpha: every entry evaluated exactly ([`CollisionTensor::at`]), rounded
+//! exactly to double-double without the exact evaluation where a bound allows
+//! ([`CollisionTensor::at_nearest_double_double`], for the printed rows), or by Horner's rule
+//! in double-double on coefficients converted once (for the many intermediate alphas of a
+//! continuation), as the [`CollisionMoments`] the moment equations are assembled from.
 
 use super::{CollisionTensor, Scope};
-use crate::numeric::horner::Packed;
+use crate::numeric::horner::{DoubleDoublePolys, TripleDoublePolys};
 use crate::numeric::poly::{AlphaPoly, AlphaPowers, PackedPolys, Scalar};
+use crate::numeric::triple_double::{self, Triple};
 use crate::params::{Restitution, Truncation};
 use faer::fx128;
 use rayon::prelude::*;
@@ -60,6 +62,17 @@ pub(super) struct PerMatrix<M> {
     entries: Vec<M>,
     cooling: M,
     frequency: M,
+}
+
+impl<M> PerMatrix<M> {
+    /// Each matrix's value beside the same matrix's of `other`.
+    fn zip<'a, N>(&'a self, other: &'a PerMatrix<N>) -> PerMatrix<(&'a M, &'a N)> {
+        PerMatrix {
+            entries: self.entries.iter().zip(&other.entries).collect(),
+            cooling: (&self.cooling, &other.cooling),
+            frequency: (&self.frequency, &other.frequency),
+        }
+    }
 }
 
 impl<M: Sync> PerMatrix<M> {
@@ -138,6 +151,12 @@ impl ExactMatrix {
             self.polynomials.values(powers).into_iter(),
         )
     }
+
+    /// Built entry `k` (in the order of `positions`) at the alpha of `powers`, as in
+    /// [`ExactMatrix::at`].
+    fn entry<T: Scalar>(&self, k: usize, powers: &AlphaPowers) -> T {
+        self.polynomials.value(k, powers)
+    }
 }
 
 /// The built entries of a symmetric matrix stored row-major: their positions in the upper
@@ -172,8 +191,8 @@ fn symmetric<T: Scalar>(
 #[derive(Clone, Debug)]
 pub(super) struct RoundedMatrix {
     positions: Vec<usize>,
-    polynomials: Packed,
-    magnitudes: Packed,
+    polynomials: DoubleDoublePolys,
+    magnitudes: DoubleDoublePolys,
     degrees: Vec<usize>,
 }
 
@@ -200,8 +219,8 @@ impl RoundedMatrix {
                 .iter()
                 .map(|p| p.len().saturating_sub(1))
                 .collect(),
-            polynomials: Packed::new(&polynomials),
-            magnitudes: Packed::new(&magnitudes),
+            polynomials: DoubleDoublePolys::new(&parts(&polynomials)),
+            magnitudes: DoubleDoublePolys::new(&parts(&magnitudes)),
         }
     }
 
@@ -220,6 +239,76 @@ impl RoundedMatrix {
     /// The `n × n` matrix at `x` (zero where not built).
     fn at(&self, n: usize, x: fx128) -> Vec<Vec<fx128>> {
         symmetric(n, &self.positions, self.polynomials.at(x).into_iter())
+    }
+}
+
+/// Double-double coefficients as their two parts.
+fn parts(polynomials: &[Vec<fx128>]) -> Vec<Vec<[f64; 2]>> {
+    polynomials
+        .iter()
+        .map(|p| p.iter().map(|c| [c.0, c.1]).collect())
+        .collect()
+}
+
+/// The built entries of one symmetric matrix (upper triangle, row-major positions) with their
+/// coefficients in triple-double (`None` where one is outside the normal range) and their
+/// degrees, for the nearest double-double to each entry without its exact evaluation; and the
+/// constant entries' nearest double-doubles, the same at every alpha (often exact doubles,
+/// which no bound on an error decides).
+#[derive(Clone, Debug)]
+pub(super) struct TripleMatrix {
+    positions: Vec<usize>,
+    polynomials: Option<TripleDoublePolys>,
+    degrees: Vec<usize>,
+    constants: Vec<Option<fx128>>,
+}
+
+impl TripleMatrix {
+    fn new(n: usize, entries: &[Option<AlphaPoly>]) -> Self {
+        let (positions, polynomials): (Vec<usize>, Vec<&AlphaPoly>) = built(n, entries).unzip();
+        let coefficients: Option<Vec<Vec<Triple>>> = polynomials
+            .iter()
+            .map(|p| p.coefficients_in_triple_double())
+            .collect();
+        TripleMatrix {
+            positions,
+            degrees: polynomials.iter().map(|p| p.degree()).collect(),
+            constants: polynomials
+                .iter()
+                .map(|p| {
+                    (p.degree() == 0).then(|| {
+                        p.coefficients_in::<fx128>()
+                            .first()
+                            .copied()
+                            .unwrap_or(fx128::ZERO)
+                    })
+                })
+                .collect(),
+            polynomials: coefficients.map(|c| TripleDoublePolys::new(&c)),
+        }
+    }
+
+    /// Each built entry at `x` (in the order of `positions`): the nearest double-double to its
+    /// exact value where the bound on triple-double Horner's error decides it
+    /// ([`triple_double::nearest_pair`]), `None` where it does not.
+    fn nearest(&self, x: Triple) -> Vec<Option<fx128>> {
+        let Some(polynomials) = &self.polynomials else {
+            return self.constants.clone();
+        };
+        polynomials
+            .at_triple(x)
+            .into_iter()
+            .zip(&self.degrees)
+            .zip(&self.constants)
+            .map(|(((value, size), degree), constant)| {
+                if constant.is_some() {
+                    return *constant;
+                }
+                let error = (*degree as f64 + 2.0) * triple_double::ERROR_PER_STEP * size;
+                triple_double::nearest_pair(value, error)
+                    .map(|(hi, rest)| crate::numeric::real::from_pair(hi, rest))
+            })
+            .collect()
     }
 }
 
@@ -262,6 +351,36 @@ impl CollisionTensor {
         self.rounded().moments(self, true, |m| m.errors(n, x))
     }
 
+    /// [`CollisionTensor::at`] in double-double, the nearest double-double to each entry,
+    /// bit for bit, at a fraction of its cost: each entry by Horner's rule in triple-double
+    /// with a bound on its error, which decides the rounding of almost every entry; an entry it
+    /// does not decide (a rounding boundary within the bound, a zero or a value that may be an
+    /// exact double) evaluated exactly ([`triple_double`]). The first request is evaluated
+    /// exactly: converting the coefficients to triple-double costs a few exact evaluations,
+    /// repaid only where more rows ask (a sweep), not by one.
+    pub(crate) fn at_nearest_double_double(&self, alpha: &Restitution) -> CollisionMoments<fx128> {
+        let (num, den) = (alpha.value().numerator(), alpha.value().denominator());
+        let first = self.asked_nearest.set(()).is_ok();
+        let x = triple_double::from_ratio(num, den);
+        let (Some(x), false) = (x, first && self.triple.get().is_none()) else {
+            return self.at(alpha);
+        };
+        let n = self.truncation.unknowns() + 1;
+        let triple = made_once(&self.triple, || self.per_matrix(TripleMatrix::new));
+        let exact = made_once(&self.exact, || self.per_matrix(ExactMatrix::new));
+        let powers = std::sync::OnceLock::new();
+        triple.zip(exact).moments(self, true, |(triple, exact)| {
+            let values = triple.nearest(x).into_iter().enumerate().map(|(k, v)| {
+                v.unwrap_or_else(|| {
+                    let powers =
+                        powers.get_or_init(|| AlphaPowers::new(alpha.value(), self.max_degree()));
+                    exact.entry(k, powers)
+                })
+            });
+            symmetric(n, &triple.positions, values)
+        })
+    }
+
     /// The coefficients in double-double, packed (converted on first use).
     fn rounded(&self) -> &PerMatrix<RoundedMatrix> {
         made_once(&self.rounded, || self.per_matrix(RoundedMatrix::new))
@@ -273,6 +392,60 @@ mod tests {
     use super::*;
     use crate::params::Dimension;
     use dashu::rational::RBig;
+
+    /// The triple-double route gives every entry of the exact evaluation rounded to
+    /// double-double bit for bit, at N = 12 and N = 20 on alphas across [0, 1] (those of a
+    /// 101-point sweep, and near 1, where the polynomials cancel), with few entries left to the
+    /// exact evaluation (else it would be the exact evaluation under another name): fewer
+    /// than one entry in fifty where alpha is not dyadic (the exact doubles that a polynomial
+    /// takes there are left to it).
+    #[test]
+    fn nearest_double_double_is_the_exact_rounding_bit_for_bit() {
+        let dim = Dimension::integer(3).unwrap();
+        let bits = |m: &CollisionMoments<fx128>| -> Vec<(u64, u64)> {
+            m.mu.iter()
+                .chain([&m.cooling, &m.frequency])
+                .flatten()
+                .flatten()
+                .map(|v| (v.0.to_bits(), v.1.to_bits()))
+                .collect()
+        };
+        for order in [12, 20] {
+            let tensor =
+                CollisionTensor::build(&dim, Truncation::new(order).unwrap(), Scope::Quadratic);
+            let mut alphas: Vec<String> = (0..=100).map(|k| format!("{k}/100")).collect();
+            alphas.extend(["0.999", "0.9999999", "1/3", "7/11"].map(String::from));
+            let triple = tensor
+                .triple
+                .get_or_init(|| tensor.per_matrix(TripleMatrix::new));
+            let (mut undecided, mut entries) = (0, 0);
+            for alpha in &alphas {
+                let alpha = Restitution::parse(alpha).unwrap();
+                let (fast, exact) = (
+                    tensor.at_nearest_double_double(&alpha),
+                    tensor.at::<fx128>(&alpha),
+                );
+                assert_eq!(bits(&fast), bits(&exact), "N = {order}, alpha = {alpha}");
+                let x = triple_double::from_ratio(
+                    alpha.value().numerator(),
+                    alpha.value().denominator(),
+                )
+                .unwrap();
+                for m in triple.entries.iter().chain([&triple.cooling]) {
+                    let values = m.nearest(x);
+                    // at a dyadic alpha many entries are exact doubles, which no bound decides
+                    if alpha.value().denominator().count_ones() > 1 {
+                        entries += values.len();
+                        undecided += values.iter().filter(|v| v.is_none()).count();
+                    }
+                }
+            }
+            assert!(
+                undecided * 50 < entries,
+                "N = {order}: {undecided} of {entries} entries evaluated exactly"
+            );
+        }
+    }
 
     /// The bound on each entry's Horner error covers its distance to the exact value (in
     /// rationals), at N = 12 on alphas where the polynomials cancel (near 1) and where they do

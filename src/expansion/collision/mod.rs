@@ -56,7 +56,7 @@ use crate::numeric::pochhammer::factorial;
 use crate::numeric::poly::AlphaPoly;
 use crate::params::{Dimension, Truncation};
 pub use at_alpha::CollisionMoments;
-use at_alpha::{ExactMatrix, PerMatrix, RoundedMatrix};
+use at_alpha::{ExactMatrix, PerMatrix, RoundedMatrix, TripleMatrix};
 use dashu::base::UnsignedAbs;
 use dashu::integer::IBig;
 use dashu::rational::RBig;
@@ -92,6 +92,10 @@ pub struct CollisionTensor {
     rounded: std::sync::OnceLock<PerMatrix<RoundedMatrix>>,
     /// The entries' numerators packed for [`CollisionTensor::at`], on first use.
     exact: std::sync::OnceLock<PerMatrix<ExactMatrix>>,
+    /// The entries' coefficients in triple-double, converted on the second use of
+    /// [`CollisionTensor::at_nearest_double_double`] (`asked_nearest`: the first came).
+    triple: std::sync::OnceLock<PerMatrix<TripleMatrix>>,
+    asked_nearest: std::sync::OnceLock<()>,
 }
 
 /// Which Sonine rows and columns a scope needs, and the scaled Sonine coefficients.
@@ -417,6 +421,8 @@ impl CollisionTensor {
             frequency,
             rounded: std::sync::OnceLock::new(),
             exact: std::sync::OnceLock::new(),
+            triple: std::sync::OnceLock::new(),
+            asked_nearest: std::sync::OnceLock::new(),
         }
     }
 

@@ -1,7 +1,6 @@
 //! The number types the moment equations are evaluated in, and the rounding of an exact
 //! fraction to them.
 
-use crate::numeric::real::Real;
 use dashu::base::UnsignedAbs;
 use dashu::integer::{IBig, UBig};
 use dashu::rational::{RBig, Relaxed};
@@ -31,6 +30,11 @@ pub trait Scalar:
     fn from_ratio(numerator: IBig, denominator: UBig) -> Self {
         Self::from_rational(&RBig::from_parts(numerator, denominator))
     }
+    /// The double `v` in `Self`, as [`Scalar::from_rational`] of its exact value (zero for a
+    /// non-finite `v`, `+0` for `-0`).
+    fn from_double(v: f64) -> Self {
+        Self::from_rational(&RBig::try_from(v).unwrap_or(RBig::ZERO))
+    }
     /// The nearest `f64`.
     fn to_f64(&self) -> f64;
     /// `|x|` as `f64`, for choosing pivots.
@@ -53,6 +57,12 @@ pub trait Scalar:
             *x = x.clone() - f.clone() * p.clone();
         }
     }
+    /// `x_k <- x_k / d` for each `k` (elimination's multipliers, substitution's last step).
+    fn div_all(x: &mut [Self], d: &Self) {
+        for x in x.iter_mut() {
+            *x = x.clone() / d.clone();
+        }
+    }
 }
 
 impl Scalar for f64 {
@@ -61,6 +71,10 @@ impl Scalar for f64 {
     }
     fn from_rational(x: &RBig) -> Self {
         x.to_f64().value()
+    }
+    fn from_double(v: f64) -> Self {
+        // `+ 0.0` turns `-0` into `+0`, as the exact value zero gives
+        if v.is_finite() { v + 0.0 } else { 0.0 }
     }
     fn from_ratio(numerator: IBig, denominator: UBig) -> Self {
         Relaxed::from_parts(numerator, denominator).to_f64().value()
@@ -77,12 +91,20 @@ impl Scalar for faer::fx128 {
     fn from_rational(x: &RBig) -> Self {
         crate::numeric::real::from_rational(x)
     }
+    fn from_double(v: f64) -> Self {
+        // the nearest pair of an exact double: itself and `+0` (`+0` twice for zero)
+        if v.is_finite() && v != 0.0 {
+            qd::Quad(v, 0.0)
+        } else {
+            qd::Quad(0.0, 0.0)
+        }
+    }
     fn from_ratio(numerator: IBig, denominator: UBig) -> Self {
         // the leading part is the value rounded to f64, the trailing part the remainder
         // `(numerator - hi denominator) / denominator` rounded: as `from_rational`, without a gcd
         let (hi, rest) = nearest_pair(&numerator, &denominator)
             .unwrap_or_else(|| nearest_pair_by_dashu(numerator, denominator));
-        <faer::fx128 as Real>::from_f64(hi) + <faer::fx128 as Real>::from_f64(rest)
+        crate::numeric::real::from_pair(hi, rest)
     }
     fn to_f64(&self) -> f64 {
         self.0 + self.1
@@ -92,6 +114,9 @@ impl Scalar for faer::fx128 {
     }
     fn sub_scaled(x: &mut [Self], f: &Self, p: &[Self]) {
         crate::numeric::double_double::sub_scaled(x, f, p)
+    }
+    fn div_all(x: &mut [Self], d: &Self) {
+        crate::numeric::double_double::div_all(x, d)
     }
 }
 
@@ -167,6 +192,41 @@ fn nearest_pair_by_dashu(numerator: IBig, denominator: UBig) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An exact double converts as its exact value does, bit for bit, in `f64` and
+    /// double-double: signed zeros, a subnormal, the extremes, non-finite values (zero).
+    #[test]
+    fn a_double_converts_as_its_exact_value() {
+        let values = [
+            0.0,
+            -0.0,
+            1.0,
+            -2.5,
+            0.1,
+            5e-324,
+            f64::MAX,
+            -f64::MIN_POSITIVE,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        for v in values {
+            let exact = RBig::try_from(v).unwrap_or(RBig::ZERO);
+            let (double, reference) = (
+                <f64 as Scalar>::from_double(v),
+                <f64 as Scalar>::from_rational(&exact),
+            );
+            assert_eq!(double.to_bits(), reference.to_bits(), "{v}");
+            let (pair, reference) = (
+                <faer::fx128 as Scalar>::from_double(v),
+                <faer::fx128 as Scalar>::from_rational(&exact),
+            );
+            assert_eq!(
+                (pair.0.to_bits(), pair.1.to_bits()),
+                (reference.0.to_bits(), reference.1.to_bits()),
+                "{v}"
+            );
+        }
+    }
 
     /// The one-division rounding of a fraction to `(hi, lo)` is dashu's rounding of the
     /// fraction and of its remainder, or declines: on fractions of 1 to 1500 bits, values exactly

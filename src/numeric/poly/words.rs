@@ -87,8 +87,9 @@ pub(crate) struct PackedPolys {
     words: Vec<u64>,
     /// Per term, its length in words, negated for a negative numerator.
     terms: Vec<i32>,
-    /// Per polynomial, its number of terms and its denominator.
-    polys: Vec<(usize, UBig)>,
+    /// Per polynomial, its first term and first word, its number of terms and its
+    /// denominator.
+    polys: Vec<(usize, usize, usize, UBig)>,
 }
 
 impl PackedPolys {
@@ -100,6 +101,7 @@ impl PackedPolys {
             polys: Vec::new(),
         };
         for p in polynomials {
+            let (term, word) = (packed.terms.len(), packed.words.len());
             for (negative, words) in signed_words(&p.numerators) {
                 let len = i32::try_from(words.len()).expect("a numerator of < 2^31 words");
                 packed.words.extend_from_slice(words);
@@ -107,7 +109,7 @@ impl PackedPolys {
             }
             packed
                 .polys
-                .push((p.numerators.len(), p.denominator.clone()));
+                .push((term, word, p.numerators.len(), p.denominator.clone()));
         }
         packed
     }
@@ -116,28 +118,29 @@ impl PackedPolys {
     /// the same as [`AlphaPoly::value`] of each.
     pub(crate) fn values<T: Scalar>(&self, powers: &AlphaPowers) -> Vec<T> {
         let mut scratch = Vec::new();
-        let (mut word, mut term) = (0, 0);
-        self.polys
-            .iter()
-            .map(|(count, denominator)| {
-                let terms = &self.terms[term..term + count];
-                let words = &self.words[word..];
-                term += count;
-                let xs = terms.iter().scan(0usize, move |offset, &t| {
-                    let len = t.unsigned_abs() as usize;
-                    let x = &words[*offset..*offset + len];
-                    *offset += len;
-                    Some((t < 0, x))
-                });
-                word += terms
-                    .iter()
-                    .map(|t| t.unsigned_abs() as usize)
-                    .sum::<usize>();
-                let (numerator, denominator) =
-                    fraction(xs, *count, denominator, powers, &mut scratch);
-                T::from_ratio(numerator, denominator)
-            })
+        (0..self.polys.len())
+            .map(|k| self.value_with(k, powers, &mut scratch))
             .collect()
+    }
+
+    /// Polynomial `k`'s value at the alpha of `powers`, as in [`PackedPolys::values`].
+    pub(crate) fn value<T: Scalar>(&self, k: usize, powers: &AlphaPowers) -> T {
+        self.value_with(k, powers, &mut Vec::new())
+    }
+
+    fn value_with<T: Scalar>(&self, k: usize, powers: &AlphaPowers, scratch: &mut Vec<u64>) -> T {
+        let (term, word, count, denominator) = &self.polys[k];
+        let words = &self.words[*word..];
+        let xs = self.terms[*term..term + count]
+            .iter()
+            .scan(0usize, move |offset, &t| {
+                let len = t.unsigned_abs() as usize;
+                let x = &words[*offset..*offset + len];
+                *offset += len;
+                Some((t < 0, x))
+            });
+        let (numerator, denominator) = fraction(xs, *count, denominator, powers, scratch);
+        T::from_ratio(numerator, denominator)
     }
 }
 
@@ -173,6 +176,10 @@ mod tests {
             let expected: Vec<RBig> = polynomials.iter().map(|p| p.eval(&powers)).collect();
             assert_eq!(exact, expected, "alpha = {alpha}");
             let rounded: Vec<faer::fx128> = packed.values(&powers);
+            let one_by_one: Vec<RBig> = (0..polynomials.len())
+                .map(|k| packed.value(k, &powers))
+                .collect();
+            assert_eq!(one_by_one, expected, "alpha = {alpha}");
             for (dd, p) in rounded.iter().zip(&polynomials) {
                 let reference: faer::fx128 = p.value(&powers);
                 assert_eq!(
