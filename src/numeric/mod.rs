@@ -3,7 +3,8 @@
 //! the operations of the exact build, in `modular`: `Z[1/(2m)]` modulo word primes and back by
 //! the Chinese remainder theorem, or on `bound`: majorants with their denominators;
 //! `pochhammer`: rising factorials), polynomials in alpha ([`poly`]) and
-//! their double-double Horner evaluation (`horner`), dense
+//! their Horner evaluation (`horner`: in double-double, and in triple-double for the exact
+//! rounding to double-double of `triple_double`), dense
 //! elimination in any of them (`dense`, its double-double loops in `double_double`), Gauss rules accurate in the tails (`gauss`) and how
 //! a computed number is printed (`format`).
 
