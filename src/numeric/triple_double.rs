@@ -8,8 +8,9 @@
 //! from Horner's rule in triple-double ([`mul_add`], in lanes in [`crate::numeric::horner`])
 //! and a bound on its error: where every value within the bound rounds to the same pair
 //! ([`nearest_pair`]) that pair is the exact evaluation's, bit for bit; where the bound
-//! straddles a rounding boundary (about one entry in a few thousand), or the value is zero or
-//! outside the normal range, [`nearest_pair`] declines and the caller evaluates exactly.
+//! reaches a rounding boundary (rare), or the value may be zero or an exact double (about one
+//! entry in a hundred at a decimal alpha), or is outside the normal range, [`nearest_pair`]
+//! declines and the caller evaluates exactly.
 //!
 //! The bound. One step `a x + c` of [`mul_add`] keeps `a_0 x_0`, `a_0 x_1` and `a_1 x_0` as
 //! exact products and their sums exactly (two-sums), rounds the terms of order `2^-106 |a x|`
@@ -20,8 +21,8 @@
 //! error over a degree-`D` polynomial is then at most `(D + 1)` such steps times
 //! `sum_k |c_k| |x|^k` (Higham's bound for Horner's rule); [`ERROR_PER_STEP`] takes
 //! `2^-136` per step, a margin of `2^17` over the analysis, for parts not quite
-//! normalized after a cancellation. `tests/collision_tensor.rs` checks the resulting pairs
-//! bit for bit against the exact evaluation over a whole tensor at many alphas.
+//! normalized after a cancellation. The unit tests of `expansion::collision::at_alpha` check the
+//! resulting pairs bit for bit against the exact evaluation over whole tensors at 105 alphas.
 //!
 //! No crate offers triple-double (the double-double of `faer`/`qd` carries 106 bits, fewer
 //! than a correctly rounded double-double needs once the polynomials cancel).
