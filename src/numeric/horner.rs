@@ -17,8 +17,8 @@ use faer::fx128;
 
 /// Double-double lanes evaluated side by side: independent Horner chains, so that the long
 /// dependency chain of each step (about fifteen dependent operations) overlaps with the
-/// others' and the lanes fill the CPU's vector registers (three of four doubles with AVX2;
-/// against eight lanes, twelve took 0.2 instead of 0.25-0.4 ms for the N = 20 tensor on one
+/// others' and the lanes fill the CPU's vector registers (three AVX2 registers of four doubles
+/// per part; against eight lanes, twelve took 0.2 instead of 0.25-0.4 ms for the N = 20 tensor on one
 /// core, sixteen 0.33 ms: they no longer fit the sixteen registers).
 const DOUBLE_DOUBLE_LANES: usize = 12;
 
@@ -98,6 +98,15 @@ impl<const PARTS: usize, const LANES: usize> Packed<PARTS, LANES> {
 }
 
 impl DoubleDoublePolys {
+    /// Pack polynomials with `fx128` coefficients ([`Packed::new`] of their parts).
+    pub(crate) fn from_double_doubles(polynomials: &[Vec<fx128>]) -> Self {
+        let parts: Vec<Vec<[f64; 2]>> = polynomials
+            .iter()
+            .map(|p| p.iter().map(|c| [c.0, c.1]).collect())
+            .collect();
+        Self::new(&parts)
+    }
+
     /// Every polynomial at `x`, in the order given to [`Packed::new`]: Horner's rule in
     /// double-double with the operations of faer's `fx128`.
     pub(crate) fn at(&self, x: fx128) -> Vec<fx128> {
@@ -215,11 +224,7 @@ mod tests {
                     .collect()
             })
             .collect();
-        let parts: Vec<Vec<[f64; 2]>> = polynomials
-            .iter()
-            .map(|p| p.iter().map(|c| [c.0, c.1]).collect())
-            .collect();
-        let packed = DoubleDoublePolys::new(&parts);
+        let packed = DoubleDoublePolys::from_double_doubles(&polynomials);
         for _ in 0..20 {
             let x = qd::Quad(next() + 0.5, next() * 1e-17);
             let values = packed.at(x);

@@ -219,8 +219,8 @@ impl RoundedMatrix {
                 .iter()
                 .map(|p| p.len().saturating_sub(1))
                 .collect(),
-            polynomials: DoubleDoublePolys::new(&parts(&polynomials)),
-            magnitudes: DoubleDoublePolys::new(&parts(&magnitudes)),
+            polynomials: DoubleDoublePolys::from_double_doubles(&polynomials),
+            magnitudes: DoubleDoublePolys::from_double_doubles(&magnitudes),
         }
     }
 
@@ -240,14 +240,6 @@ impl RoundedMatrix {
     fn at(&self, n: usize, x: fx128) -> Vec<Vec<fx128>> {
         symmetric(n, &self.positions, self.polynomials.at(x).into_iter())
     }
-}
-
-/// Double-double coefficients as their two parts.
-fn parts(polynomials: &[Vec<fx128>]) -> Vec<Vec<[f64; 2]>> {
-    polynomials
-        .iter()
-        .map(|p| p.iter().map(|c| [c.0, c.1]).collect())
-        .collect()
 }
 
 /// The built entries of one symmetric matrix (upper triangle, row-major positions) with their
@@ -360,10 +352,10 @@ impl CollisionTensor {
     /// repaid only where more rows ask (a sweep), not by one.
     pub(crate) fn at_nearest_double_double(&self, alpha: &Restitution) -> CollisionMoments<fx128> {
         let (num, den) = (alpha.value().numerator(), alpha.value().denominator());
-        let first = self.asked_nearest.set(()).is_ok();
-        let x = triple_double::from_ratio(num, den);
-        let (Some(x), false) = (x, first && self.triple.get().is_none()) else {
-            return self.at(alpha);
+        let first = self.triple.get().is_none() && self.asked_nearest.set(()).is_ok();
+        let x = match triple_double::from_ratio(num, den) {
+            Some(x) if !first => x,
+            _ => return self.at(alpha),
         };
         let n = self.truncation.unknowns() + 1;
         let triple = made_once(&self.triple, || self.per_matrix(TripleMatrix::new));
