@@ -12,6 +12,10 @@ use sonine::{Dimension, Restitution, Truncation, method::montecarlo, method::qua
 use std::hint::black_box;
 use std::time::Duration;
 
+/// The command line's allocator (`src/bin/sonine/main.rs`), so that the benches time what it runs.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn exact_build(c: &mut Criterion) {
     let dim = Dimension::integer(3).unwrap();
     let mut group = c.benchmark_group("exact_build");

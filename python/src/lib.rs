@@ -9,6 +9,11 @@ use pyo3::prelude::*;
 use sonine::request::{SolveRequest, SolveRows};
 use sonine::{Dimension, Restitution, SonineError};
 
+/// The command line's allocator, mimalloc (its rows allocate many small matrices; see
+/// `src/bin/sonine/main.rs`): Rust's allocations only, Python's objects are Python's.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn to_py(error: SonineError) -> PyErr {
     match &error {
         SonineError::Output(_) => PyIOError::new_err(error.to_string()),

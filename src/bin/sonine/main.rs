@@ -8,6 +8,12 @@ use sonine::expansion::equations::State;
 use sonine::tail::TailExpansion;
 use std::process::ExitCode;
 
+/// mimalloc instead of the system's allocator: the continuation's rows allocate many small
+/// matrices, and glibc's `malloc` and `free` were a tenth of a 101-alpha sweep (README,
+/// Performance).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 mod compare;
 mod convergence;
 mod distribution;
