@@ -91,6 +91,47 @@ fn lost_branch_rows_are_flagged_and_empty_and_exit_3() {
     );
 }
 
+/// `roots` exits 3 with a line on stderr wherever no root can be marked physical: the branch
+/// lost (d = 3 HCS N = 6 below alpha = 0.128), the branch not followed for another reason and
+/// no start converging (N = 34 at alpha = 0.7, where the continuation's Newton fails: it used to
+/// print the bare header with exit 0); exit 0 with the physical root first otherwise.
+#[test]
+fn roots_without_a_physical_root_exit_3_and_say_why() {
+    let roots = |order: &str, alpha: &str, starts: &str| {
+        let out = sonine(&[
+            "roots", "--dim", "3", "--state", "hcs", "--order", order, "--alpha", alpha,
+            "--starts", starts,
+        ]);
+        let rows: Vec<String> = String::from_utf8(out.stdout)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(String::from)
+            .collect();
+        (
+            out.status.code(),
+            rows,
+            String::from_utf8(out.stderr).unwrap(),
+        )
+    };
+    let (code, rows, err) = roots("4", "0.5", "5");
+    assert_eq!(code, Some(0), "{err}");
+    assert!(rows[0].contains(",physical,"), "{rows:?}");
+    assert!(err.is_empty(), "{err}");
+    let (code, rows, err) = roots("6", "0.1", "5");
+    assert_eq!(code, Some(3));
+    assert!(!rows.is_empty() && rows.iter().all(|r| r.contains(",spurious,")));
+    assert!(err.contains("lost below alpha = 0.128"), "{err}");
+    let (code, rows, err) = roots("34", "0.7", "0");
+    assert_eq!(code, Some(3));
+    assert!(rows.is_empty(), "{rows:?}");
+    assert!(
+        err.contains("not followed to alpha = 0.7 (newton-failed)")
+            && err.contains("no root found"),
+        "{err}"
+    );
+}
+
 #[test]
 fn bad_input_exits_2_with_one_line_naming_the_flag() {
     let cases: [(&str, &str); 13] = [

@@ -214,11 +214,14 @@ def convergence(
 class Roots(Table):
     """The real roots of the nonlinear equations at one alpha (one row each, marked physical or
     spurious); ``branch_lost_below`` is the fold below which the physical branch does not exist
-    (then every root listed is spurious), else ``None``."""
+    (then every root listed is spurious), else ``None``; ``branch_status`` is the continued
+    branch's status at alpha (``"ok"``, or why no root can be marked physical, e.g.
+    ``"newton-failed"``); the table may have no rows (no start converged)."""
 
-    def __init__(self, text: str, lost: Optional[float]):
+    def __init__(self, text: str, lost: Optional[float], status: str):
         super().__init__(text)
         self.branch_lost_below = lost
+        self.branch_status = status
 
 
 def roots(
@@ -232,10 +235,10 @@ def roots(
     """Every real root the search finds of the nonlinear equations at one alpha (the ``roots``
     command: Newton from ``a = 0``, the linear solution, the continued branch and ``starts``
     random points)."""
-    text, lost = _core.roots(
+    text, lost, status = _core.roots(
         _text(dim), state, _text(order), _text(alpha), _text(starts), _text(seed)
     )
-    return Roots(text, lost)
+    return Roots(text, lost, status)
 
 
 def distribution(

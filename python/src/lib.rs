@@ -154,7 +154,8 @@ fn dsmc(
 }
 
 /// Every real root the search finds of the nonlinear equations at one alpha, each marked
-/// physical or spurious (the `roots` command): `(csv, branch_lost_below)`.
+/// physical or spurious (the `roots` command): `(csv, branch_lost_below, branch_status)`, the
+/// last the continued branch's status label at alpha (`ok` where a root can be physical).
 #[pyfunction]
 fn roots(
     py: Python<'_>,
@@ -164,14 +165,15 @@ fn roots(
     alpha: String,
     starts: String,
     seed: String,
-) -> PyResult<(String, Option<f64>)> {
+) -> PyResult<(String, Option<f64>, String)> {
     py.allow_threads(|| {
         let search = sonine::request::roots(&dim, &state, &order, &alpha, &starts, &seed)?;
         let lost = match search.branch.status {
             sonine::solve::Status::BranchLost { at } => Some(at),
             _ => None,
         };
-        Ok((csv(|out| search.write(out))?, lost))
+        let status = search.branch.status.label();
+        Ok((csv(|out| search.write(out))?, lost, status))
     })
     .map_err(to_py)
 }

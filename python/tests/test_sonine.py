@@ -121,12 +121,13 @@ def test_convergence_verdicts():
 
 def test_roots_mark_the_physical_branch():
     r = sonine.roots(dim=3, state="hcs", order=4, alpha=0.5, starts=20)
-    assert r.branch_lost_below is None
+    assert r.branch_lost_below is None and r.branch_status == "ok"
     text, code = cli("roots", "--dim", "3", "--state", "hcs", "--order", "4", "--alpha", "0.5",
                      "--starts", "20")
     assert code == 0 and r.csv == text
     lost = sonine.roots(dim=2, state="hcs", order=8, alpha=0.2, starts=20)
     assert lost.branch_lost_below == pytest.approx(0.43719658, abs=1e-8)  # tables/folds.csv
+    assert lost.branch_status.startswith("branch-lost-below-alpha=0.437")
 
 
 def test_distribution_is_the_cli_table_and_refuses_rows_without_solution():

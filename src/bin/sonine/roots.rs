@@ -1,5 +1,6 @@
 //! `sonine roots`.
 
+use sonine::solve::Status;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
@@ -46,11 +47,31 @@ pub(crate) fn run(
 ) -> sonine::Result<ExitCode> {
     let search = sonine::request::roots(&dim, &state, &order, &alpha, &starts, &seed)?;
     search.write(std::io::stdout().lock())?;
-    if let sonine::solve::Status::BranchLost { at } = search.branch.status {
-        eprintln!(
-            "sonine: the physical branch was lost below alpha = {at}; every root listed is spurious"
-        );
-        return Ok(ExitCode::from(3));
+    // exit 3 (as a row without solution) where no root can be marked physical or none is found
+    let mut code = ExitCode::SUCCESS;
+    match &search.branch.status {
+        Status::Converged => {}
+        Status::BranchLost { at } => {
+            eprintln!(
+                "sonine: the physical branch was lost below alpha = {at}; every root listed is spurious"
+            );
+            code = ExitCode::from(3);
+        }
+        other => {
+            eprintln!(
+                "sonine: the physical branch was not followed to alpha = {} ({}); no root listed is marked physical",
+                search.alpha,
+                other.label()
+            );
+            code = ExitCode::from(3);
+        }
     }
-    Ok(ExitCode::SUCCESS)
+    if search.roots.is_empty() {
+        eprintln!(
+            "sonine: Newton converged from none of the starts (a = 0, the linear solution, the branch where it was followed, and {} random ones): no root found",
+            search.starts
+        );
+        code = ExitCode::from(3);
+    }
+    Ok(code)
 }
