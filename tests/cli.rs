@@ -132,6 +132,36 @@ fn roots_without_a_physical_root_exit_3_and_say_why() {
     );
 }
 
+/// A `newton-failed` row's stderr line gives the library's reason (where the continuation
+/// stopped, with no fold), not a remedy that cannot reach it.
+#[test]
+fn a_newton_failed_row_says_why() {
+    let out = sonine(&[
+        "solve",
+        "--dim",
+        "3",
+        "--state",
+        "hcs",
+        "--scheme",
+        "nonlinear",
+        "--order",
+        "34",
+        "--alpha",
+        "0.7,0.8",
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("1 of 2 rows have no solution: alpha=0.7 (newton-failed)")
+            && err.contains(
+                "newton-failed at alpha=0.7: the continuation stopped below alpha = 0.72"
+            )
+            && err.contains("no fold located")
+            && !err.contains("--precision 106"),
+        "{err}"
+    );
+}
+
 #[test]
 fn bad_input_exits_2_with_one_line_naming_the_flag() {
     let cases: [(&str, &str); 13] = [

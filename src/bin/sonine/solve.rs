@@ -72,20 +72,28 @@ pub(crate) fn run(
     };
     let failed: Vec<&sonine::solve::Solution> =
         solutions.iter().filter(|s| !s.converged()).collect();
-    let mut remedies = Vec::new();
+    let mut remedies: Vec<String> = Vec::new();
     let seen = |f: fn(&sonine::solve::Status) -> bool| failed.iter().any(|s| f(&s.status));
     if seen(|s| matches!(s, sonine::solve::Status::BranchLost { .. })) {
-        remedies.push("a lost branch is a property of the truncated equations: try a lower order, the linear scheme or --basis tail (README, \"The cooling state at strong inelasticity\")");
+        remedies.push("a lost branch is a property of the truncated equations: try a lower order, the linear scheme or --basis tail (README, \"The cooling state at strong inelasticity\")".into());
     }
     if seen(|s| matches!(s, sonine::solve::Status::Unresolved { .. })) {
-        remedies.push("an unresolved row needs a wider --precision (e.g. 256), a lower order, or (Monte Carlo) more --samples");
+        remedies.push("an unresolved row needs a wider --precision (e.g. 256), a lower order, or (Monte Carlo) more --samples".into());
     }
-    if seen(|s| matches!(s, sonine::solve::Status::NotConverged { .. })) {
-        remedies.push("newton-failed: a smaller --alpha spacing or --precision 106");
+    // why the first newton-failed row failed, in the library's words (the continuation stopped
+    // without a fold, the branch not followed to its fold, Newton's iteration limit, ...)
+    if let Some((alpha, reason)) = failed.iter().find_map(|s| match &s.status {
+        sonine::solve::Status::NotConverged { reason } => Some((&s.alpha, reason)),
+        _ => None,
+    }) {
+        remedies.push(format!(
+            "newton-failed at alpha={alpha}: {reason}; a lower order or the linear scheme may reach it"
+        ));
     }
     if seen(|s| matches!(s, sonine::solve::Status::Singular)) {
         remedies.push(
-            "singular: the linear system has no unique solution at that alpha (d = 1 at alpha = 1)",
+            "singular: the linear system has no unique solution at that alpha (d = 1 at alpha = 1)"
+                .into(),
         );
     }
     let remedy = remedies.join("; ") + ".";
