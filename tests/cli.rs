@@ -136,18 +136,10 @@ fn roots_without_a_physical_root_exit_3_and_say_why() {
 /// stopped, with no fold), not a remedy that cannot reach it.
 #[test]
 fn a_newton_failed_row_says_why() {
-    let out = sonine(&[
-        "solve",
-        "--dim",
-        "3",
-        "--state",
-        "hcs",
-        "--scheme",
-        "nonlinear",
-        "--order",
-        "34",
-        "--alpha",
-        "0.7,0.8",
+    let out = solve(&[
+        ("--scheme", "nonlinear"),
+        ("--order", "34"),
+        ("--alpha", "0.7,0.8"),
     ]);
     assert_eq!(out.status.code(), Some(3));
     let err = String::from_utf8(out.stderr).unwrap();
