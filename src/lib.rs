@@ -26,7 +26,9 @@
 //!    requests the command line and the Python module share.
 //!
 //! The command line (`src/bin/sonine/`, feature `cli`) sits on top: one module per command,
-//! each parsing its flags and calling the library.
+//! each parsing its flags and calling the library. It sets `mimalloc` as its global allocator
+//! (a continuation's rows allocate many small matrices); the library sets none, and an
+//! application solving many rows may do the same.
 //!
 //! In three lines (d = 3, cooling state, order 6, every nonlinear term, alpha = 0.5):
 //!
