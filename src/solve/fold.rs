@@ -49,10 +49,6 @@ fn equations<T: Scalar>(
     )
 }
 
-fn mat_vec<T: Scalar>(m: &[Vec<T>], v: &[T]) -> Vec<T> {
-    m.iter().map(|row| dot(row, v)).collect()
-}
-
 fn dot<T: Scalar>(a: &[T], b: &[T]) -> T {
     a.iter()
         .zip(b)
@@ -97,7 +93,7 @@ pub fn moore_spence(
         let eq = equations::<T>(tensor, state, alpha)?;
         let f = eq.residual(&x);
         let j = eq.jacobian(&x);
-        let jv = mat_vec(&j, &v);
+        let jv = T::mat_vec(&j, &v);
         let lv = dot(&l, &v) - lift(1.0);
         let residual = f
             .iter()
@@ -124,8 +120,8 @@ pub fn moore_spence(
         );
         let f_alpha = difference(&up.residual(&x), &down.residual(&x), 2.0 * h_alpha);
         let jv_alpha = difference(
-            &mat_vec(&up.jacobian(&x), &v),
-            &mat_vec(&down.jacobian(&x), &v),
+            &T::mat_vec(&up.jacobian(&x), &v),
+            &T::mat_vec(&down.jacobian(&x), &v),
             2.0 * h_alpha,
         );
         // d(J v)/da_k, exact by central differences for the quadratic J(a)
@@ -137,8 +133,8 @@ pub fn moore_spence(
                 plus[k] += lift(h);
                 minus[k] -= lift(h);
                 difference(
-                    &mat_vec(&eq.jacobian(&plus), &v),
-                    &mat_vec(&eq.jacobian(&minus), &v),
+                    &T::mat_vec(&eq.jacobian(&plus), &v),
+                    &T::mat_vec(&eq.jacobian(&minus), &v),
                     2.0 * h,
                 )
             })
