@@ -352,6 +352,16 @@ fn dsmc_on_the_command_line() {
     let bad = sonine(&["dsmc", "--dim", "2.5", "--state", "hcs", "--alpha", "0.5"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8(bad.stderr).unwrap().contains("--dim"));
+    // each count beyond its cap names its own flag
+    for flag in ["--relaxation", "--collisions-per-particle"] {
+        let mut args = args.to_vec();
+        let i = args.iter().position(|a| *a == flag).unwrap();
+        args[i + 1] = "100000000000";
+        let bad = sonine(&args);
+        assert_eq!(bad.status.code(), Some(2), "{flag}");
+        let err = String::from_utf8(bad.stderr).unwrap();
+        assert!(err.starts_with(&format!("sonine: {flag}:")), "{err}");
+    }
 }
 
 #[test]
@@ -398,6 +408,8 @@ fn tail_basis_rows_and_their_flags() {
         (&["--method", "quadrature"][..], "--method"),
         (&["--precision", "106"][..], "--precision"),
         (&["--tail-scale", "-2"][..], "--tail-scale"),
+        // far below any default (1.5 A >= 2.2): the weight's cutoff search ran without end
+        (&["--tail-scale", "1e-300"][..], "--tail-scale"),
         (&["--order", "41"][..], "--order"),
     ] {
         let mut args = vec![
@@ -517,6 +529,12 @@ fn outputs_are_checked_before_the_work_and_written_atomically() {
     let bad = dir.join("missing").join("x.csv");
     let out = study(&["--out", bad.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
+    // the figure is SVG: another extension is refused before the work, and nothing written
+    let png = dir.join("x.png");
+    let out = study(&["--plot", png.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).starts_with("sonine: --plot:"));
+    assert!(out.stdout.is_empty());
     // a good run leaves exactly its two files (no temporary)
     let svg = dir.join("x.svg");
     let out = study(&[

@@ -126,8 +126,20 @@ fn bad_settings_are_refused() {
     assert!(TailExpansion::new(&dim(3), State::Cooling, 1).is_err());
     assert!(TailExpansion::new(&dim(3), State::Cooling, 41).is_err());
     let e = TailExpansion::new(&dim(3), State::Cooling, 4).unwrap();
-    for k in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e4] {
+    for k in [
+        0.0,
+        -1.0,
+        f64::NAN,
+        f64::INFINITY,
+        1e4,
+        1000.5,
+        0.0099,
+        1e-300,
+    ] {
         assert!(e.clone().with_tail_scale(k).is_err(), "{k}");
+    }
+    for k in [0.01, 1000.0] {
+        assert!(e.clone().with_tail_scale(k).is_ok(), "{k}");
     }
     assert!(e.clone().with_points(2).is_err());
 }

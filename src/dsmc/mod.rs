@@ -171,15 +171,22 @@ impl DsmcSetup {
                 format!("at most {MAX_PARTICLES} particles per replica (about 1.6 GB in 3D)"),
             ));
         }
-        if self.collisions_per_particle > MAX_COLLISIONS_PER_PARTICLE
-            || self.relaxation > MAX_COLLISIONS_PER_PARTICLE
-        {
-            return Err(SonineError::invalid(
+        for (parameter, what, count) in [
+            (
                 "collisions-per-particle",
-                format!(
-                    "at most {MAX_COLLISIONS_PER_PARTICLE} collisions per particle (measured and relaxation each)"
-                ),
-            ));
+                "measured",
+                self.collisions_per_particle,
+            ),
+            ("relaxation", "of relaxation", self.relaxation),
+        ] {
+            if count > MAX_COLLISIONS_PER_PARTICLE {
+                return Err(SonineError::invalid(
+                    parameter,
+                    format!(
+                        "at most {MAX_COLLISIONS_PER_PARTICLE} collisions per particle {what}, got {count}"
+                    ),
+                ));
+            }
         }
         // an error bar needs two block means
         if (self.collisions_per_particle / BLOCK) * self.replicas < 2 {

@@ -46,6 +46,14 @@ pub const TAIL_ORDER_MAX: usize = 40;
 /// The default tail scale in units of the tail coefficient `A`: `k = 1.5 A`.
 pub const TAIL_SCALE_FACTOR: f64 = 1.5;
 
+/// The tail scales `k` a caller may set ([`TailExpansion::with_tail_scale`]). The defaults
+/// (`1.5 A`) are above 2 at every `d` and alpha (2.2 at d = 1 heated, alpha = 0); far below,
+/// the weight `exp(-k c)` reaches out to `c ~ 6K / k` and the radial rules' panels with it:
+/// measured at d = 3 HCS, alpha = 0.5, K = 40: 0.85 s at `k = 0.1`, 1.2 s at 0.01, 8.4 s at
+/// `1e-10`, 58 s at `1e-30`, and no end in sight from `1e-100` (below `1e-154` the crossover
+/// `c_t^2 = k^2` underflows and the weight's cutoff search never ends).
+pub const TAIL_SCALES: std::ops::RangeInclusive<f64> = 0.01..=1000.0;
+
 /// Newton's tolerance on the max-norm of the scaled equations.
 const TOLERANCE: f64 = 1e-12;
 
@@ -241,15 +249,19 @@ impl TailExpansion {
         Ok(self)
     }
 
-    /// The same with the tail scale `k` fixed at every alpha (`0 < k <= 1000`).
+    /// The same with the tail scale `k` fixed at every alpha (`k` in [`TAIL_SCALES`]).
     ///
     /// # Errors
-    /// [`SonineError::InvalidParameter`] for a scale outside `(0, 1000]`.
+    /// [`SonineError::InvalidParameter`] for a scale outside [`TAIL_SCALES`].
     pub fn with_tail_scale(mut self, scale: f64) -> Result<Self> {
-        if !(scale > 0.0 && scale <= 1000.0) {
+        if !TAIL_SCALES.contains(&scale) {
             return Err(SonineError::invalid(
                 "tail-scale",
-                format!("the tail scale must lie in (0, 1000], got {scale}"),
+                format!(
+                    "the tail scale must lie in [{}, {}], got {scale:?}",
+                    TAIL_SCALES.start(),
+                    TAIL_SCALES.end()
+                ),
             ));
         }
         self.scale = Some(scale);

@@ -90,7 +90,7 @@ pub(crate) fn run(
     }
     report::distinct_outputs(&flags)?;
     let csv_file = out.as_deref().map(OutputFile::prepare).transpose()?;
-    let svg_file = plot.as_deref().map(OutputFile::prepare).transpose()?;
+    let svg_file = crate::prepare_plot(plot.as_deref())?;
     let csv_out = |write: &dyn Fn(&mut dyn std::io::Write) -> sonine::Result<()>| match &csv_file {
         Some(f) => write(&mut f.file()?),
         None => write(&mut std::io::stdout().lock()),

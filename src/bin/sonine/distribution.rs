@@ -3,7 +3,6 @@
 use crate::BasisArgs;
 use sonine::Dimension;
 use sonine::expansion::equations::State;
-use sonine::report::OutputFile;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -72,7 +71,7 @@ pub(crate) fn run(
         request.state.parse::<State>()?,
     );
     let alpha = request.alpha()?;
-    let svg_file = plot.as_deref().map(OutputFile::prepare).transpose()?;
+    let svg_file = crate::prepare_plot(plot.as_deref())?;
     let profile = match request.run()? {
         Ok(profile) => profile,
         Err(status) => {

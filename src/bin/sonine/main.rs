@@ -95,7 +95,7 @@ pub(crate) struct BasisArgs {
     /// nonlinear).
     #[arg(long, value_name = "BASIS", default_value = "sonine")]
     basis: String,
-    /// Tail basis: the scale k of the weight's tail, in (0, 1000] [default: 1.5 A at each
+    /// Tail basis: the scale k of the weight's tail, in [0.01, 1000] [default: 1.5 A at each
     /// alpha, A the tail coefficient of the paper's N = 2 solution].
     #[arg(long, value_name = "K", allow_hyphen_values = true)]
     tail_scale: Option<String>,
@@ -111,6 +111,30 @@ impl BasisArgs {
     ) -> sonine::Result<Option<TailExpansion>> {
         sonine::request::tail_basis(&self.basis, self.tail_scale.as_deref(), dim, state, order)
     }
+}
+
+/// `--plot FILE.svg` checked before the work: the figures are SVG (plotters' SVG backend), so a
+/// name with another extension (`fig.png`) would hold SVG under a misleading name and is
+/// refused; then [`sonine::report::OutputFile::prepare`].
+pub(crate) fn prepare_plot(
+    path: Option<&std::path::Path>,
+) -> sonine::Result<Option<sonine::report::OutputFile>> {
+    let Some(path) = path else {
+        return Ok(None);
+    };
+    let svg = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    if !svg {
+        return Err(sonine::SonineError::invalid(
+            "plot",
+            format!(
+                "the figure is drawn as SVG, so the file must end in .svg, got {}",
+                path.display()
+            ),
+        ));
+    }
+    sonine::report::OutputFile::prepare(path).map(Some)
 }
 
 /// Exit code 3 with the failed rows (`alpha=A (status)`) and the remedy on stderr if any row
