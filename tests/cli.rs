@@ -633,4 +633,27 @@ fn flags_of_another_method_are_refused_and_stderr_names_only_the_remedy_seen() {
             && !err.contains("newton-failed"),
         "{err}"
     );
+    // an unresolved row's remedy is its method's: --precision is for the exact method only
+    for (extra, remedy) in [
+        (
+            &[("--method", "quadrature"), ("--nodes", "1")][..],
+            "--method exact",
+        ),
+        (
+            &[("--method", "montecarlo"), ("--samples", "4096")][..],
+            "more --samples",
+        ),
+    ] {
+        let mut flags = vec![("--scheme", "nonlinear"), ("--alpha", "0.5")];
+        flags.extend(extra);
+        let out = solve(&flags);
+        assert_eq!(out.status.code(), Some(3), "{extra:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("unresolved")
+                && err.contains(remedy)
+                && !err.contains("--precision (e.g."),
+            "{err}"
+        );
+    }
 }

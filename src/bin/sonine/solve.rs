@@ -48,6 +48,14 @@ pub(crate) fn run(
         precision,
     }: SolveArgs,
 ) -> sonine::Result<ExitCode> {
+    // the remedy of an unresolved row depends on what built its equations
+    let unresolved_remedy = match method.method.as_str() {
+        "quadrature" => {
+            "an unresolved quadrature row: its equations are rounded to f64 (--precision is for --method exact); a lower order, or --method exact"
+        }
+        "montecarlo" => "an unresolved Monte Carlo row needs more --samples or a lower order",
+        _ => "an unresolved row needs a wider --precision (e.g. 256) or a lower order",
+    };
     let request = sonine::request::SolveRequest {
         dim,
         state,
@@ -78,7 +86,7 @@ pub(crate) fn run(
         remedies.push("a lost branch is a property of the truncated equations: try a lower order, the linear scheme or --basis tail (README, \"The cooling state at strong inelasticity\")".into());
     }
     if seen(|s| matches!(s, sonine::solve::Status::Unresolved { .. })) {
-        remedies.push("an unresolved row needs a wider --precision (e.g. 256), a lower order, or (Monte Carlo) more --samples".into());
+        remedies.push(unresolved_remedy.into());
     }
     // why the first newton-failed row failed, in the library's words (the continuation stopped
     // without a fold, the branch not followed to its fold, Newton's iteration limit, ...)
