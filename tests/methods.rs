@@ -234,7 +234,13 @@ fn method_study_shows_saturation_and_the_half_power_law() {
         .into_iter()
         .filter(|m| !matches!(m, Method::MonteCarlo { samples, .. } if *samples > 300_000))
         .collect();
-    let study = MethodStudy::run(&expansion, &alpha, &settings).unwrap();
+    // each setting reported once, in order, as its point is done (the CLI's progress bar)
+    let reported = std::cell::RefCell::new(Vec::new());
+    let study = MethodStudy::run_reporting(&expansion, &alpha, &settings, &|m| {
+        reported.borrow_mut().push(m.clone())
+    })
+    .unwrap();
+    assert_eq!(reported.into_inner(), settings);
     let quad: Vec<_> = study
         .points
         .iter()

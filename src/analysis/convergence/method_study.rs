@@ -116,6 +116,18 @@ impl MethodStudy {
     /// Run the study: build the collision moments by every method in `settings`, time the build,
     /// and compare tensor and solution with the exact ones.
     pub fn run(expansion: &Expansion, alpha: &Restitution, settings: &[Method]) -> Result<Self> {
+        Self::run_reporting(expansion, alpha, settings, &|_| {})
+    }
+
+    /// [`MethodStudy::run`], calling `setting_done` with each setting as its point is done (the
+    /// settings run one after the other): for a progress display — at high order the
+    /// quadrature rules near `3N + 1` nodes take seconds each (d = 3 HCS, N = 40: 124 rules).
+    pub fn run_reporting(
+        expansion: &Expansion,
+        alpha: &Restitution,
+        settings: &[Method],
+        setting_done: &dyn Fn(&Method),
+    ) -> Result<Self> {
         let (dim, truncation, scope) = (
             &expansion.dim(),
             expansion.truncation(),
@@ -175,6 +187,7 @@ impl MethodStudy {
                 }
             };
             points.push(point);
+            setting_done(method);
         }
         Ok(MethodStudy {
             expansion: expansion.clone(),

@@ -139,7 +139,12 @@ pub(crate) fn run(
                 truncation,
                 sonine::request::count("seed", &seed, 0)?,
             );
-            let study = convergence::MethodStudy::run(&expansion, alpha, &settings)?;
+            let bar = indicatif::ProgressBar::new(settings.len() as u64);
+            let study =
+                convergence::MethodStudy::run_reporting(&expansion, alpha, &settings, &|_| {
+                    bar.inc(1)
+                })?;
+            bar.finish_and_clear();
             csv_out(&|w| study.write(w))?;
             match &summary_file {
                 Some(f) => study.write_summary(f.file()?)?,
