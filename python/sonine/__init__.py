@@ -153,7 +153,7 @@ class Solution(Table):
             if name in self.columns:
                 setattr(self, name, self.columns[name].astype(float))
         self.exact = [
-            None if row is None else [_Fraction(int(n), int(d)) for n, d in row]
+            None if row is None else [_Fraction(int(n, 16), int(d, 16)) for n, d in row]
             for row in exact
         ]
 

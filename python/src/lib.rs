@@ -31,12 +31,14 @@ fn csv(write: impl FnOnce(&mut Vec<u8>) -> sonine::Result<()>) -> sonine::Result
     Ok(String::from_utf8_lossy(&out).into_owned())
 }
 
-/// One row's exact `a_2 .. a_N`, each as `(numerator, denominator)` strings.
+/// One row's exact `a_2 .. a_N`, each as `(numerator, denominator)` in hexadecimal (Python
+/// reads a decimal integer of more than 4300 digits only with its limit lifted process-wide, a
+/// hexadecimal one of any length: alpha = 1e-320 gives ~4800-digit numerators).
 type ExactRow = Vec<(String, String)>;
 
 /// Solve the moment equations (the `solve` command). Returns `(csv, exact)`: the table, and for
 /// the exact linear scheme the rationals `a_2 .. a_N` per row as `(numerator, denominator)`
-/// strings (`None` for rows without them).
+/// hexadecimal strings ([`ExactRow`]; `None` for rows without them).
 #[pyfunction]
 #[pyo3(signature = (dim, state, scheme, order, alpha, method, nodes=None, samples=None, seed=None, precision=None, basis="sonine".to_string(), tail_scale=None))]
 #[allow(clippy::too_many_arguments)]
@@ -78,7 +80,12 @@ fn solve(
                 .map(|s| {
                     s.rational().map(|a| {
                         a.iter()
-                            .map(|r| (r.numerator().to_string(), r.denominator().to_string()))
+                            .map(|r| {
+                                (
+                                    format!("{:x}", r.numerator()),
+                                    format!("{:x}", r.denominator()),
+                                )
+                            })
                             .collect()
                     })
                 })

@@ -137,3 +137,15 @@ def test_distribution_is_the_cli_table_and_refuses_rows_without_solution():
     assert code == 0 and t.csv == text
     with pytest.raises(ValueError, match="branch-lost"):
         sonine.distribution(dim=2, state="hcs", order=8, alpha=0.2)
+
+
+def test_exact_rationals_of_any_length():
+    # alpha = 1e-320 (a subnormal float, read as the decimal 10^-320): N = 4 has numerators of
+    # thousands of digits, beyond the 4300 Python converts from decimal text by default
+    r = sonine.solve(dim=3, state="hcs", scheme="linear", order=4, alpha=1e-320)
+    row = r.exact[0]
+    assert max(abs(q.numerator).bit_length() for q in row) > 4300 * 3.33
+    assert [float(q) for q in row] == list(r.a[0])
+    # at alpha -> 0 the coefficients tend to the alpha = 0 ones
+    zero = sonine.solve(dim=3, state="hcs", scheme="linear", order=4, alpha=0)
+    assert np.allclose(r.a[0], zero.a[0], rtol=1e-12)
