@@ -40,6 +40,17 @@ impl DsmcSize {
             seed: self.seed,
         }
     }
+
+    /// Refuse runs of this size at any of `alphas` before any work ([`DsmcSetup::check`]): a
+    /// comparison solves the Sonine equations first, and its DSMC would fail only after them.
+    ///
+    /// # Errors
+    /// As [`DsmcSetup::check`].
+    pub fn check(&self, dim: &Dimension, state: State, alphas: &[Restitution]) -> Result<()> {
+        alphas
+            .iter()
+            .try_for_each(|alpha| self.setup(dim, state, alpha).check())
+    }
 }
 
 /// One comparison at a list of alphas.
@@ -61,6 +72,7 @@ impl Comparison {
         alphas: &[Restitution],
         size: &DsmcSize,
     ) -> Result<Self> {
+        size.check(dim, state, alphas)?;
         Self::from_study(OrderStudy::run(dim, state, alphas, VERDICT_ORDER)?, size)
     }
 

@@ -148,7 +148,17 @@ struct ReplicaBlocks {
 }
 
 impl DsmcSetup {
-    fn check(&self) -> Result<usize> {
+    /// Refuse a setup out of range, before any work (as [`DsmcSetup::run`] would).
+    ///
+    /// # Errors
+    /// [`SonineError::InvalidParameter`] naming the parameter: the dimension, particles,
+    /// replicas or collisions out of range.
+    pub fn check(&self) -> Result<()> {
+        self.checked_dimension().map(|_| ())
+    }
+
+    /// The whole dimension `d` of a setup in range.
+    fn checked_dimension(&self) -> Result<usize> {
         let d = self.dim.to_f64();
         if d.fract() != 0.0 || d > 16.0 {
             return Err(SonineError::invalid(
@@ -232,7 +242,7 @@ impl DsmcSetup {
     /// # Errors
     /// As [`DsmcSetup::run`].
     pub fn run_reporting(&self, replica_done: &(dyn Fn() + Sync)) -> Result<DsmcResult> {
-        let d = self.check()?;
+        let d = self.checked_dimension()?;
         let start = std::time::Instant::now();
         let sonine = SonineMoments::new(&self.dim)?;
         let beta_1 = beta_1(&self.dim);

@@ -92,6 +92,7 @@ pub(crate) fn run(
     let (dim, state) = (Dimension::parse(&dim)?, state.parse::<State>()?);
     let alphas = Restitution::parse_list(&alpha)?;
     if let Some(tail) = basis.tail(&dim, state, &order)? {
+        size.check(&dim, state, &alphas)?;
         let study = sonine::analysis::convergence::OrderStudy::run(
             &dim,
             state,
