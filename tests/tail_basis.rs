@@ -143,3 +143,20 @@ fn bad_settings_are_refused() {
     }
     assert!(e.clone().with_points(2).is_err());
 }
+
+#[test]
+fn an_overflowing_basis_fails_and_prints_no_nan() {
+    // d = 300: the radial weight c^(d-1) overflows f64 in the bulk (c ~ 12); the residual was
+    // all NaN, its max-norm 0, and the rows printed NaN coefficients marked converged
+    let e = TailExpansion::new(&dim(300), State::Cooling, 20).unwrap();
+    let s = e.solve_at(&alpha("0.5")).unwrap();
+    assert!(!s.converged(), "{:?}", s.status);
+    assert!(
+        matches!(s.status, TailStatus::NewtonFailed { .. }),
+        "{:?}",
+        s.status
+    );
+    for o in &s.orders {
+        assert!(o.sonine.iter().all(|v| v.is_finite()), "{:?}", o.sonine);
+    }
+}

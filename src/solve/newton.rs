@@ -150,8 +150,11 @@ where
         let x = state
             .get_param()
             .ok_or_else(|| ArgminError::msg("Newton-Raphson needs an initial guess"))?;
-        let r = problem.apply(x)?;
-        Ok((state.cost(max_norm(&r)), None))
+        let residual = max_norm(&problem.apply(x)?);
+        if !residual.is_finite() {
+            return Err(ArgminError::msg("residual is not finite at the start"));
+        }
+        Ok((state.cost(residual), None))
     }
 
     fn next_iter(

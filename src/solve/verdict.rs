@@ -66,7 +66,8 @@ impl Verdict {
 /// 3. **asymptotic** if the smallest difference `d_m` is interior and smaller than the first:
 ///    optimal truncation the order of `v_m`, estimate `v_m`, error `d_m`;
 /// 4. **diverging** if the first difference is the smallest (no shrinking run);
-/// 5. **undetermined** with fewer than three values.
+/// 5. **undetermined** with fewer than three values, or any of them not finite (`f64::max`
+///    drops a NaN: a NaN sequence had zero differences and passed for converged).
 pub fn verdict(orders: &[usize], values: &[f64]) -> Verdict {
     verdict_with_floor(orders, values, 1e-13)
 }
@@ -80,7 +81,7 @@ pub fn verdict_with_floor(orders: &[usize], values: &[f64], floor: f64) -> Verdi
         estimate: None,
         error: None,
     };
-    if values.len() < 3 {
+    if values.len() < 3 || values.iter().any(|v| !v.is_finite()) {
         return undetermined;
     }
     let floor = floor * values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -159,6 +160,13 @@ mod tests {
             .map(|&n| (1.5f64).powi(n as i32) * (-1f64).powi(n as i32))
             .collect();
         assert_eq!(verdict(&orders, &diverging).kind, VerdictKind::Diverging);
+        // a NaN anywhere (an overflowed basis) is no verdict, not a converged NaN
+        let mut broken = geometric.clone();
+        broken[5] = f64::NAN;
+        assert_eq!(verdict(&orders, &broken).kind, VerdictKind::Undetermined);
+        let nans = vec![f64::NAN; orders.len()];
+        let v = verdict(&orders, &nans);
+        assert_eq!((v.kind, v.estimate), (VerdictKind::Undetermined, None));
         // wandering off and back (the d = 3 cooling linear a_2 at alpha = 0): the last
         // difference is the smallest, but the series has not settled
         let wandering = [
