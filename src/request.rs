@@ -8,7 +8,7 @@ use crate::expansion::equations::{Scheme, State};
 use crate::method::Method;
 use crate::params::{Dimension, Restitution, Truncation};
 use crate::solve::{Expansion, Precision, Solution};
-use crate::tail::{TAIL_SCALES, TailExpansion, TailSolution};
+use crate::tail::{TAIL_SCALE_MIN, TailExpansion, TailSolution};
 
 /// A whole number in `[min, max]`, or an error naming `setting` and the range.
 pub fn whole_number(setting: &'static str, text: &str, min: u64, max: u64) -> Result<u64> {
@@ -121,11 +121,7 @@ pub fn tail_basis(
                     let scale = text.trim().parse::<f64>().map_err(|_| {
                         SonineError::invalid(
                             "tail-scale",
-                            format!(
-                                "'{text}' is not a number in [{}, {}]",
-                                TAIL_SCALES.start(),
-                                TAIL_SCALES.end()
-                            ),
+                            format!("'{text}' is not a number >= {TAIL_SCALE_MIN}"),
                         )
                     })?;
                     expansion.with_tail_scale(scale)?

@@ -131,14 +131,14 @@ fn bad_settings_are_refused() {
         -1.0,
         f64::NAN,
         f64::INFINITY,
-        1e4,
-        1000.5,
+        f64::NEG_INFINITY,
         0.0099,
         1e-300,
     ] {
         assert!(e.clone().with_tail_scale(k).is_err(), "{k}");
     }
-    for k in [0.01, 1000.0] {
+    // any finite scale from 0.01 up: the defaults reach 2.6e3 (d = 300, alpha = 0.99)
+    for k in [0.01, 1000.0, 1e4, 1e300] {
         assert!(e.clone().with_tail_scale(k).is_ok(), "{k}");
     }
     assert!(e.clone().with_points(2).is_err());

@@ -46,13 +46,15 @@ pub const TAIL_ORDER_MAX: usize = 40;
 /// The default tail scale in units of the tail coefficient `A`: `k = 1.5 A`.
 pub const TAIL_SCALE_FACTOR: f64 = 1.5;
 
-/// The tail scales `k` a caller may set ([`TailExpansion::with_tail_scale`]). The defaults
-/// (`1.5 A`) are above 2 at every `d` and alpha (2.2 at d = 1 heated, alpha = 0); far below,
-/// the weight `exp(-k c)` reaches out to `c ~ 6K / k` and the radial rules' panels with it:
-/// measured at d = 3 HCS, alpha = 0.5, K = 40: 0.85 s at `k = 0.1`, 1.2 s at 0.01, 8.4 s at
-/// `1e-10`, 58 s at `1e-30`, and no end in sight from `1e-100` (below `1e-154` the crossover
-/// `c_t^2 = k^2` underflows and the weight's cutoff search never ends).
-pub const TAIL_SCALES: std::ops::RangeInclusive<f64> = 0.01..=1000.0;
+/// The smallest tail scale `k` a caller may set ([`TailExpansion::with_tail_scale`]; any finite
+/// `k` above it is taken: a large one makes the weight Gaussian out to `c ~ k`, the Sonine
+/// basis). The defaults (`1.5 A`) grow with `d` and alpha: measured from 2.2 (d = 1 heated,
+/// alpha = 0) to 2.6e3 (d = 300 HCS, alpha = 0.99). Far below, the weight `exp(-k c)` reaches
+/// out to `c ~ 6K / k` and the radial rules' panels with it: measured at d = 3 HCS, alpha =
+/// 0.5, K = 40: 0.85 s at `k = 0.1`, 1.2 s at 0.01, 8.4 s at `1e-10`, 58 s at `1e-30`, and no
+/// end in sight from `1e-100` (below `1e-154` the crossover `c_t^2 = k^2` underflows and the
+/// weight's cutoff search never ends).
+pub const TAIL_SCALE_MIN: f64 = 0.01;
 
 /// Newton's tolerance on the max-norm of the scaled equations.
 const TOLERANCE: f64 = 1e-12;
@@ -249,18 +251,17 @@ impl TailExpansion {
         Ok(self)
     }
 
-    /// The same with the tail scale `k` fixed at every alpha (`k` in [`TAIL_SCALES`]).
+    /// The same with the tail scale `k` fixed at every alpha (finite, at least
+    /// [`TAIL_SCALE_MIN`]).
     ///
     /// # Errors
-    /// [`SonineError::InvalidParameter`] for a scale outside [`TAIL_SCALES`].
+    /// [`SonineError::InvalidParameter`] for a scale below [`TAIL_SCALE_MIN`] or not finite.
     pub fn with_tail_scale(mut self, scale: f64) -> Result<Self> {
-        if !TAIL_SCALES.contains(&scale) {
+        if !(scale.is_finite() && scale >= TAIL_SCALE_MIN) {
             return Err(SonineError::invalid(
                 "tail-scale",
                 format!(
-                    "the tail scale must lie in [{}, {}], got {scale:?}",
-                    TAIL_SCALES.start(),
-                    TAIL_SCALES.end()
+                    "the tail scale must be a finite number >= {TAIL_SCALE_MIN}, got {scale:?}"
                 ),
             ));
         }

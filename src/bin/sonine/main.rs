@@ -95,7 +95,7 @@ pub(crate) struct BasisArgs {
     /// nonlinear).
     #[arg(long, value_name = "BASIS", default_value = "sonine")]
     basis: String,
-    /// Tail basis: the scale k of the weight's tail, in [0.01, 1000] [default: 1.5 A at each
+    /// Tail basis: the scale k of the weight's tail, a finite number >= 0.01 [default: 1.5 A at each
     /// alpha, A the tail coefficient of the paper's N = 2 solution].
     #[arg(long, value_name = "K", allow_hyphen_values = true)]
     tail_scale: Option<String>,
