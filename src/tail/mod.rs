@@ -47,8 +47,8 @@ pub const TAIL_ORDER_MAX: usize = 40;
 pub const TAIL_SCALE_FACTOR: f64 = 1.5;
 
 /// The smallest tail scale `k` a caller may set ([`TailExpansion::with_tail_scale`]; any finite
-/// `k` above it is taken: a large one makes the weight Gaussian out to `c ~ k`, the Sonine
-/// basis). The defaults (`1.5 A`) grow with `d` and alpha: measured from 2.2 (d = 1 heated,
+/// `k` above it is taken: a large one makes the weight Gaussian out to its crossover `c_t`, `k`
+/// cooling and `k^2` heated, and the basis the Sonine one). The defaults (`1.5 A`) grow with `d` and alpha: measured from 2.2 (d = 1 heated,
 /// alpha = 0) to 2.6e3 (d = 300 HCS, alpha = 0.99). Far below, the weight `exp(-k c)` reaches
 /// out to `c ~ 6K / k` and the radial rules' panels with it: measured at d = 3 HCS, alpha =
 /// 0.5, K = 40: 0.85 s at `k = 0.1`, 1.2 s at 0.01, 8.4 s at `1e-10`, 58 s at `1e-30`, and no
