@@ -261,10 +261,24 @@ fn paper_report_reproduces_every_stated_number() {
             .abs()
             < 1e-5
     );
-    // the zero of a_2 moves slightly with the order
-    let zero = find("alpha where a_2 = 0").best.unwrap();
+    // the zero of a_2 moves slightly with the order; both are printed to 17 digits, so both are
+    // the double next to the zero: N = 2 the correctly rounded 1/sqrt 2, N = 12 a double at
+    // which the exact a_2 is closer to 0 than at either neighbour, with a sign change beside it
+    let zero = find("alpha where a_2 = 0");
+    assert_eq!(zero.at_paper_order, std::f64::consts::FRAC_1_SQRT_2);
+    let best = zero.best.unwrap();
+    assert!((best - 0.6967).abs() < 1e-3, "{best}");
+    let n12 = Expansion::new(Dimension::integer(3).unwrap(), State::Cooling, 12)
+        .unwrap()
+        .with_scheme(Scheme::Linear);
+    let a2 = |a: f64| {
+        let s = n12.solve(&[Restitution::from_f64(a).unwrap()]).unwrap();
+        to_f64(&s[0].rational().unwrap()[0])
+    };
+    let (below, at, above) = (a2(best.next_down()), a2(best), a2(best.next_up()));
+    assert!(below > 0.0 && above < 0.0, "{below} {at} {above}");
     assert!(
-        (zero - 0.6967).abs() < 1e-3
-            && (find("alpha where a_2 = 0").at_paper_order - 0.5f64.sqrt()).abs() < 1e-9
+        at.abs() <= below.abs() && at.abs() <= above.abs(),
+        "{below} {at} {above}"
     );
 }

@@ -87,7 +87,10 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
     let fixed = |n: usize| move |x: f64| format!("{x:.n$}");
     let mut lines = Vec::new();
 
-    // zero of a_2 at 1/sqrt 2: bisection on the exact N = 2 solution and on N = 12 (linear)
+    // zero of a_2 at 1/sqrt 2: bisection on the exact N = 2 solution and on N = 12 (linear),
+    // down to two adjacent doubles (the sign of an exact solution at an exact alpha is exact):
+    // the one with the smaller |a_2|, right to the 17 digits printed (40 halvings of [0.6, 0.8]
+    // stopped 2e-13 short, and printed 0.70710678118657599 for 1/sqrt 2)
     let zero_of = |order: usize| -> crate::error::Result<f64> {
         let e = expansion(&d3, State::Cooling, Scheme::Linear, order)?;
         let tensor = crate::expansion::collision::CollisionTensor::build(
@@ -101,16 +104,23 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
                 .remove(0);
             Ok(s.coefficients.map(|c| c[0]).unwrap_or(f64::NAN))
         };
-        let (mut lo, mut hi) = (0.6, 0.8);
-        for _ in 0..40 {
+        let (mut lo, mut hi) = (0.6f64, 0.8f64);
+        loop {
             let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
             if value(mid)? > 0.0 {
                 lo = mid
             } else {
                 hi = mid
             }
         }
-        Ok(0.5 * (lo + hi))
+        Ok(if value(lo)?.abs() <= value(hi)?.abs() {
+            lo
+        } else {
+            hi
+        })
     };
     lines.push(line(
         "alpha where a_2 = 0 (d = 3, HCS)",
