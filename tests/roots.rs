@@ -105,3 +105,65 @@ fn no_physical_root_after_the_fold() {
     assert!(search.branch.coefficients.is_none());
     assert!(search.roots.iter().all(|r| r.class == RootClass::Spurious));
 }
+
+/// The digits a root claims hold against the exact root: at N = 2 each real root of the exact
+/// cubic (quadratic, heated) is bisected to adjacent doubles on the exact residual's sign.
+#[test]
+fn each_root_is_right_to_the_digits_it_claims() {
+    for d in [2, 3] {
+        for state in [State::Cooling, State::Heated] {
+            for alpha in Restitution::parse_list("0,0.5,0.9").unwrap() {
+                let tensor = CollisionTensor::build(
+                    &Dimension::integer(d).unwrap(),
+                    Truncation::new(2).unwrap(),
+                    Scope::Quadratic,
+                );
+                let eq =
+                    MomentEquations::<RBig>::from_tensor(&tensor, state, Scheme::Nonlinear, &alpha)
+                        .unwrap();
+                let sign = |x: f64| {
+                    let r = eq.residual(&[RBig::try_from(x).unwrap()])[0].clone();
+                    r.partial_cmp(&RBig::ZERO).unwrap()
+                };
+                let search = RootSearch::run(
+                    &Dimension::integer(d).unwrap(),
+                    state,
+                    Truncation::new(2).unwrap(),
+                    &alpha,
+                    100,
+                    3,
+                )
+                .unwrap();
+                for root in &search.roots {
+                    let x = root.x[0];
+                    let width = 1e-9 * x.abs().max(1e-3);
+                    let (mut lo, mut hi) = (x - width, x + width);
+                    let below = sign(lo);
+                    assert_ne!(
+                        below,
+                        sign(hi),
+                        "d={d} {state} {alpha}: no sign change at {x}"
+                    );
+                    loop {
+                        let mid = 0.5 * (lo + hi);
+                        if mid <= lo || mid >= hi {
+                            break;
+                        }
+                        if sign(mid) == below {
+                            lo = mid
+                        } else {
+                            hi = mid
+                        }
+                    }
+                    let error = (x - lo).abs().max((x - hi).abs());
+                    let right = -(error / lo.abs()).log10();
+                    assert!(
+                        root.digits >= 10.0 && root.digits <= right + 0.3,
+                        "d={d} {state} alpha={alpha} root {x}: claims {} digits, has {right:.1}",
+                        root.digits
+                    );
+                }
+            }
+        }
+    }
+}

@@ -11,7 +11,7 @@ impl RootSearch {
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         let mut header: Vec<String> = [
-            "dim", "state", "order", "alpha", "root", "class", "hits", "residual",
+            "dim", "state", "order", "alpha", "root", "class", "hits", "residual", "digits",
         ]
         .iter()
         .map(|s| s.to_string())
@@ -28,6 +28,7 @@ impl RootSearch {
                 r.class.label().to_string(),
                 r.hits.to_string(),
                 format_float(r.residual),
+                format!("{:.1}", r.digits),
             ];
             record.extend(r.x.iter().map(|v| format_float(*v)));
             w.write_record(record)?;

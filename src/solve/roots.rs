@@ -7,13 +7,17 @@
 //! starts spread over several decades of size, keeping distinct converged roots. Each root is
 //! classified as the physical one (it coincides with the continued branch) or spurious. The
 //! search is not a proof of completeness; at `N = 2` the count is checked against the cubic's
-//! discriminant in the tests.
+//! discriminant in the tests. Each root is then refined by Newton in double-double on the exact
+//! tensor and its `digits` assessed there, as a `solve` row's are (`solve::assess`: the last
+//! correction and the residual's rounding), so an ill-conditioned root says how little of it is
+//! right.
 
 use crate::error::{Result, SonineError};
 use crate::expansion::collision::{CollisionTensor, Scope};
 use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::params::{Dimension, Restitution, Truncation};
-use crate::solve::{Continuation, Expansion, Solution, newton};
+use crate::solve::moments::max_norm;
+use crate::solve::{Continuation, Expansion, Solution, assess, newton};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -43,6 +47,10 @@ pub struct Root {
     pub x: Vec<f64>,
     /// Max-norm of the scaled residual.
     pub residual: f64,
+    /// The fewest correct significant digits over `a_2 .. a_N` as a root of the exact
+    /// equations, after refinement in double-double (0 where the double-double Jacobian is
+    /// singular there, a double root: `x` is then the `f64` root as found).
+    pub digits: f64,
     /// Physical or spurious.
     pub class: RootClass,
     /// How many starts converged to it.
@@ -141,9 +149,21 @@ impl RootSearch {
                         _ => RootClass::Spurious,
                     },
                     residual: outcome.residual,
+                    digits: 0.0,
                     x: outcome.x,
                     hits: 1,
                 }),
+            }
+        }
+        let exact =
+            MomentEquations::<faer::fx128>::from_tensor(&tensor, state, Scheme::Nonlinear, alpha)?;
+        // each root refined by Newton in double-double and assessed there, as a `solve` row is:
+        // the f64 roots are right to 12 to 16 digits (d = 2 HCS N = 2 at alpha = 0: 12.0)
+        for root in &mut roots {
+            if let Ok(refined) = assess(&exact, alpha, &root.x, 106, true, None) {
+                root.residual = max_norm(&equations.residual(&refined.x));
+                root.digits = refined.digits;
+                root.x = refined.x;
             }
         }
         roots.sort_by(|a, b| {
