@@ -11,19 +11,42 @@ use sonine::{Dimension, Restitution, Truncation};
 /// Exact coefficients `c0..c3` of the order-2 residual, by Lagrange interpolation through
 /// `a_2 = -1, 0, 1, 2`.
 fn cubic(d: u32, state: State, alpha: &Restitution) -> [RBig; 4] {
-    let tensor = CollisionTensor::build(
-        &Dimension::integer(d).unwrap(),
-        Truncation::new(2).unwrap(),
-        Scope::Quadratic,
-    );
-    let eq =
-        MomentEquations::<RBig>::from_tensor(&tensor, state, Scheme::Nonlinear, alpha).unwrap();
+    let eq = order_two(d, state, alpha);
     let value = |x: i64| eq.residual(&[RBig::from(x)])[0].clone();
     let (m1, z, p1, p2) = (value(-1), value(0), value(1), value(2));
     let c2 = (&p1 + &m1) / RBig::from(2) - &z;
     let c3 = (&p2 - RBig::from(3) * &p1 + RBig::from(3) * &z - &m1) / RBig::from(6);
     let c1 = &p1 - &z - &c2 - &c3;
     [z, c1, c2, c3]
+}
+
+/// The exact order-2 nonlinear equations.
+fn order_two(d: u32, state: State, alpha: &Restitution) -> MomentEquations<RBig> {
+    let tensor = CollisionTensor::build(
+        &Dimension::integer(d).unwrap(),
+        Truncation::new(2).unwrap(),
+        Scope::Quadratic,
+    );
+    MomentEquations::<RBig>::from_tensor(&tensor, state, Scheme::Nonlinear, alpha).unwrap()
+}
+
+/// The order-2 root search with `starts` random starts from `seed`.
+fn search_order_two(
+    d: u32,
+    state: State,
+    alpha: &Restitution,
+    starts: usize,
+    seed: u64,
+) -> RootSearch {
+    RootSearch::run(
+        &Dimension::integer(d).unwrap(),
+        state,
+        Truncation::new(2).unwrap(),
+        alpha,
+        starts,
+        seed,
+    )
+    .unwrap()
 }
 
 /// Number of distinct real roots from the discriminant.
@@ -60,15 +83,7 @@ fn order_two_root_count_matches_the_discriminant() {
         for state in [State::Cooling, State::Heated] {
             for alpha in Restitution::parse_list("0,0.3,0.5,0.7,0.9").unwrap() {
                 let expected = real_roots(cubic(d, state, &alpha));
-                let search = RootSearch::run(
-                    &Dimension::integer(d).unwrap(),
-                    state,
-                    Truncation::new(2).unwrap(),
-                    &alpha,
-                    300,
-                    9,
-                )
-                .unwrap();
+                let search = search_order_two(d, state, &alpha, 300, 9);
                 assert_eq!(
                     search.roots.len(),
                     expected,
@@ -113,27 +128,12 @@ fn each_root_is_right_to_the_digits_it_claims() {
     for d in [2, 3] {
         for state in [State::Cooling, State::Heated] {
             for alpha in Restitution::parse_list("0,0.5,0.9").unwrap() {
-                let tensor = CollisionTensor::build(
-                    &Dimension::integer(d).unwrap(),
-                    Truncation::new(2).unwrap(),
-                    Scope::Quadratic,
-                );
-                let eq =
-                    MomentEquations::<RBig>::from_tensor(&tensor, state, Scheme::Nonlinear, &alpha)
-                        .unwrap();
+                let eq = order_two(d, state, &alpha);
                 let sign = |x: f64| {
                     let r = eq.residual(&[RBig::try_from(x).unwrap()])[0].clone();
                     r.partial_cmp(&RBig::ZERO).unwrap()
                 };
-                let search = RootSearch::run(
-                    &Dimension::integer(d).unwrap(),
-                    state,
-                    Truncation::new(2).unwrap(),
-                    &alpha,
-                    100,
-                    3,
-                )
-                .unwrap();
+                let search = search_order_two(d, state, &alpha, 100, 3);
                 for root in &search.roots {
                     let x = root.x[0];
                     let width = 1e-9 * x.abs().max(1e-3);
