@@ -48,8 +48,9 @@ pub struct Root {
     /// Max-norm of the scaled residual.
     pub residual: f64,
     /// The fewest correct significant digits over `a_2 .. a_N` as a root of the exact
-    /// equations, after refinement in double-double (0 where the double-double Jacobian is
-    /// singular there, a double root: `x` is then the `f64` root as found).
+    /// equations, after refinement in double-double (0 where that refinement fails — its
+    /// Jacobian singular, as at a double root, or its Newton diverging: `x` is then the `f64`
+    /// root as found).
     pub digits: f64,
     /// Physical or spurious.
     pub class: RootClass,
