@@ -8,7 +8,7 @@ if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"
 fi
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check maturin numpy pytest
-# the same target directory as the Rust crate: sonine and its dependencies are built once
-export CARGO_TARGET_DIR="$here/../target"
+# a member of the workspace: its target directory is the workspace's, so sonine and its
+# dependencies built for the tests are reused
 (cd "$here" && VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH" maturin develop --release --quiet)
 "$venv/bin/python" -m pytest -q "$here/tests"

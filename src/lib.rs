@@ -25,10 +25,12 @@
 //! 7. `report` (feature `report`): CSV rows, tables and figures of `tables/`; [`request`]: the
 //!    requests the command line and the Python module share.
 //!
-//! The command line (`src/bin/sonine/`, feature `cli`) sits on top: one module per command,
-//! each parsing its flags and calling the library. It sets `mimalloc` as its global allocator
-//! (a continuation's rows allocate many small matrices); the library sets none, and an
-//! application solving many rows may do the same.
+//! The command line (the workspace member `cli/`, binary `sonine`) sits on top: one module per
+//! command, each parsing its flags and calling the library. It sets `mimalloc` as its global
+//! allocator (a continuation's rows allocate many small matrices); the library sets none, and
+//! an application solving many rows may do the same. The library has no default feature:
+//! `report` adds the CSV and SVG writers (`csv`, `plotters`) that the command line and the
+//! Python module use.
 //!
 //! In three lines (d = 3, cooling state, order 6, every nonlinear term, alpha = 0.5):
 //!
@@ -85,9 +87,22 @@ pub mod tail;
 
 pub use error::{Result, SonineError};
 
-/// The types a solve needs: `use sonine::prelude::*;`.
+/// The types a solve needs: `use sonine::prelude::*;`. It brings no `Result` alias, so a
+/// caller's own signatures keep `std`'s:
+///
+/// ```
+/// use sonine::prelude::*;
+///
+/// fn main() -> Result<(), Box<dyn std::error::Error>> {
+///     let s = Expansion::new(3, State::Cooling, 2)?.solve_at(0.5)?;
+///     assert!(s.converged());
+///     Ok(())
+/// }
+/// ```
 pub mod prelude {
-    pub use crate::error::{ParameterError, Result, SonineError};
+    // no `Result` alias here: a one-parameter `Result` would shadow `std`'s in the caller's
+    // `fn main() -> Result<(), Box<dyn Error>>`; it is `sonine::Result`
+    pub use crate::error::{ParameterError, SonineError};
     pub use crate::expansion::equations::{Scheme, State};
     pub use crate::method::Method;
     pub use crate::params::{Dimension, Restitution, Truncation};
