@@ -3,6 +3,9 @@
 //!
 //! `cargo bench --bench build`; the README's table quotes these numbers.
 
+// `criterion_main!` writes an undocumented `main`
+#![allow(missing_docs)]
+
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use sonine::expansion::collision::{CollisionTensor, Scope};
 use sonine::expansion::equations::{Scheme, State};

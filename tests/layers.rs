@@ -10,9 +10,9 @@ use std::path::{Path, PathBuf};
 /// Folders that group modules of one layer: each of their children is a module of its own.
 const GROUPS: [&str; 4] = ["numeric", "expansion", "method", "analysis"];
 
-/// Modules inside `solve/` that are ideas of their own (the rest of `solve/` is the expansion's
-/// solve and its private parts, one module).
-const SOLVE_MODULES: [&str; 3] = ["fold", "roots", "verdict"];
+/// Modules inside `solve/` that are ideas of their own, as paths below `solve` (the rest of
+/// `solve/` is the expansion's solve and its private steps, one module).
+const SOLVE_MODULES: [&str; 3] = ["roots", "continuation::fold", "assessment::verdict"];
 
 fn src() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("src")
@@ -35,10 +35,14 @@ fn module_named(segments: &[&str]) -> Option<String> {
             _ => first.to_string(),
         });
     }
-    if first == "solve"
-        && let Some(second) = segments.get(1).filter(|s| SOLVE_MODULES.contains(s))
-    {
-        return Some(format!("solve::{second}"));
+    if first == "solve" {
+        let below = segments[1..].join("::");
+        if let Some(module) = SOLVE_MODULES
+            .iter()
+            .find(|m| below == **m || below.starts_with(&format!("{m}::")))
+        {
+            return Some(format!("solve::{module}"));
+        }
     }
     Some(first.to_string())
 }

@@ -164,7 +164,7 @@ fn truncation_order_table_is_current(study: &OrderStudy) {
                 let v = study.verdict(scheme, i);
                 assert_eq!(
                     v.kind,
-                    sonine::solve::verdict::VerdictKind::Converged,
+                    sonine::solve::assessment::verdict::VerdictKind::Converged,
                     "d={dim} {scheme} alpha={alpha}"
                 );
                 assert!(

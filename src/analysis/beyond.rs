@@ -8,7 +8,7 @@ use crate::dsmc::{DsmcResult, Estimate};
 use crate::error::Result;
 use crate::expansion::equations::{Scheme, State};
 use crate::params::{Dimension, Restitution, to_f64};
-use crate::solve::verdict::Verdict;
+use crate::solve::assessment::verdict::Verdict;
 use crate::tail::{TailExpansion, TailSolution};
 
 /// Highest Sonine order of the verdict.

@@ -1,6 +1,6 @@
 //! Where the physical cooling branch ends, per dimension and order (`tables/folds.csv`):
 //! the continuation from alpha = 1 to 0 of [`crate::solve`], whose losses are located as folds
-//! by [`crate::solve::fold`].
+//! by [`crate::solve::continuation::fold`].
 
 use crate::error::Result;
 use crate::expansion::equations::{Scheme, State};

@@ -45,7 +45,7 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
     use crate::expansion::equations::Scheme;
     use crate::params::to_f64;
     use crate::solve::Expansion;
-    use crate::solve::verdict::VerdictKind;
+    use crate::solve::assessment::verdict::VerdictKind;
 
     let d2 = Dimension::integer(2)?;
     let d3 = Dimension::integer(3)?;

@@ -9,7 +9,7 @@
 //! with `a_1 = 0` (temperature). Everything here is a rational function of `d`, so it is held
 //! as exact rationals for any rational `d >= 1`.
 
-use crate::numeric::pochhammer::{factorial, pochhammer};
+use crate::numeric::exact::pochhammer::{factorial, pochhammer};
 use crate::params::{Dimension, Truncation};
 use dashu::rational::RBig;
 

@@ -17,8 +17,8 @@
 use crate::error::{Result, SonineError};
 use crate::expansion::basis::moment_form;
 use crate::expansion::collision::{CollisionMoments, CollisionTensor, Scope, sonine_index};
-use crate::numeric::pochhammer::pochhammer;
-use crate::numeric::poly::Scalar;
+use crate::numeric::exact::pochhammer::pochhammer;
+use crate::numeric::scalar::Scalar;
 use crate::params::{Dimension, Restitution};
 use dashu::rational::RBig;
 use std::fmt;

@@ -15,14 +15,14 @@
 //! factor `A* + B* - A - B = -(1 - alpha^2) u^2` divided out.
 
 use crate::expansion::basis::SonineBasis;
-use crate::numeric::real::{Real, from_rational};
+use crate::numeric::float::real::{Real, from_rational};
 
 /// Evaluates Sonine polynomials and collisional changes of `c^{2q}` at points. The
 /// polynomials come from the Laguerre recurrence
 /// `(k+1) S_{k+1} = (2k + 1 + β - x) S_k - (k + β) S_{k-1}`, `β = d/2 - 1` — `O(N)` per point
 /// and free of the cancellation of the alternating monomial coefficients.
 #[derive(Clone, Debug)]
-pub struct CollisionIntegrand<R> {
+pub(crate) struct CollisionIntegrand<R> {
     /// `(2k + 1 + β, k + β, 1/(k+1))` for `k = 0 .. N-1`.
     recurrence: Vec<(R, R, R)>,
     /// `1 + β = d/2`: `S_1(x) = d/2 - x`.
@@ -33,7 +33,7 @@ pub struct CollisionIntegrand<R> {
 
 /// One particle's values at a point: `S_k(A)` for every position and `A*^q - A^q`, `q = 1..N`.
 #[derive(Clone, Debug, Default)]
-pub struct ParticleValues<R> {
+pub(crate) struct ParticleValues<R> {
     /// `S_{k_i}(A)`.
     pub sonine: Vec<R>,
     /// `A*^q - A^q` at index `q - 1`.
@@ -42,7 +42,7 @@ pub struct ParticleValues<R> {
 
 impl<R: Real> CollisionIntegrand<R> {
     /// For the basis of a truncation and one alpha.
-    pub fn new(basis: &SonineBasis, alpha: &dashu::rational::RBig) -> Self {
+    pub(crate) fn new(basis: &SonineBasis, alpha: &dashu::rational::RBig) -> Self {
         use dashu::rational::RBig;
         let order = basis.order();
         let beta = basis.dim().value() / RBig::from(2) - RBig::ONE;
@@ -66,7 +66,7 @@ impl<R: Real> CollisionIntegrand<R> {
 
     /// Values for particle 1 at `(u, v, P1)`, Sonine polynomials at the first `positions`
     /// positions only; particle 2 is particle 1 at `(-u, v, P2)`.
-    pub fn particle(&self, u: R, v: R, p: R, positions: usize, out: &mut ParticleValues<R>) {
+    pub(crate) fn particle(&self, u: R, v: R, p: R, positions: usize, out: &mut ParticleValues<R>) {
         let half = R::from_f64(0.5);
         let before = half * (v + u) * (v + u) + p;
         let after = half * (v - self.alpha * u) * (v - self.alpha * u) + p;
@@ -94,12 +94,12 @@ impl<R: Real> CollisionIntegrand<R> {
     }
 
     /// Number of positions `{0, 2, .., N}`.
-    pub fn positions(&self) -> usize {
+    pub(crate) fn positions(&self) -> usize {
         self.order
     }
 
     /// The truncation order `N`.
-    pub fn order(&self) -> usize {
+    pub(crate) fn order(&self) -> usize {
         self.order
     }
 }

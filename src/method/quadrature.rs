@@ -34,8 +34,8 @@ use crate::error::{Result, SonineError};
 use crate::expansion::basis::SonineBasis;
 use crate::expansion::collision::{CollisionMoments, Scope};
 use crate::method::integrand::{CollisionIntegrand, ParticleValues};
+use crate::numeric::float::real::Real;
 use crate::numeric::gauss::GaussRule;
-use crate::numeric::real::Real;
 use crate::params::{Dimension, Restitution, Truncation};
 
 /// The three rules of the collision frame (probability measures).
@@ -52,7 +52,7 @@ pub(crate) struct FrameRules<R> {
 impl<R: Real> FrameRules<R> {
     /// `nodes` nodes per rule (`2 nodes` signed nodes for `u`), the `t` and `P` rules capped
     /// where they are exact for the polynomials of `truncation`.
-    pub fn new(dim: &Dimension, nodes: usize, truncation: Truncation) -> Self {
+    pub(crate) fn new(dim: &Dimension, nodes: usize, truncation: Truncation) -> Self {
         let order = truncation.order();
         let t = GaussRule::<R>::laguerre(nodes.min((3 * order + 2) / 2), R::from_f64(0.0));
         let half = R::from_f64(0.5);
@@ -75,7 +75,7 @@ impl<R: Real> FrameRules<R> {
         } else {
             GaussRule::laguerre(
                 nodes.min(order + 1),
-                crate::numeric::real::from_rational::<R>(&shape) - R::from_f64(1.0),
+                crate::numeric::float::real::from_rational::<R>(&shape) - R::from_f64(1.0),
             )
         };
         FrameRules {
@@ -96,7 +96,7 @@ pub(crate) struct ParticleSums<R> {
 }
 
 impl<R: Real> ParticleSums<R> {
-    pub fn new(positions: usize, order: usize) -> Self {
+    pub(crate) fn new(positions: usize, order: usize) -> Self {
         ParticleSums {
             y: vec![R::from_f64(0.0); positions],
             x: vec![R::from_f64(0.0); positions * order],
@@ -104,12 +104,12 @@ impl<R: Real> ParticleSums<R> {
         }
     }
 
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.y.iter_mut().for_each(|y| *y = R::from_f64(0.0));
         self.x.iter_mut().for_each(|x| *x = R::from_f64(0.0));
     }
 
-    pub fn add(&mut self, weight: R, values: &ParticleValues<R>) {
+    pub(crate) fn add(&mut self, weight: R, values: &ParticleValues<R>) {
         for (k, s) in values.sonine.iter().enumerate() {
             let ws = weight * *s;
             self.y[k] += ws;
@@ -121,7 +121,7 @@ impl<R: Real> ParticleSums<R> {
 
     /// `S_k(A) S_l(B) ((A*^q - A^q) + (B*^q - B^q))` summed over the two particles' points
     /// (`q` counted from 0 for `p = 2`).
-    pub fn pair(&self, other: &ParticleSums<R>, q: usize, k: usize, l: usize) -> R {
+    pub(crate) fn pair(&self, other: &ParticleSums<R>, q: usize, k: usize, l: usize) -> R {
         self.x[k * self.order + q] * other.y[l] + self.y[k] * other.x[l * self.order + q]
     }
 }

@@ -1,9 +1,9 @@
 //! Dense Gaussian elimination in any [`Scalar`]: exactly in rationals, in double-double or in
-//! [`crate::numeric::wide::Wide`] floats. Written here because faer's LU needs its SIMD kernels, which
+//! [`crate::numeric::float::wide::Wide`] floats. Written here because faer's LU needs its SIMD kernels, which
 //! panic for non-native types beyond small sizes, and the systems (at most a few hundred
 //! unknowns) are small enough for a plain elimination.
 
-use crate::numeric::poly::Scalar;
+use crate::numeric::scalar::Scalar;
 
 /// `P A = L U` by partial pivoting (largest magnitude), `L` unit lower triangular, stored in
 /// one matrix.

@@ -7,12 +7,12 @@
 //! Christoffel numbers `w_i = μ_0 / sum_j p_j(x_i)^2` — a sum of positive terms, accurate to
 //! rounding in relative terms even far in the tails.
 
-use crate::numeric::real::Real;
+use crate::numeric::float::real::Real;
 use faer::{Mat, Side};
 
 /// A Gauss rule for a probability measure: nodes and weights (summing to one).
 #[derive(Clone, Debug, PartialEq)]
-pub struct GaussRule<R> {
+pub(crate) struct GaussRule<R> {
     /// Nodes.
     pub nodes: Vec<R>,
     /// Weights.
@@ -74,7 +74,7 @@ impl<R: Real> GaussRule<R> {
 
     /// Gauss–Hermite for the density `e^{-x^2} / sqrt(pi)`; nodes exactly symmetric, so that
     /// odd powers cancel pairwise.
-    pub fn hermite(n: usize) -> Self {
+    pub(crate) fn hermite(n: usize) -> Self {
         let half = R::from_f64(0.5);
         let mut rule =
             Self::from_recurrence(n, |_| R::from_f64(0.0), |j| R::from_f64(j as f64) * half);
@@ -93,7 +93,7 @@ impl<R: Real> GaussRule<R> {
     }
 
     /// Generalized Gauss–Laguerre for the Gamma density `x^a e^{-x} / Γ(a+1)`, `a > -1`.
-    pub fn laguerre(n: usize, a: R) -> Self {
+    pub(crate) fn laguerre(n: usize, a: R) -> Self {
         let one = R::from_f64(1.0);
         Self::from_recurrence(
             n,
@@ -103,7 +103,7 @@ impl<R: Real> GaussRule<R> {
     }
 
     /// Gauss–Legendre for the uniform density `1/2` on `[-1, 1]`.
-    pub fn legendre(n: usize) -> Self {
+    pub(crate) fn legendre(n: usize) -> Self {
         Self::from_recurrence(
             n,
             |_| R::from_f64(0.0),
@@ -116,7 +116,7 @@ impl<R: Real> GaussRule<R> {
 
     /// Gauss–Jacobi for the density `∝ (1-x)^a (1+x)^b` on `[-1, 1]`, `a, b > -1`
     /// (normalized to one). Recurrence of the monic Jacobi polynomials.
-    pub fn jacobi(n: usize, a: f64, b: f64) -> Self {
+    pub(crate) fn jacobi(n: usize, a: f64, b: f64) -> Self {
         let s = a + b;
         let diagonal = move |j: usize| {
             let j = j as f64;
@@ -141,7 +141,7 @@ impl<R: Real> GaussRule<R> {
     }
 
     /// `sum_i w_i g(x_i)`.
-    pub fn integrate(&self, g: impl Fn(R) -> R) -> R {
+    pub(crate) fn integrate(&self, g: impl Fn(R) -> R) -> R {
         self.nodes
             .iter()
             .zip(&self.weights)
@@ -152,8 +152,8 @@ impl<R: Real> GaussRule<R> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::numeric::pochhammer::pochhammer;
-    use crate::numeric::real::from_rational;
+    use crate::numeric::exact::pochhammer::pochhammer;
+    use crate::numeric::float::real::from_rational;
     use dashu::rational::RBig;
 
     /// Rules integrate monomials exactly up to degree 2n - 1, far into the tails:

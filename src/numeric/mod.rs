@@ -1,23 +1,19 @@
-//! The numbers under everything, with no physics in them: the floating-point types
-//! (`real`: `f64`, double-double; `wide`: any binary width), exact arithmetic (`arithmetic`:
-//! the operations of the exact build, in `modular`: `Z[1/(2m)]` modulo word primes and back by
-//! the Chinese remainder theorem, or on `bound`: majorants with their denominators;
-//! `pochhammer`: rising factorials), polynomials in alpha ([`poly`]) and
-//! their Horner evaluation (`horner`: in double-double, and in triple-double for the exact
-//! rounding to double-double of `triple_double`), dense
-//! elimination in any of them (`dense`, its double-double loops in `double_double`), Gauss rules accurate in the tails (`gauss`) and how
-//! a computed number is printed (`format`).
+//! The numbers under everything, with no physics in them, one folder or file per idea:
+//!
+//! - [`float`](self::float): the floating-point types (`f64`, double-double, triple-double, any
+//!   binary width) and how a computed number is printed;
+//! - [`exact`](self::exact): the exact build's arithmetic (`Z[1/(2m)]` modulo word primes and
+//!   back, majorants with their denominators, rising factorials);
+//! - `scalar`: the [`Scalar`](poly::Scalar) interface every equation is generic over, and the
+//!   rounding of an exact fraction to each type;
+//! - [`poly`]: polynomials in alpha with exact coefficients and their evaluation (exact dot
+//!   products, Horner's rule in double-double and triple-double);
+//! - `dense`: Gaussian elimination in any [`Scalar`](poly::Scalar);
+//! - `gauss`: Gauss rules accurate far into the tails.
 
-pub(crate) mod arithmetic;
-pub(crate) mod bound;
 pub(crate) mod dense;
-pub(crate) mod double_double;
-pub(crate) mod format;
+pub(crate) mod exact;
+pub(crate) mod float;
 pub(crate) mod gauss;
-pub(crate) mod horner;
-pub(crate) mod modular;
-pub(crate) mod pochhammer;
 pub mod poly;
-pub(crate) mod real;
-pub(crate) mod triple_double;
-pub(crate) mod wide;
+pub(crate) mod scalar;

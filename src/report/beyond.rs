@@ -3,7 +3,7 @@
 use crate::analysis::beyond::{Beyond, agrees};
 use crate::dsmc::Estimate;
 use crate::error::Result;
-use crate::numeric::format::format_float;
+use crate::numeric::float::format::format_float;
 use crate::report::cell;
 use crate::report::flush;
 use crate::report::legend;

@@ -3,7 +3,7 @@
 use crate::analysis::compare::Comparison;
 use crate::error::Result;
 use crate::expansion::equations::Scheme;
-use crate::numeric::format::format_float;
+use crate::numeric::float::format::format_float;
 use crate::report::cell;
 use crate::report::flush;
 use std::io::Write;

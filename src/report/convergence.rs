@@ -5,7 +5,7 @@ use crate::analysis::convergence::{MethodPoint, MethodStudy, OrderStudy, STUDY_C
 use crate::error::Result;
 use crate::expansion::equations::Scheme;
 use crate::method::Method;
-use crate::numeric::format::format_float;
+use crate::numeric::float::format::format_float;
 use crate::report::cell;
 use crate::report::flush;
 use crate::report::legend;

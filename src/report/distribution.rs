@@ -3,7 +3,7 @@
 use crate::analysis::distribution::Profile;
 use crate::dsmc::DsmcResult;
 use crate::error::Result;
-use crate::numeric::format::format_float;
+use crate::numeric::float::format::format_float;
 use crate::report::flush;
 use crate::report::legend;
 use crate::report::plot_error;

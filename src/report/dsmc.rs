@@ -2,7 +2,7 @@
 
 use crate::dsmc::{DsmcResult, Estimate};
 use crate::error::Result;
-use crate::numeric::format::format_float;
+use crate::numeric::float::format::format_float;
 use crate::report::flush;
 use std::io::Write;
 

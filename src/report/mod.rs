@@ -20,7 +20,7 @@ mod tables;
 pub mod tail;
 
 use crate::error::{Result, SonineError};
-use crate::numeric::format::format_float;
+use crate::numeric::float::format::format_float;
 use std::path::Path;
 
 pub use file::{OutputFile, distinct_outputs, plot_file, write_file};

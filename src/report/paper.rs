@@ -1,7 +1,7 @@
 //! The report of [`crate::analysis::paper`] (`tables/paper.txt`).
 
 use crate::analysis::paper::PaperLine;
-use crate::numeric::format::format_float;
+use crate::numeric::float::format::format_float;
 
 /// The report as an aligned text table, or as CSV.
 pub fn write_report<W: std::io::Write>(

@@ -1,7 +1,7 @@
 //! The CSV of a root search ([`crate::solve::roots`]).
 
 use crate::error::Result;
-use crate::numeric::format::format_float;
+use crate::numeric::float::format::format_float;
 use crate::report::flush;
 use crate::solve::roots::RootSearch;
 use std::io::Write;

@@ -1,7 +1,7 @@
 //! The rows of `sonine solve`: one CSV record per solved alpha, with its provenance.
 
 use crate::error::Result;
-use crate::numeric::format::format_float;
+use crate::numeric::float::format::format_float;
 use crate::report::cell;
 use crate::report::flush;
 use crate::solve::{Expansion, Solution};

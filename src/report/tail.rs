@@ -3,7 +3,7 @@
 use crate::error::Result;
 use crate::expansion::derived::temperature_ratio;
 use crate::expansion::equations::State;
-use crate::numeric::format::format_float;
+use crate::numeric::float::format::format_float;
 use crate::report::cell;
 use crate::report::flush;
 use crate::report::legend;

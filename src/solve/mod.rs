@@ -24,26 +24,23 @@ use crate::method::{BuiltMoments, Method};
 use crate::params::{Dimension, Restitution, Truncation};
 use faer::fx128;
 
-mod assess;
-mod branch;
-mod continuation;
-pub mod fold;
+// the steps of a solve, in order: the equations' solution (linear, or from f64 moments), Newton,
+// the branch followed in alpha, the digits the result carries; then the row it gives
+pub mod assessment;
+pub mod continuation;
 mod moments;
 mod newton;
-mod precision;
 pub mod roots;
-mod row;
 mod solution;
-pub mod verdict;
 
-pub use assess::relative_difference;
-use assess::{adaptive, assess, fewest_digits, unresolved};
+pub use assessment::precision::{ADAPTIVE_DIGITS, MAX_BITS, Precision};
+pub use assessment::relative_difference;
+use assessment::{assess, fewest_digits, unresolved};
 pub use continuation::Continuation;
-use moments::{jackknife_errors, max_norm, solve_moments_from, to_mat};
+use moments::{jackknife_errors, solve_moments_from};
 pub use moments::{solve_linear, solve_moments};
 pub use newton::SquareSystem;
-pub(crate) use newton::{NewtonOutcome, newton, newton_to_floor};
-pub use precision::{ADAPTIVE_DIGITS, MAX_BITS, Precision};
+pub(crate) use newton::{newton, newton_to_floor};
 pub use solution::{F64_DIGITS, Solution, Status};
 
 /// A truncated Sonine expansion to solve: dimension, state, scheme and order.

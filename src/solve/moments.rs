@@ -1,14 +1,16 @@
 //! Solving from collision moments given in `f64` (quadrature, Monte Carlo), with jackknife
 //! errors, and the linear scheme exactly from the exact tensor.
 
-use super::assess::rounding_errors;
-use super::*;
 use crate::error::Result;
 use crate::expansion::collision::{CollisionMoments, CollisionTensor};
 use crate::expansion::derived::Derived;
 use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::numeric::dense::solve_dense;
 use crate::params::{Dimension, Restitution, to_f64};
+use crate::solve::assessment::rounding_errors;
+use crate::solve::continuation::Continuation;
+use crate::solve::newton::newton;
+use crate::solve::solution::{F64_DIGITS, Solution, Status};
 use dashu::rational::RBig;
 use faer::Mat;
 use faer::linalg::solvers::Solve;

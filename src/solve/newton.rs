@@ -2,8 +2,8 @@
 //! argmin operators, a backtracking line search on the residual's squared norm, and a stop on
 //! the residual's rounding floor.
 
-use super::*;
 use crate::expansion::equations::MomentEquations;
+use crate::solve::moments::{max_norm, to_mat};
 use argmin::core::{
     CostFunction, Error as ArgminError, Executor, Gradient, IterState, Jacobian, KV, Operator,
     Problem, Solver, State as ArgminState, TerminationReason, TerminationStatus,
@@ -33,7 +33,7 @@ impl SquareSystem for MomentEquations<f64> {
 
 /// A square system as an argmin problem: residual and Jacobian for Newton, merit
 /// `|R|^2 / 2` and its gradient `J^T R` for the line search.
-pub struct NewtonProblem<'a, S: ?Sized> {
+pub(super) struct NewtonProblem<'a, S: ?Sized> {
     equations: &'a S,
 }
 
@@ -47,7 +47,7 @@ impl<S: ?Sized> Copy for NewtonProblem<'_, S> {}
 
 impl<'a, S: SquareSystem + ?Sized> NewtonProblem<'a, S> {
     /// Wrap a system evaluated in `f64`.
-    pub fn new(equations: &'a S) -> Self {
+    pub(super) fn new(equations: &'a S) -> Self {
         NewtonProblem { equations }
     }
 }
@@ -103,7 +103,7 @@ type Backtracking = BacktrackingLineSearch<Vec<f64>, Vec<f64>, ArmijoCondition<f
 /// is below the floor and the last step no longer halved it: the rounding floor of the
 /// residual's evaluation.
 #[derive(Clone)]
-pub struct NewtonRaphson {
+pub(super) struct NewtonRaphson {
     tolerance: f64,
     floor: f64,
     linesearch: Backtracking,
@@ -111,7 +111,7 @@ pub struct NewtonRaphson {
 
 impl NewtonRaphson {
     /// Newton with residual tolerance `tolerance` (max-norm of the scaled equations).
-    pub fn new(tolerance: f64) -> Self {
+    pub(super) fn new(tolerance: f64) -> Self {
         let condition = ArmijoCondition::new(1e-4).expect("1e-4 is a valid Armijo constant");
         let linesearch = BacktrackingLineSearch::new(condition)
             .rho(0.5)
@@ -124,7 +124,7 @@ impl NewtonRaphson {
     }
 
     /// Also accept a residual below `floor` on which the iteration stalls.
-    pub fn with_floor(mut self, floor: f64) -> Self {
+    pub(super) fn with_floor(mut self, floor: f64) -> Self {
         self.floor = floor;
         self
     }
@@ -210,7 +210,7 @@ where
 
 /// Outcome of one Newton solve.
 #[derive(Clone, Debug)]
-pub struct NewtonOutcome {
+pub(crate) struct NewtonOutcome {
     /// Final iterate.
     pub x: Vec<f64>,
     /// Iterations taken.
@@ -224,13 +224,13 @@ pub struct NewtonOutcome {
 
 impl NewtonOutcome {
     /// Whether the residual tolerance was reached.
-    pub fn converged(&self) -> bool {
+    pub(crate) fn converged(&self) -> bool {
         self.failure.is_none()
     }
 }
 
 /// Run [`NewtonRaphson`] on `equations` from `start`.
-pub fn newton<S: SquareSystem + ?Sized>(
+pub(crate) fn newton<S: SquareSystem + ?Sized>(
     equations: &S,
     start: Vec<f64>,
     tolerance: f64,
@@ -241,7 +241,7 @@ pub fn newton<S: SquareSystem + ?Sized>(
 
 /// [`newton`], also accepting a residual below `floor` on which the iteration stalls (the
 /// rounding floor of a residual evaluated with cancellation).
-pub fn newton_to_floor<S: SquareSystem + ?Sized>(
+pub(crate) fn newton_to_floor<S: SquareSystem + ?Sized>(
     equations: &S,
     start: Vec<f64>,
     tolerance: f64,

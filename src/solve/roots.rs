@@ -8,7 +8,7 @@
 //! classified as the physical one (it coincides with the continued branch) or spurious. The
 //! search is not a proof of completeness; at `N = 2` the count is checked against the cubic's
 //! discriminant in the tests. Each root is then refined by Newton in double-double on the exact
-//! tensor and its `digits` assessed there, as a `solve` row's are (`solve::assess`: the last
+//! tensor and its `digits` assessed there, as a `solve` row's are (`solve::assessment`: the last
 //! correction and the residual's rounding), so an ill-conditioned root says how little of it is
 //! right.
 

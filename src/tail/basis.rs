@@ -15,7 +15,7 @@ pub const PANEL_POINTS: usize = 8;
 
 /// `f(c) = w(c) sum_{j<=K} b_j P_j(c^2)` and everything linear in `b`.
 #[derive(Clone, Debug)]
-pub struct TailBasis {
+pub(crate) struct TailBasis {
     pub(crate) dim: f64,
     pub(crate) weight: TailWeight,
     pub(crate) poly: Orthonormal,
@@ -52,7 +52,7 @@ impl TailBasis {
     /// dimension `dim >= 1`, with `points` Gauss points per panel (the default is
     /// [`PANEL_POINTS`]; more, to check the quadrature) and quadrature reaching far enough for
     /// every tensor entry.
-    pub fn with_points(
+    pub(crate) fn with_points(
         dim: f64,
         state: State,
         scale: Option<f64>,
@@ -105,12 +105,12 @@ impl TailBasis {
     }
 
     /// The degree `K`.
-    pub fn degree(&self) -> usize {
+    pub(crate) fn degree(&self) -> usize {
         self.poly.degree()
     }
 
     /// The collision moments `T_{2q}`, `q = 1..=K`, at `alpha`.
-    pub fn tensor(&self, alpha: f64) -> TailTensor {
+    pub(crate) fn tensor(&self, alpha: f64) -> TailTensor {
         TailTensor::build(
             &Frame {
                 dim: self.dim,
@@ -124,7 +124,7 @@ impl TailBasis {
     }
 
     /// `b` of the Maxwellian `phi = pi^(-d/2) e^{-c^2}`: `b_j = ∫ phi P_j c^(d-1) dc`.
-    pub fn maxwellian(&self) -> Vec<f64> {
+    pub(crate) fn maxwellian(&self) -> Vec<f64> {
         let k1 = self.degree() + 1;
         let mut b = vec![0.0; k1];
         let mut p = vec![0.0; k1];
@@ -141,7 +141,7 @@ impl TailBasis {
 
     /// The Sonine coefficients `a_2 .. a_6` of `f = w sum_j b_j P_j` (`b` of any length up
     /// to `K + 1`).
-    pub fn sonine_coefficients(&self, b: &[f64]) -> Vec<f64> {
+    pub(crate) fn sonine_coefficients(&self, b: &[f64]) -> Vec<f64> {
         self.sonine
             .iter()
             .map(|row| row.iter().zip(b).map(|(r, v)| r * v).sum())
@@ -150,7 +150,7 @@ impl TailBasis {
 
     /// `f(c) = w(c) sum_j b_j P_j(c^2)` as its two factors: `(sum_j b_j P_j(c^2), ln w(c))`
     /// (`f` itself underflows far out; its logarithm does not).
-    pub fn expansion_parts(&self, b: &[f64], c: f64) -> (f64, f64) {
+    pub(crate) fn expansion_parts(&self, b: &[f64], c: f64) -> (f64, f64) {
         let x = c * c;
         let p = self.poly.eval(x);
         (

@@ -19,7 +19,7 @@ use crate::expansion::equations::State;
 use crate::solve::SquareSystem;
 
 /// The degree-`order` equations on a tensor built to at least that degree.
-pub struct TailEquations<'a> {
+pub(super) struct TailEquations<'a> {
     state: State,
     dim: f64,
     eps: f64,
@@ -33,7 +33,7 @@ pub struct TailEquations<'a> {
 impl<'a> TailEquations<'a> {
     /// The equations at `alpha` of order `order <= basis.degree()`, scaled for the start
     /// `start` (`b_0 .. b_order`).
-    pub fn new(
+    pub(super) fn new(
         state: State,
         basis: &'a TailBasis,
         tensor: &'a TailTensor,
@@ -90,7 +90,7 @@ impl<'a> TailEquations<'a> {
     }
 
     /// `mu_2 / mu_2(Maxwellian) = b^T T_2 b / (K_d (1 - alpha^2) / 2)`.
-    pub fn gamma_ratio(&self, b: &[f64]) -> f64 {
+    pub(super) fn gamma_ratio(&self, b: &[f64]) -> f64 {
         let kd = super::tensor::sphere(self.dim) / (2.0 * std::f64::consts::PI).sqrt();
         2.0 * self.quadratic(&self.tensor.cooling, b).0 / kd
     }

@@ -37,7 +37,7 @@ use crate::error::{Result, SonineError};
 use crate::expansion::derived::tail_coefficient;
 use crate::expansion::equations::State;
 use crate::params::{Dimension, Restitution, to_f64};
-use crate::solve::verdict::{Verdict, VerdictKind, verdict_with_floor};
+use crate::solve::assessment::verdict::{Verdict, VerdictKind, verdict_with_floor};
 use crate::solve::{F64_DIGITS, SquareSystem, newton_to_floor};
 
 /// Highest degree `K` of the tail basis.

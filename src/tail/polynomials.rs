@@ -13,7 +13,7 @@ use super::weight::{PanelRule, TailWeight};
 
 /// Orthonormal polynomials `P_0 .. P_K` in `X = c^2`.
 #[derive(Clone, Debug)]
-pub struct Orthonormal {
+pub(crate) struct Orthonormal {
     /// `alpha_j`, `j = 0..K`.
     diagonal: Vec<f64>,
     /// `sqrt(beta_j)`, `j = 0..=K` (`sqrt(beta_0)` = the root of the measure's mass).
@@ -23,7 +23,7 @@ pub struct Orthonormal {
 impl Orthonormal {
     /// Degrees `0..=degree` for the measure `weight(c) c^(d-1) dc` discretized by `rule` (which
     /// carries `c^(d-1)` in its weights).
-    pub fn stieltjes(weight: &TailWeight, rule: &PanelRule, degree: usize) -> Self {
+    pub(crate) fn stieltjes(weight: &TailWeight, rule: &PanelRule, degree: usize) -> Self {
         let x: Vec<f64> = rule.nodes.iter().map(|c| c * c).collect();
         let mu: Vec<f64> = rule
             .weights
@@ -60,12 +60,12 @@ impl Orthonormal {
     }
 
     /// The highest degree.
-    pub fn degree(&self) -> usize {
+    pub(crate) fn degree(&self) -> usize {
         self.diagonal.len() - 1
     }
 
     /// `P_0(x) .. P_K(x)` into `out` (length `K + 1`).
-    pub fn eval_into(&self, x: f64, out: &mut [f64]) {
+    pub(crate) fn eval_into(&self, x: f64, out: &mut [f64]) {
         let mut previous = 0.0;
         let mut current = 1.0 / self.off[0];
         out[0] = current;
@@ -79,7 +79,7 @@ impl Orthonormal {
     }
 
     /// `P_0(x) .. P_K(x)`.
-    pub fn eval(&self, x: f64) -> Vec<f64> {
+    pub(crate) fn eval(&self, x: f64) -> Vec<f64> {
         let mut out = vec![0.0; self.degree() + 1];
         self.eval_into(x, &mut out);
         out

@@ -36,7 +36,7 @@ use rayon::prelude::*;
 /// `T_{2q}`, `q = 1..=K`, as `(K+1) x (K+1)` row-major symmetric matrices; `q = 1` divided by
 /// `1 - alpha^2`.
 #[derive(Clone, Debug)]
-pub struct TailTensor {
+pub(crate) struct TailTensor {
     /// Basis size `K + 1`.
     pub size: usize,
     /// `cooling[j][k] = T_2[j][k] / (1 - alpha^2)`.

@@ -16,7 +16,7 @@ use crate::numeric::gauss::GaussRule;
 
 /// The weight `w(c)` of one state and tail scale.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TailWeight {
+pub(crate) struct TailWeight {
     /// The tail exponent `gamma` (1 cooling, 3/2 heated).
     power: f64,
     /// `c_t^2`, or `None` for the Gaussian.
@@ -28,7 +28,7 @@ pub struct TailWeight {
 impl TailWeight {
     /// The weight of `state` with tail `exp(-k c^gamma)` (`scale = Some(k)`, `k > 0`), or the
     /// Gaussian `exp(-c^2)` (`None`).
-    pub fn new(state: State, scale: Option<f64>) -> Self {
+    pub(crate) fn new(state: State, scale: Option<f64>) -> Self {
         let power = match state {
             State::Cooling => 1.0,
             State::Heated => 1.5,
@@ -41,7 +41,7 @@ impl TailWeight {
     }
 
     /// `ln w` at `x = c^2`.
-    pub fn ln_w(&self, x: f64) -> f64 {
+    pub(crate) fn ln_w(&self, x: f64) -> f64 {
         match self.crossover {
             None => -x,
             Some(ct2) => -x / (1.0 + x / ct2).powf((2.0 - self.power) / 2.0),
@@ -49,13 +49,13 @@ impl TailWeight {
     }
 
     /// `w` at `x = c^2`.
-    pub fn w(&self, x: f64) -> f64 {
+    pub(crate) fn w(&self, x: f64) -> f64 {
         self.ln_w(x).exp()
     }
 
     /// The speed beyond which `c^n w(c)` stays `e^-40` below its maximum (`n = 6K + 2` for a
     /// degree-`K` basis: the highest power in a tensor entry); at least 6.
-    pub fn cutoff(&self, n: usize) -> f64 {
+    pub(crate) fn cutoff(&self, n: usize) -> f64 {
         let n = n as f64;
         let h = |c: f64| n * c.ln() + self.ln_w(c * c);
         let mut c = 0.5;
@@ -77,7 +77,7 @@ impl TailWeight {
 /// A quadrature rule on a half line `[0, c_max]` (or a symmetric interval), with the nodes and
 /// the weights of `∫ c^power g(c) dc ≈ sum_i weights_i g(nodes_i)`.
 #[derive(Clone, Debug)]
-pub struct PanelRule {
+pub(crate) struct PanelRule {
     /// Nodes.
     pub nodes: Vec<f64>,
     /// Weights (with the power of `c` folded in).
@@ -86,7 +86,7 @@ pub struct PanelRule {
 
 /// Panel breakpoints on `[0, c_max]`: width 0.5 up to 3, then growing by 1.25 per panel (the
 /// bulk is Gaussian on a scale of one, the tail varies on the scale of `c` itself).
-pub fn breakpoints(c_max: f64) -> Vec<f64> {
+pub(super) fn breakpoints(c_max: f64) -> Vec<f64> {
     let mut breaks = vec![0.0];
     let mut t = 0.0f64;
     while t < c_max {
@@ -104,7 +104,7 @@ impl PanelRule {
     /// `∫_0^{c_max} c^power g(c) dc` by `m` Gauss points per panel: Gauss–Jacobi (weight
     /// `c^power`) on the first panel, Gauss–Legendre with `c^power` folded into the weights on
     /// the others.
-    pub fn half_line(c_max: f64, power: f64, m: usize) -> Self {
+    pub(crate) fn half_line(c_max: f64, power: f64, m: usize) -> Self {
         let breaks = breakpoints(c_max);
         let legendre = GaussRule::<f64>::legendre(m);
         let jacobi = GaussRule::<f64>::jacobi(m, 0.0, power);
@@ -132,7 +132,7 @@ impl PanelRule {
     }
 
     /// `∫ g` over one panel `[lo, hi]` by `m`-point Gauss–Legendre: `(nodes, weights)`.
-    pub fn legendre_on(lo: f64, hi: f64, rule: &GaussRule<f64>) -> (Vec<f64>, Vec<f64>) {
+    pub(crate) fn legendre_on(lo: f64, hi: f64, rule: &GaussRule<f64>) -> (Vec<f64>, Vec<f64>) {
         let half = 0.5 * (hi - lo);
         rule.nodes
             .iter()

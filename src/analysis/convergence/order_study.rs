@@ -3,7 +3,7 @@
 use crate::error::{Result, SonineError};
 use crate::expansion::equations::{Scheme, State};
 use crate::params::{Dimension, Restitution};
-use crate::solve::verdict::{Verdict, verdict};
+use crate::solve::assessment::verdict::{Verdict, verdict};
 use crate::solve::{Expansion, Solution};
 
 /// The change of the solution with truncation order, per alpha, in both schemes (exact

@@ -5,9 +5,9 @@
 //! continuation), as the [`CollisionMoments`] the moment equations are assembled from.
 
 use super::{CollisionTensor, Scope};
-use crate::numeric::horner::{DoubleDoublePolys, TripleDoublePolys};
+use crate::numeric::float::triple_double::{self, Triple};
+use crate::numeric::poly::horner::{DoubleDoublePolys, TripleDoublePolys};
 use crate::numeric::poly::{AlphaPoly, AlphaPowers, PackedPolys, Scalar};
-use crate::numeric::triple_double::{self, Triple};
 use crate::params::{Restitution, Truncation};
 use faer::fx128;
 use rayon::prelude::*;
@@ -298,7 +298,7 @@ impl TripleMatrix {
                 }
                 let error = (*degree as f64 + 2.0) * triple_double::ERROR_PER_STEP * size;
                 triple_double::nearest_pair(value, error)
-                    .map(|(hi, rest)| crate::numeric::real::from_pair(hi, rest))
+                    .map(|(hi, rest)| crate::numeric::float::real::from_pair(hi, rest))
             })
             .collect()
     }
@@ -323,7 +323,7 @@ impl CollisionTensor {
     /// any case.
     pub fn at_double_double(&self, alpha: &Restitution) -> CollisionMoments<fx128> {
         let n = self.truncation.unknowns() + 1;
-        let x: fx128 = crate::numeric::real::from_rational(alpha.value());
+        let x: fx128 = crate::numeric::float::real::from_rational(alpha.value());
         self.rounded().moments(self, true, |m| m.at(n, x))
     }
 
@@ -339,7 +339,7 @@ impl CollisionTensor {
     /// evaluation where that bound costs it no digits.
     pub(crate) fn horner_error_bounds(&self, alpha: &Restitution) -> CollisionMoments<f64> {
         let n = self.truncation.unknowns() + 1;
-        let x: fx128 = crate::numeric::real::from_rational(alpha.value());
+        let x: fx128 = crate::numeric::float::real::from_rational(alpha.value());
         self.rounded().moments(self, true, |m| m.errors(n, x))
     }
 

@@ -4,8 +4,8 @@
 //! every value in `Z[1/(2m)]` and computed in any [`Arithmetic`] (the bounds, and the residues
 //! modulo each prime, of the modular build).
 
-use crate::numeric::arithmetic::Arithmetic;
-use crate::numeric::pochhammer::{factorial, pochhammer};
+use crate::numeric::exact::arithmetic::Arithmetic;
+use crate::numeric::exact::pochhammer::{factorial, pochhammer};
 use crate::params::Dimension;
 use dashu::integer::{IBig, UBig};
 use dashu::rational::RBig;
@@ -340,7 +340,7 @@ pub(super) fn plus_minus_product(plus: usize, minus: usize) -> Vec<IBig> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::numeric::modular::Modular;
+    use crate::numeric::exact::modular::Modular;
 
     /// The additive recurrence gives the direct sum
     /// `Ê(r,s,e,f) = 2^-(r+s) sum_κ c_{rs}[κ] ω(κ+e+f) ν(2r+2s-κ+e-f)` (compared modulo two

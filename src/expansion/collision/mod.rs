@@ -37,7 +37,7 @@
 //!
 //! where `ρ_a[r] = C(a,r) π_{a-r}` averages `P` out of `(w + P)^a`, `w1 = (v+u)^2/2`,
 //! `w2 = (v-u)^2/2`. All of it is Gaussian moments: exact rationals, in `Z[1/b]` (`b = 2m` for
-//! `d = n/m`). The build runs this recursion in word arithmetic (`numeric::arithmetic`): once
+//! `d = n/m`). The build runs this recursion in word arithmetic (`numeric::exact::arithmetic`): once
 //! on majorants, which give every coefficient `x` a denominator `b^E` and a bound on
 //! `|x b^E|`, then once modulo each of as many 64-bit primes as that bound needs (the passes
 //! in parallel), and rebuilds each `x b^E` by the Chinese remainder theorem. Work grows as
@@ -49,10 +49,10 @@ mod gaussian;
 
 use crate::error::TensorError;
 use crate::expansion::basis::SonineBasis;
-use crate::numeric::arithmetic::Arithmetic;
-use crate::numeric::bound::{Bound, Majorant};
-use crate::numeric::modular::{self, Crt, Modular};
-use crate::numeric::pochhammer::factorial;
+use crate::numeric::exact::arithmetic::Arithmetic;
+use crate::numeric::exact::bound::{Bound, Majorant};
+use crate::numeric::exact::modular::{self, Crt, Modular};
+use crate::numeric::exact::pochhammer::factorial;
 use crate::numeric::poly::AlphaPoly;
 use crate::params::{Dimension, Truncation};
 pub use at_alpha::CollisionMoments;

@@ -4,7 +4,7 @@
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub};
 
 /// A real floating-point type.
-pub trait Real:
+pub(crate) trait Real:
     Copy
     + PartialOrd
     + std::fmt::Debug
@@ -49,7 +49,7 @@ impl Real for faer::fx128 {
 }
 
 /// A rational as `R`: nearest double, plus the nearest double of the remainder.
-pub fn from_rational<R: Real>(x: &dashu::rational::RBig) -> R {
+pub(crate) fn from_rational<R: Real>(x: &dashu::rational::RBig) -> R {
     let hi = x.to_f64().value();
     let rest = x - dashu::rational::RBig::try_from(hi).unwrap_or(dashu::rational::RBig::ZERO);
     from_pair(hi, rest.to_f64().value())

@@ -3,9 +3,9 @@
 //! nearest `f64` to what is left) without its exact evaluation.
 //!
 //! A printed row near alpha = 1 is assessed on the tensor whose every entry is the nearest
-//! double-double to its exact value (`from_ratio` of [`crate::numeric::poly::Scalar`]): an exact
+//! double-double to its exact value (`from_ratio` of [`crate::numeric::scalar::Scalar`]): an exact
 //! evaluation costs big-integer dot products and a division per entry. Here the same pair comes
-//! from Horner's rule in triple-double ([`mul_add`], in lanes in [`crate::numeric::horner`])
+//! from Horner's rule in triple-double ([`mul_add`], in lanes in [`crate::numeric::poly::horner`])
 //! and a bound on its error: where every value within the bound rounds to the same pair
 //! ([`nearest_pair`]) that pair is the exact evaluation's, bit for bit; where the bound
 //! reaches a rounding boundary (rare), or the value may be zero or an exact double (about one

@@ -2,13 +2,21 @@
 //! `alpha = 1` down, and each requested alpha solved from the branch point above it (its
 //! printed row is finished in `row`).
 
-use super::assess::{distance, norm};
-use super::branch::{AtAlpha, Branch, double_double_sign};
-use super::*;
+mod branch;
+pub mod fold;
+mod row;
+
 use crate::error::{Result, SolveError};
 use crate::expansion::collision::CollisionTensor;
 use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::params::{Restitution, to_f64};
+use crate::solve::assessment::precision::Precision;
+use crate::solve::assessment::{assess, relative_difference};
+use crate::solve::assessment::{distance, norm};
+use crate::solve::moments::solve_moments;
+use crate::solve::newton::{NewtonOutcome, newton_to_floor};
+use crate::solve::solution::{Solution, Status};
+use branch::{AtAlpha, Branch, double_double_sign};
 use dashu::rational::RBig;
 use faer::fx128;
 use rayon::prelude::*;
@@ -325,7 +333,7 @@ impl Continuation {
         why: &str,
     ) -> Result<Status> {
         let at = to_f64(&last.alpha);
-        let located = crate::solve::fold::moore_spence(tensor, state, at, &last.x)?
+        let located = crate::solve::continuation::fold::moore_spence(tensor, state, at, &last.x)?
             .map(|f| f.alpha)
             .filter(|a| *a <= at + 1e-9 && *a >= at - 0.05);
         Ok(match located {

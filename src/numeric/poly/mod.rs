@@ -1,5 +1,5 @@
-//! Polynomials in the coefficient of restitution `alpha` with rational coefficients, and the
-//! scalar types the moment equations are evaluated in.
+//! Polynomials in the coefficient of restitution `alpha` with rational coefficients, and their
+//! evaluation in the scalar types the moment equations are solved in.
 //!
 //! Every collision-moment entry is `K_d ×` such a polynomial (MATH.md). It is held as integer
 //! numerators over one common denominator, so evaluating it at a rational alpha is an integer
@@ -10,15 +10,15 @@
 //! at the word level because `dashu`'s general operations cost most of an evaluation: the dot
 //! product of numerators and weights (`words`: schoolbook products added into two word
 //! buffers, no allocation per term, and many polynomials' numerators packed in one buffer) and
-//! the rounding of the fraction to double-double (`scalar`, beside the number types it rounds
-//! to: one division to a 121-bit quotient and a sticky bit, where two conversions and a
+//! the rounding of the fraction to double-double (`crate::numeric::scalar`, beside the number
+//! types it rounds to: one division to a 121-bit quotient and a sticky bit, where two conversions and a
 //! rational subtraction were needed; it declines, to that general route, where the quotient
 //! cannot decide).
 
-mod scalar;
+pub(crate) mod horner;
 mod words;
 
-pub use scalar::Scalar;
+pub use crate::numeric::scalar::Scalar;
 pub(crate) use words::PackedPolys;
 
 use dashu::base::{Gcd, UnsignedAbs};
@@ -148,14 +148,14 @@ impl AlphaPoly {
     }
 
     /// The coefficients in increasing powers of alpha in triple-double
-    /// ([`crate::numeric::triple_double::from_ratio`]), `None` if one is outside the normal
+    /// ([`crate::numeric::float::triple_double::from_ratio`]), `None` if one is outside the normal
     /// range.
     pub(crate) fn coefficients_in_triple_double(
         &self,
-    ) -> Option<Vec<crate::numeric::triple_double::Triple>> {
+    ) -> Option<Vec<crate::numeric::float::triple_double::Triple>> {
         self.numerators
             .iter()
-            .map(|n| crate::numeric::triple_double::from_ratio(n, &self.denominator))
+            .map(|n| crate::numeric::float::triple_double::from_ratio(n, &self.denominator))
             .collect()
     }
 
@@ -294,7 +294,7 @@ mod tests {
                 let exact = p.eval(&powers);
                 assert_eq!(p.value::<f64>(&powers), exact.to_f64().value());
                 let dd: faer::fx128 = p.value(&powers);
-                let reference = crate::numeric::real::from_rational::<faer::fx128>(&exact);
+                let reference = crate::numeric::float::real::from_rational::<faer::fx128>(&exact);
                 assert_eq!((dd.0, dd.1), (reference.0, reference.1), "alpha = {alpha}");
                 assert_eq!(p.value::<RBig>(&powers), exact);
             }
@@ -303,7 +303,7 @@ mod tests {
                 .iter()
                 .zip(p.coefficients_in::<faer::fx128>())
             {
-                let reference = crate::numeric::real::from_rational::<faer::fx128>(c);
+                let reference = crate::numeric::float::real::from_rational::<faer::fx128>(c);
                 assert_eq!((dd.0, dd.1), (reference.0, reference.1));
             }
         }

@@ -2,12 +2,16 @@
 //! wider arithmetic and the residual's rounding, the fewest digits over the coefficients, and
 //! the adaptive choice of that arithmetic.
 
-use super::*;
+pub mod precision;
+pub mod verdict;
+
 use crate::error::{Result, SolveError, SonineError};
 use crate::expansion::equations::MomentEquations;
 use crate::numeric::dense::Lu;
-use crate::numeric::poly::Scalar;
+use crate::numeric::scalar::Scalar;
 use crate::params::Restitution;
+use crate::solve::assessment::precision::{ADAPTIVE_DIGITS, MAX_BITS};
+use crate::solve::solution::{F64_DIGITS, Solution, Status};
 
 /// A solution checked (and, in double-double, refined) on the exact tensor.
 pub(super) struct Assessed {

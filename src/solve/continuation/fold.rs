@@ -18,7 +18,7 @@ use crate::error::Result;
 use crate::expansion::collision::CollisionTensor;
 use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::numeric::dense::solve_dense;
-use crate::numeric::poly::Scalar;
+use crate::numeric::scalar::Scalar;
 use crate::params::Restitution;
 use dashu::rational::RBig;
 use faer::{Mat, fx128};

@@ -42,7 +42,7 @@ pub(crate) struct WideSum {
 
 impl Modular {
     /// Arithmetic modulo `prime` (odd, above `2^63`).
-    pub fn new(prime: u64) -> Self {
+    pub(crate) fn new(prime: u64) -> Self {
         assert!(prime > 1 << 63, "word primes above 2^63");
         // p^{-1} mod 2^64 by Newton's iteration (each step doubles the correct low bits; p is
         // its own inverse modulo 8)
@@ -97,7 +97,7 @@ impl Modular {
     }
 
     /// The residue in `0..p` of an element.
-    pub fn residue(&self, x: u64) -> u64 {
+    pub(crate) fn residue(&self, x: u64) -> u64 {
         self.reducer.residue(x)
     }
 
@@ -221,7 +221,7 @@ pub(crate) struct Crt {
 
 impl Crt {
     /// For the primes given.
-    pub fn new(primes: &[u64]) -> Self {
+    pub(crate) fn new(primes: &[u64]) -> Self {
         let rings: Vec<Modular> = primes.iter().map(|&p| Modular::new(p)).collect();
         let inverses = rings
             .iter()
@@ -244,13 +244,13 @@ impl Crt {
     }
 
     /// The arithmetic modulo each prime.
-    pub fn rings(&self) -> &[Modular] {
+    pub(crate) fn rings(&self) -> &[Modular] {
         &self.rings
     }
 
     /// The integer `x` with `|x| < M/2` (`M` the product of the primes) and the given residues
     /// (`residues[i]` modulo the `i`-th prime, in `0..p_i`).
-    pub fn integer(&self, residues: &[u64]) -> IBig {
+    pub(crate) fn integer(&self, residues: &[u64]) -> IBig {
         // Garner: x = v_0 + p_0 (v_1 + p_1 (v_2 + ...)), v_i in 0..p_i
         let mut digits = Vec::with_capacity(residues.len());
         for (i, ring) in self.rings.iter().enumerate() {

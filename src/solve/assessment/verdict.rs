@@ -1,7 +1,7 @@
 //! The verdict on a sequence of truncations: converged, asymptotic (best at the smallest
 //! difference) or not converging, with the best estimate and its error bar.
 
-use crate::numeric::format::format_float;
+use crate::numeric::float::format::format_float;
 
 /// How a sequence of truncations behaves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -1,6 +1,6 @@
 //! Horner's rule in double-double, for the thousands of polynomials in alpha that a
 //! continuation step evaluates at one alpha, and in triple-double with the bound on its error
-//! (for the exactly rounded entries of a printed row, [`crate::numeric::triple_double`]).
+//! (for the exactly rounded entries of a printed row, [`crate::numeric::float::triple_double`]).
 //!
 //! `p(x) = (..((c_D x + c_{D-1}) x + ..) x + c_0`, each step one double-double product and one
 //! sum with exactly the operations of faer's [`faer::fx128`] (written out in `double_double`),
@@ -11,8 +11,8 @@
 //! library's `fma` (the same correctly rounded result). No crate offers a double-double Horner
 //! kernel.
 
-use crate::numeric::double_double::{add, mul};
-use crate::numeric::triple_double::{self, Triple};
+use crate::numeric::float::double_double::{add, mul};
+use crate::numeric::float::triple_double::{self, Triple};
 use faer::fx128;
 
 /// Double-double lanes evaluated side by side: independent Horner chains, so that the long

@@ -4,11 +4,15 @@
 //! or in a wider arithmetic where the adaptive precision asks for it.
 
 use super::branch::{AtAlpha, Branch};
-use super::*;
 use crate::error::Result;
 use crate::expansion::derived::Derived;
 use crate::expansion::equations::{MomentEquations, Scheme};
-use crate::numeric::wide::{self, Wide};
+use crate::numeric::float::wide::{self, Wide};
+use crate::solve::assessment::{adaptive, assess, unresolved};
+use crate::solve::continuation::Continuation;
+use crate::solve::moments::max_norm;
+use crate::solve::newton::newton_to_floor;
+use crate::solve::solution::{Solution, Status};
 use faer::fx128;
 
 impl Continuation {

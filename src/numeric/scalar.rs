@@ -1,6 +1,7 @@
 //! The number types the moment equations are evaluated in, and the rounding of an exact
 //! fraction to them.
 
+use crate::numeric::float::wide::Wide;
 use dashu::base::UnsignedAbs;
 use dashu::integer::{IBig, UBig};
 use dashu::rational::{RBig, Relaxed};
@@ -89,7 +90,7 @@ impl Scalar for faer::fx128 {
         faer::fx128::ZERO
     }
     fn from_rational(x: &RBig) -> Self {
-        crate::numeric::real::from_rational(x)
+        crate::numeric::float::real::from_rational(x)
     }
     fn from_double(v: f64) -> Self {
         // the nearest pair of an exact double: itself and `+0` (`+0` twice for zero)
@@ -104,19 +105,33 @@ impl Scalar for faer::fx128 {
         // `(numerator - hi denominator) / denominator` rounded: as `from_rational`, without a gcd
         let (hi, rest) = nearest_pair(&numerator, &denominator)
             .unwrap_or_else(|| nearest_pair_by_dashu(numerator, denominator));
-        crate::numeric::real::from_pair(hi, rest)
+        crate::numeric::float::real::from_pair(hi, rest)
     }
     fn to_f64(&self) -> f64 {
         self.0 + self.1
     }
     fn mat_vec(m: &[Vec<Self>], a: &[Self]) -> Vec<Self> {
-        crate::numeric::double_double::mat_vec(m, a)
+        crate::numeric::float::double_double::mat_vec(m, a)
     }
     fn sub_scaled(x: &mut [Self], f: &Self, p: &[Self]) {
-        crate::numeric::double_double::sub_scaled(x, f, p)
+        crate::numeric::float::double_double::sub_scaled(x, f, p)
     }
     fn div_all(x: &mut [Self], d: &Self) {
-        crate::numeric::double_double::div_all(x, d)
+        crate::numeric::float::double_double::div_all(x, d)
+    }
+}
+
+impl Scalar for Wide {
+    // the width is thread-local (`at_width`)
+    const ANY_THREAD: bool = false;
+    fn zero() -> Self {
+        Wide::zero()
+    }
+    fn from_rational(x: &RBig) -> Self {
+        Wide::rounded(x)
+    }
+    fn to_f64(&self) -> f64 {
+        Wide::to_f64(self)
     }
 }
 

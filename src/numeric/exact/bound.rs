@@ -31,7 +31,7 @@ pub(crate) struct Bound {
 
 impl Bound {
     /// `log2` of the bound on `|x b^E|`, for the base `b` (given as `log2 b`).
-    pub fn integer_bits(&self, log2_base: f64) -> f64 {
+    pub(crate) fn integer_bits(&self, log2_base: f64) -> f64 {
         self.log2 + f64::from(self.denominator) * log2_base
     }
 }
@@ -75,7 +75,7 @@ fn steps() -> &'static [f64] {
 
 impl Majorant {
     /// For the base `b`, with denominators up to `b^max_exp` (at least `b`) recognized.
-    pub fn new(base: &UBig, max_exp: usize) -> Self {
+    pub(crate) fn new(base: &UBig, max_exp: usize) -> Self {
         let mut powers = vec![UBig::ONE];
         for n in 1..=max_exp.max(1) {
             powers.push(&powers[n - 1] * base);
@@ -87,7 +87,7 @@ impl Majorant {
     }
 
     /// `b^k` (from the table where it reaches).
-    pub fn power(&self, k: usize) -> UBig {
+    pub(crate) fn power(&self, k: usize) -> UBig {
         match self.powers.get(k) {
             Some(p) => p.clone(),
             None => self.powers[1].pow(k),

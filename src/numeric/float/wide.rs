@@ -4,12 +4,11 @@
 //!
 //! A [`Wide`] value carries its own precision and the result of an operation takes the larger
 //! of its operands' (dashu's rule); the one value without an operand to inherit from, a rational
-//! converted by [`Scalar::from_rational`], is rounded to the working width of the current
+//! converted by [`Wide::rounded`], is rounded to the working width of the current
 //! thread, set for the duration of a computation by [`at_width`] — the `mpmath`/MPFR
 //! "default precision" model, scoped instead of global. Written here (a newtype, not a crate)
-//! because no crate gives `FBig` the [`Scalar`] interface the equations are generic over.
+//! because no crate gives `FBig` the `Scalar` interface (`crate::numeric::scalar`) the equations are generic over.
 
-use crate::numeric::poly::Scalar;
 use dashu::float::FBig;
 use dashu::float::round::mode::HalfEven;
 use dashu::rational::RBig;
@@ -20,7 +19,7 @@ type Float = FBig<HalfEven, 2>;
 
 /// A binary float of the working width set by [`at_width`].
 #[derive(Clone, Debug, PartialEq)]
-pub struct Wide(Float);
+pub(crate) struct Wide(Float);
 
 thread_local! {
     static WIDTH: Cell<usize> = const { Cell::new(0) };
@@ -28,7 +27,7 @@ thread_local! {
 
 /// Run `work` with [`Wide`] conversions rounded to `bits` significant bits on this thread
 /// (the previous width is restored afterwards, also on unwinding).
-pub fn at_width<T>(bits: usize, work: impl FnOnce() -> T) -> T {
+pub(crate) fn at_width<T>(bits: usize, work: impl FnOnce() -> T) -> T {
     struct Restore(usize);
     impl Drop for Restore {
         fn drop(&mut self) {
@@ -44,17 +43,19 @@ fn width() -> usize {
     WIDTH.with(|w| w.get()).max(53)
 }
 
-impl Scalar for Wide {
-    // the width is thread-local (`at_width`)
-    const ANY_THREAD: bool = false;
-    fn zero() -> Self {
-        // unlimited precision: sums take the width of their other operand
+impl Wide {
+    /// Zero of unlimited precision: sums take the width of their other operand.
+    pub(crate) fn zero() -> Self {
         Wide(Float::ZERO)
     }
-    fn from_rational(x: &RBig) -> Self {
+
+    /// `x` rounded to the working width of this thread ([`at_width`]).
+    pub(crate) fn rounded(x: &RBig) -> Self {
         Wide(x.to_float::<HalfEven, 2>(width()).value())
     }
-    fn to_f64(&self) -> f64 {
+
+    /// The nearest `f64`.
+    pub(crate) fn to_f64(&self) -> f64 {
         self.0.to_f64().value()
     }
 }
@@ -89,9 +90,9 @@ mod tests {
     fn one_third_to_the_working_width() {
         let third = RBig::from_parts(1.into(), 3u8.into());
         for bits in [64usize, 256, 1000] {
-            let x = at_width(bits, || Wide::from_rational(&third));
+            let x = at_width(bits, || Wide::rounded(&third));
             // against 1/3 at twice the width: the rounding error, below 2^-bits and not zero
-            let finer = at_width(2 * bits, || Wide::from_rational(&third));
+            let finer = at_width(2 * bits, || Wide::rounded(&third));
             let e = (finer - x).to_f64().abs() * 3.0;
             assert!(e > 0.0 && e <= 2f64.powi(-(bits as i32)), "{bits}: {e}");
         }
