@@ -63,16 +63,59 @@ pub enum TensorError {
     },
 }
 
-/// A failure of a solve ([`crate::solve`], [`crate::tail`]) that no parameter explains.
+/// A failure of a solve ([`crate::solve`], [`crate::tail`], the studies above them) that no
+/// parameter explains, with what a caller needs to act on it: where (alpha), in which
+/// arithmetic, after how many iterations.
 #[derive(Clone, Debug, Error, PartialEq)]
 #[non_exhaustive]
 pub enum SolveError {
-    /// Newton's method failed (in extended precision, where there is no fallback).
-    #[error("Newton iteration failed: {0}")]
-    Newton(String),
-    /// A numerical step failed: an SVD that did not converge, a branch that was lost.
-    #[error("numerical failure: {0}")]
-    Numerical(String),
+    /// The Jacobian of the moment equations is singular in the checking arithmetic (a double
+    /// root, or a fold of the branch at this alpha).
+    #[error("singular Jacobian in {bits}-bit arithmetic at alpha = {alpha}")]
+    SingularJacobian {
+        /// Where.
+        alpha: f64,
+        /// The bits of the arithmetic (106 for double-double).
+        bits: usize,
+    },
+    /// Newton's method in extended precision diverged (a step became infinite or NaN); there
+    /// is no fallback there.
+    #[error(
+        "Newton in {bits}-bit arithmetic diverged at alpha = {alpha} after {iterations} iterations"
+    )]
+    NewtonDiverged {
+        /// Where.
+        alpha: f64,
+        /// The bits of the arithmetic.
+        bits: usize,
+        /// The iterations taken, the diverging one included.
+        iterations: u64,
+    },
+    /// faer's singular value decomposition of a Jacobian did not converge.
+    #[error(
+        "the singular value decomposition of the {size} x {size} Jacobian did not converge at alpha = {alpha}"
+    )]
+    SvdNotConverged {
+        /// Where.
+        alpha: f64,
+        /// The number of unknowns.
+        size: usize,
+    },
+    /// A requested alpha got no row, not even one without solution (an internal error: every
+    /// requested alpha gets its row, and the continuation passes through each).
+    #[error("no row was produced at alpha = {alpha} (an internal error)")]
+    MissingRow {
+        /// The alpha without a row.
+        alpha: f64,
+    },
+    /// A row that a computation needs has no solution there.
+    #[error("no solution at alpha = {alpha} ({status})")]
+    NoSolution {
+        /// Where.
+        alpha: f64,
+        /// The row's status label (`newton-failed`, `branch-lost-below-alpha=...`).
+        status: String,
+    },
 }
 
 /// A failure to write output (the `report` layer).
@@ -170,8 +213,19 @@ mod tests {
                 .starts_with("collision tensor entry M_4[1][2]")
         );
         assert!(t.parameter().is_none());
-        let s: SonineError = SolveError::Numerical("SVD failed".into()).into();
-        assert_eq!(s.to_string(), "numerical failure: SVD failed");
+        let s: SonineError = SolveError::SvdNotConverged {
+            alpha: 0.5,
+            size: 3,
+        }
+        .into();
+        assert_eq!(
+            s.to_string(),
+            "the singular value decomposition of the 3 x 3 Jacobian did not converge at alpha = 0.5"
+        );
+        assert!(matches!(
+            s,
+            SonineError::Solve(SolveError::SvdNotConverged { size: 3, .. })
+        ));
         let io = SonineError::io("x.csv", std::io::Error::other("disk full"));
         assert_eq!(io.to_string(), "I/O error on x.csv: disk full");
         fn parse() -> std::result::Result<(), ParameterError> {

@@ -219,7 +219,10 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
             .remove(0);
         let d = s
             .derived
-            .ok_or_else(|| crate::error::SolveError::Numerical("heated branch lost".into()))?;
+            .ok_or_else(|| crate::error::SolveError::NoSolution {
+                alpha: s.alpha.to_f64(),
+                status: s.status.label(),
+            })?;
         Ok((d.gamma_ratio, d.omega_ratio))
     };
     let point8 = Restitution::parse("0.8")?;

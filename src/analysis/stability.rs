@@ -109,7 +109,10 @@ fn condition(
     let n = j.len();
     let sv = Mat::from_fn(n, n, |a, b| j[a][b])
         .singular_values()
-        .map_err(|err| crate::error::SolveError::Numerical(format!("SVD failed: {err:?}")))?;
+        .map_err(|_| crate::error::SolveError::SvdNotConverged {
+            alpha: alpha.to_f64(),
+            size: n,
+        })?;
     let (max, min) = sv.iter().fold((0.0f64, f64::INFINITY), |(hi, lo), v| {
         (hi.max(*v), lo.min(*v))
     });

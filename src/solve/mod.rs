@@ -161,9 +161,14 @@ impl Expansion {
         A: TryInto<Restitution>,
         SonineError: From<A::Error>,
     {
-        let mut rows = self.solve(&[alpha.try_into()?])?;
-        rows.pop()
-            .ok_or_else(|| SolveError::Numerical("no row was produced".into()).into())
+        let alpha = alpha.try_into()?;
+        let mut rows = self.solve(std::slice::from_ref(&alpha))?;
+        rows.pop().ok_or_else(|| {
+            SolveError::MissingRow {
+                alpha: alpha.to_f64(),
+            }
+            .into()
+        })
     }
 
     /// The expansion of order `order` in `scheme` with the exact tensor, solved in `f64`

@@ -145,9 +145,10 @@ pub(super) fn assess<T: Scalar>(
 ) -> Result<Assessed> {
     let mut xd: Vec<T> = x.iter().map(|v| T::from_double(*v)).collect();
     let singular = || {
-        SonineError::from(SolveError::Newton(format!(
-            "singular Jacobian in extended precision at alpha = {alpha}"
-        )))
+        SonineError::from(SolveError::SingularJacobian {
+            alpha: alpha.to_f64(),
+            bits,
+        })
     };
     let step = |xd: &[T]| -> Result<(Vec<T>, Lu<T>)> {
         let (residual, jacobian) = eq.residual_and_jacobian(xd);
@@ -168,9 +169,11 @@ pub(super) fn assess<T: Scalar>(
             }
             iterations += 1;
             if !largest.is_finite() {
-                return Err(SolveError::Newton(format!(
-                    "Newton in extended precision diverged at alpha = {alpha}"
-                ))
+                return Err(SolveError::NewtonDiverged {
+                    alpha: alpha.to_f64(),
+                    bits,
+                    iterations,
+                }
                 .into());
             }
             let scale = xd.iter().map(Scalar::magnitude).fold(0.0, f64::max);

@@ -78,9 +78,12 @@ pub fn moore_spence(
     let n = x0.len();
     // start: the right singular vector of the smallest singular value
     let j0 = equations::<f64>(tensor, state, alpha0)?.jacobian(x0);
-    let svd = Mat::from_fn(n, n, |i, k| j0[i][k])
-        .svd()
-        .map_err(|e| crate::error::SolveError::Numerical(format!("SVD failed: {e:?}")))?;
+    let svd = Mat::from_fn(n, n, |i, k| j0[i][k]).svd().map_err(|_| {
+        crate::error::SolveError::SvdNotConverged {
+            alpha: alpha0,
+            size: n,
+        }
+    })?;
     let v_mat = svd.V();
     let lift = |v: f64| T::from_f64(v);
     let mut v: Vec<T> = (0..n).map(|i| lift(v_mat[(i, n - 1)])).collect();

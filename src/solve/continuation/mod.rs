@@ -251,7 +251,10 @@ impl Continuation {
                 Some(Status::BranchLost { at }) if target.to_f64() >= *at => (newest, None, lost),
                 Some(status) => (newest, Some(Err(beyond_reach(status, target))), lost),
                 None => {
-                    return Err(SolveError::Numerical("continuation skipped a point".into()).into());
+                    return Err(SolveError::MissingRow {
+                        alpha: target.to_f64(),
+                    }
+                    .into());
                 }
             },
         };
