@@ -36,8 +36,8 @@ fn per_coefficient_error_bars_bound_the_true_errors() {
             "the reference is exact to f64"
         );
         let (x, y) = (
-            plain.coefficients.as_ref().unwrap(),
-            reference.coefficients.as_ref().unwrap(),
+            plain.coefficients().unwrap(),
+            reference.coefficients().unwrap(),
         );
         let errors = plain.errors.as_ref().unwrap();
         let mut true_digits = f64::INFINITY;
@@ -85,11 +85,11 @@ fn the_zero_crossing_prints_a_value_at_every_order() {
     for order in 2..=10 {
         for precision in [Precision::Adaptive, Precision::Double] {
             let s = solve(3, State::Cooling, order, "0.7071067811865476", precision);
-            assert_eq!(s.status, Status::Converged, "N = {order} {precision:?}");
+            assert_eq!(s.status(), &Status::Converged, "N = {order} {precision:?}");
             // right in absolute terms against the size of the solution (at N = 2 the only
             // coefficient vanishes: the scale of a_2 nearby, 1e-4 (1 - alpha), as the solver's
             // own rule)
-            let (a, errors) = (s.coefficients.unwrap(), s.errors.unwrap());
+            let (a, errors) = (s.coefficients().unwrap(), s.errors().unwrap());
             let size = a.iter().fold(
                 1e-4 * (1.0 - std::f64::consts::FRAC_1_SQRT_2),
                 |m: f64, v| m.max(v.abs()),
@@ -113,7 +113,7 @@ fn the_default_widens_beyond_double_double_where_the_condition_asks() {
     let (d, state, order, alpha) = (3, State::Heated, 30, "0.8");
     let reference = solve(d, state, order, alpha, Precision::Bits(1024));
     assert_eq!(reference.bits, Some(1024));
-    let y = reference.coefficients.unwrap();
+    let y = reference.coefficients().unwrap();
     let double_double = solve(d, state, order, alpha, Precision::DoubleDouble);
     assert!(
         double_double.digits.unwrap() < 12.0,
@@ -124,10 +124,7 @@ fn the_default_widens_beyond_double_double_where_the_condition_asks() {
     assert!(default.bits.unwrap() > 106, "{:?}", default.bits);
     assert!(default.digits.unwrap() >= 12.0, "{:?}", default.digits);
     for row in [&double_double, &default] {
-        let (x, errors) = (
-            row.coefficients.as_ref().unwrap(),
-            row.errors.as_ref().unwrap(),
-        );
+        let (x, errors) = (row.coefficients().unwrap(), row.errors.as_ref().unwrap());
         for k in 0..x.len() {
             let err = (x[k] - y[k]).abs();
             assert!(
@@ -169,9 +166,12 @@ fn an_f64_row_is_taken_to_the_floor_of_f64() {
     let plain = solve(2, State::Cooling, 3, "0.99", Precision::Double);
     let refined = solve(2, State::Cooling, 3, "0.99", Precision::DoubleDouble);
     assert!(plain.digits.unwrap() >= 13.0, "{:?}", plain.digits);
-    let (x, y) = (plain.coefficients.unwrap(), refined.coefficients.unwrap());
-    for ((a, b), e) in x.iter().zip(&y).zip(plain.errors.unwrap()) {
-        assert!((a - b).abs() <= e, "{a} vs {b}: error bar {e}");
+    let (x, y) = (
+        plain.coefficients().unwrap(),
+        refined.coefficients().unwrap(),
+    );
+    for ((a, b), e) in x.iter().zip(y).zip(plain.errors().unwrap()) {
+        assert!((a - b).abs() <= *e, "{a} vs {b}: error bar {e}");
         assert!((a - b).abs() <= 1e-13 * b.abs(), "{a} vs {b}");
     }
 }

@@ -28,8 +28,9 @@ fn sonine(d: u32, state: State, alpha: &str) -> Vec<f64> {
         .solve(&[Restitution::parse(alpha).unwrap()])
         .unwrap()
         .remove(0)
-        .coefficients
+        .coefficients()
         .unwrap()
+        .to_vec()
 }
 
 #[test]

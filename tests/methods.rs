@@ -197,19 +197,15 @@ fn solves_by_every_method() {
         .solve(&alphas)
         .unwrap();
         for ((e, q), m) in exact.iter().zip(&quad).zip(&mc) {
-            let (e, q, m) = (
-                e.coefficients.as_ref().unwrap(),
-                q.coefficients.as_ref().unwrap(),
-                m,
-            );
+            let (e, q, m) = (e.coefficients().unwrap(), q.coefficients().unwrap(), m);
             for (x, y) in e.iter().zip(q) {
                 assert!(
                     (x - y).abs() <= 1e-13 * x.abs(),
                     "{scheme}: quadrature {y} vs exact {x}"
                 );
             }
-            let errors = m.errors.as_ref().expect("Monte Carlo rows carry errors");
-            for ((x, y), s) in e.iter().zip(m.coefficients.as_ref().unwrap()).zip(errors) {
+            let errors = m.errors().expect("Monte Carlo rows carry errors");
+            for ((x, y), s) in e.iter().zip(m.coefficients().unwrap()).zip(errors) {
                 assert!(
                     *s > 0.0 && (x - y).abs() <= 4.0 * s,
                     "{scheme}: Monte Carlo {y} ± {s} vs exact {x}"
@@ -308,10 +304,7 @@ fn monte_carlo_error_bars_are_honest_across_seeds() {
             .map(|seed| run(order, 65_536, seed).unwrap().remove(0))
             .collect();
         assert!(rows.iter().all(|r| r.converged()));
-        let a: Vec<f64> = rows
-            .iter()
-            .map(|r| r.coefficients.as_ref().unwrap()[0])
-            .collect();
+        let a: Vec<f64> = rows.iter().map(|r| r.coefficients().unwrap()[0]).collect();
         let mean = a.iter().sum::<f64>() / 20.0;
         let spread = (a.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 19.0).sqrt();
         let reported = rows
@@ -327,15 +320,15 @@ fn monte_carlo_error_bars_are_honest_across_seeds() {
         // omega_ratio is a number (it was NaN: the frequency entries were never sampled)
         assert!(
             rows.iter()
-                .all(|r| r.derived.as_ref().unwrap().omega_ratio.is_finite())
+                .all(|r| r.derived().unwrap().omega_ratio.is_finite())
         );
     }
     assert!(run(2, 4095, 1).is_err());
     let small = run(3, 4096, 1).unwrap().remove(0);
     assert!(
-        matches!(small.status, Status::Unresolved { .. }),
+        matches!(small.status(), Status::Unresolved { .. }),
         "{:?}",
-        small.status
+        small.status()
     );
 }
 
@@ -369,17 +362,17 @@ fn approximate_methods_follow_the_exact_branch() {
         let rows = run(method.clone());
         for (row, reference) in rows.iter().zip(&exact).take(2) {
             assert!(
-                matches!(row.status, Status::BranchLost { .. }),
+                matches!(row.status(), Status::BranchLost { .. }),
                 "{method}: {:?}",
-                row.status
+                row.status()
             );
-            assert_eq!(row.status, reference.status);
+            assert_eq!(row.status(), reference.status());
         }
     }
     let quadrature = run(Method::Quadrature { nodes: 25 });
     let (x, y) = (
-        quadrature[2].coefficients.as_ref().unwrap(),
-        exact[2].coefficients.as_ref().unwrap(),
+        quadrature[2].coefficients().unwrap(),
+        exact[2].coefficients().unwrap(),
     );
     assert!((x[0] - y[0]).abs() < 1e-12, "{} vs {}", x[0], y[0]);
 }

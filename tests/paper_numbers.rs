@@ -38,23 +38,23 @@ fn order_two_linear_is_the_paper_exactly() {
         for state in [State::Cooling, State::Heated] {
             let solutions = linear2(dim, state).solve(&grid).unwrap();
             for s in &solutions {
-                let hard_rod_elastic = dim.to_f64() == 1.0 && s.alpha == Restitution::elastic();
+                let hard_rod_elastic = dim.to_f64() == 1.0 && *s.alpha() == Restitution::elastic();
                 if hard_rod_elastic {
                     // d = 1, alpha = 1: eq:a2 and eq:a2h are 0/0 (elastic rods exchange
                     // velocities; nothing relaxes) and the linear system is singular.
-                    assert_eq!(s.status, Status::Singular);
+                    assert_eq!(s.status(), &Status::Singular);
                     continue;
                 }
                 let exact = s.rational().expect("linear solutions are exact");
                 assert_eq!(
                     exact[0],
-                    closed_forms::a2(state, dim, &s.alpha),
+                    closed_forms::a2(state, dim, &s.alpha()),
                     "d={dim} {state} alpha={}",
-                    s.alpha
+                    s.alpha()
                 );
                 // omega_ratio = 1 - a_2 / 16 (eq:omega2), to the last bit.
                 let omega = RBig::ONE - &exact[0] / RBig::from(16);
-                assert_eq!(s.derived.as_ref().unwrap().omega_ratio, to_f64(&omega));
+                assert_eq!(s.derived().unwrap().omega_ratio, to_f64(&omega));
                 // gamma_ratio = 1 + 3 a_2 / 16 (eq:gamma2), to the last bit.
                 assert_eq!(
                     s.gamma_ratio().unwrap(),
@@ -75,8 +75,8 @@ fn zero_at_one_over_root_two() {
                 .solve(&alphas("7071067/10000000,7071068/10000000"))
                 .unwrap();
             let (below, above) = (
-                s[0].coefficients.as_ref().unwrap()[0],
-                s[1].coefficients.as_ref().unwrap()[0],
+                s[0].coefficients().unwrap()[0],
+                s[1].coefficients().unwrap()[0],
             );
             assert!(below > 0.0 && above < 0.0, "d={d} {state}: {below} {above}");
             assert!(below < 1e-6 && above > -1e-6);
@@ -89,7 +89,7 @@ fn max_abs_a2(dim: &Dimension, state: State, grid: &str) -> (f64, f64) {
         .solve(&alphas(grid))
         .unwrap()
         .iter()
-        .map(|s| (s.coefficients.as_ref().unwrap()[0].abs(), s.alpha.to_f64()))
+        .map(|s| (s.coefficients().unwrap()[0].abs(), s.alpha().to_f64()))
         .fold((0.0, 0.0), |m, x| if x.0 > m.0 { x } else { m })
 }
 
@@ -205,7 +205,7 @@ fn tail_coefficients_and_temperature_ratio() {
             .solve(std::slice::from_ref(&half))
             .unwrap()
             .remove(0);
-        let derived = s.derived.unwrap();
+        let derived = s.derived().unwrap();
         let mu2 = collision_prefactor(&d3) * 0.5 * 0.75 * derived.gamma_ratio;
         let expected = match state {
             State::Cooling => beta_1(&d3) * 3.0 / mu2,
@@ -222,7 +222,7 @@ fn tail_coefficients_and_temperature_ratio() {
         .unwrap()
         .remove(0);
     assert!(
-        elastic.derived.unwrap().tail_coefficient.is_none(),
+        elastic.derived().unwrap().tail_coefficient.is_none(),
         "no tail without dissipation"
     );
 }

@@ -98,7 +98,7 @@ fn order_two_root_count_matches_the_discriminant() {
                 assert_eq!(physical.len(), 1);
                 assert!(search.roots.iter().all(|r| r.residual < 1e-12));
                 // the physical root is the continued branch
-                let branch = search.branch.coefficients.as_ref().unwrap();
+                let branch = search.branch.coefficients().unwrap();
                 assert!((physical[0].x[0] - branch[0]).abs() < 1e-10);
             }
         }
@@ -117,7 +117,7 @@ fn no_physical_root_after_the_fold() {
         1,
     )
     .unwrap();
-    assert!(search.branch.coefficients.is_none());
+    assert!(search.branch.coefficients().is_none());
     assert!(search.roots.iter().all(|r| r.class == RootClass::Spurious));
 }
 

@@ -35,20 +35,20 @@ fn nonlinear_residuals_are_below_1e_12_exactly() {
                 let solutions = e.solve_with(&tensor, &grid).unwrap();
                 for s in solutions {
                     // The heated branch exists everywhere; the cooling one at least for alpha >= 0.5.
-                    if state == State::Heated || s.alpha.to_f64() >= 0.5 {
+                    if state == State::Heated || s.alpha().to_f64() >= 0.5 {
                         assert!(
                             s.converged(),
                             "d={d} {state} N={order} alpha={}: {:?}",
-                            s.alpha,
-                            s.status
+                            s.alpha(),
+                            s.status()
                         );
                     }
-                    let Some(x) = &s.coefficients else { continue };
+                    let Some(x) = &s.coefficients() else { continue };
                     let exact = MomentEquations::<RBig>::from_tensor(
                         &tensor,
                         state,
                         Scheme::Nonlinear,
-                        &s.alpha,
+                        &s.alpha(),
                     )
                     .unwrap();
                     let x_exact: Vec<RBig> =
@@ -57,7 +57,7 @@ fn nonlinear_residuals_are_below_1e_12_exactly() {
                         assert!(
                             r.to_f64().value().abs() < 1e-12,
                             "d={d} {state} N={order} alpha={}: {r}",
-                            s.alpha
+                            s.alpha()
                         );
                     }
                 }
@@ -86,11 +86,8 @@ fn schemes_agree_to_leading_order_near_elastic() {
                 .unwrap();
             let mut ratios = Vec::new();
             for (l, n) in lin.iter().zip(&non) {
-                let gap = 1.0 - l.alpha.to_f64();
-                let (al, an) = (
-                    l.coefficients.as_ref().unwrap(),
-                    n.coefficients.as_ref().unwrap(),
-                );
+                let gap = 1.0 - l.alpha().to_f64();
+                let (al, an) = (l.coefficients().unwrap(), n.coefficients().unwrap());
                 for p in 0..3 {
                     let ratio = (al[p] - an[p]) / (gap * gap);
                     assert!(
@@ -134,7 +131,7 @@ fn exact_linear_solve_matches_faer() {
                 let j = Mat::from_fn(n, n, |i, k| j0[i][k]);
                 let rhs = Mat::from_fn(n, 1, |i, _| -r0[i]);
                 let x = j.partial_piv_lu().solve(&rhs);
-                for (k, a) in exact.coefficients.unwrap().iter().enumerate() {
+                for (k, a) in exact.coefficients().unwrap().iter().enumerate() {
                     assert!(
                         (x[(k, 0)] - a).abs() < 1e-12 * (1.0 + a.abs()),
                         "d={d} {state} a_{}: {} vs {a}",
@@ -217,7 +214,7 @@ fn order_two_nonlinear_is_the_physical_root_of_the_cubic() {
                     "{} roots",
                     roots.len()
                 );
-                let a2 = newton.coefficients.unwrap()[0];
+                let a2 = newton.coefficients().unwrap()[0];
                 let nearest = roots.iter().copied().fold(f64::INFINITY, |m, r| {
                     if (r - a2).abs() < (m - a2).abs() {
                         r
@@ -251,10 +248,10 @@ fn cooling_branch_loss_is_reported_and_is_a_fold() {
     let e = expansion(3, State::Cooling, Scheme::Nonlinear, 6);
     let tensor = CollisionTensor::build(e.dim(), e.truncation(), Scope::Quadratic);
     let lost = e.solve_with(&tensor, &alphas("0")).unwrap().remove(0);
-    let Status::BranchLost { at } = lost.status else {
-        panic!("expected a lost branch, got {:?}", lost.status)
+    let &Status::BranchLost { at } = lost.status() else {
+        panic!("expected a lost branch, got {:?}", lost.status())
     };
-    assert!(lost.coefficients.is_none() && lost.derived.is_none());
+    assert!(lost.coefficients().is_none() && lost.derived().is_none());
     assert!((0.12..0.14).contains(&at), "lost at {at}");
     let sigma_min = |alpha: f64| {
         let a = Restitution::from_f64(alpha).unwrap();
@@ -262,7 +259,7 @@ fn cooling_branch_loss_is_reported_and_is_a_fold() {
             .solve_with(&tensor, std::slice::from_ref(&a))
             .unwrap()
             .remove(0);
-        let x = s.coefficients.expect("on the branch above the fold");
+        let x = s.coefficients().expect("on the branch above the fold");
         let eq =
             MomentEquations::<f64>::from_tensor(&tensor, State::Cooling, Scheme::Nonlinear, &a)
                 .unwrap();
@@ -295,10 +292,10 @@ fn folds_are_located_exactly_and_independently_of_the_grid() {
         let dim = Dimension::integer(d).unwrap();
         let e = Expansion::double(&dim, State::Cooling, Scheme::Nonlinear, order).unwrap();
         let fold = |grid: &str| match e.solve(&Restitution::parse_list(grid).unwrap()).unwrap()[0]
-            .status
+            .status()
         {
-            Status::BranchLost { at } => at,
-            ref other => panic!("d = {d}, N = {order}: {other:?}"),
+            Status::BranchLost { at } => *at,
+            other => panic!("d = {d}, N = {order}: {other:?}"),
         };
         let (a, b) = (fold("0,0.5"), fold("0.01:0.013:0.9"));
         assert!((a - b).abs() < 1e-10, "d = {d}, N = {order}: {a} vs {b}");
@@ -306,8 +303,8 @@ fn folds_are_located_exactly_and_independently_of_the_grid() {
         let sigma2 = |alpha: f64| {
             let r = Restitution::from_f64(alpha).unwrap();
             let x = e.solve_with(&tensor, std::slice::from_ref(&r)).unwrap()[0]
-                .coefficients
-                .clone()
+                .coefficients()
+                .map(<[f64]>::to_vec)
                 .unwrap();
             let j =
                 MomentEquations::<f64>::from_tensor(&tensor, State::Cooling, Scheme::Nonlinear, &r)
@@ -341,7 +338,7 @@ fn a_failed_newton_solve_keeps_its_reason() {
     let m = quadrature::moments(&dim, t, Scope::Quadratic, &alpha, 2).unwrap();
     let s =
         sonine::solve::solve_moments(&m, &dim, State::Cooling, Scheme::Nonlinear, &alpha).unwrap();
-    match &s.status {
+    match &s.status() {
         Status::NotConverged { reason } => {
             assert!(
                 reason.starts_with("no convergence in 40 iterations (residual "),
@@ -350,7 +347,7 @@ fn a_failed_newton_solve_keeps_its_reason() {
         }
         other => panic!("expected a Newton failure, got {other:?}"),
     }
-    assert_eq!(s.status.label(), "newton-failed");
+    assert_eq!(s.status().label(), "newton-failed");
     assert!(s.coefficients().is_none() && s.digits().is_none());
 }
 
@@ -374,15 +371,15 @@ fn a_row_is_the_same_whichever_alphas_are_solved_with_it() {
             .solve_with(&tensor, &alphas("0.2,0.505,0.37,0.5,0.5037,0.9"))
             .unwrap();
         let row = &among[3];
-        assert_eq!(row.alpha, alone.alpha);
+        assert_eq!(row.alpha(), alone.alpha());
         assert!(alone.converged() && row.converged());
-        assert_eq!(row.coefficients, alone.coefficients);
+        assert_eq!(row.coefficients(), alone.coefficients());
         assert_eq!(row.errors, alone.errors);
         assert_eq!(row.digits, alone.digits);
         // the cooling branch at N = 8 ends in its fold at 0.286: the row at 0.2 says so
         if state == State::Cooling {
             assert!(
-                matches!(among[0].status, Status::BranchLost { at } if (at - 0.28596104).abs() < 1e-8)
+                matches!(among[0].status(), Status::BranchLost { at } if (at - 0.28596104).abs() < 1e-8)
             );
         }
     }

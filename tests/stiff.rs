@@ -46,7 +46,7 @@ fn near_elastic_coefficients_scale_smoothly() {
             let lin2 = expansion(d, state, Scheme::Linear, 2, Precision::Double)
                 .solve(std::slice::from_ref(&tiny))
                 .unwrap();
-            let a2 = lin2[0].coefficients.as_ref().unwrap()[0];
+            let a2 = lin2[0].coefficients().unwrap()[0];
             assert!(
                 ((a2 - closed) / closed).abs() < 1e-10,
                 "d={d} {state}: {a2} vs {closed}"
@@ -68,12 +68,11 @@ fn near_elastic_coefficients_scale_smoothly() {
                     .solve(std::slice::from_ref(&tiny))
                     .unwrap();
                 let (at_tiny, at_small) = (
-                    lin[0].coefficients.as_ref().unwrap(),
-                    lin[1].coefficients.as_ref().unwrap(),
+                    lin[0].coefficients().unwrap(),
+                    lin[1].coefficients().unwrap(),
                 );
                 let nl = non[0]
-                    .coefficients
-                    .as_ref()
+                    .coefficients()
                     .expect("the branch starts at alpha = 1");
                 for p in 0..order - 1 {
                     let (r_tiny, r_small) = (at_tiny[p] / gap, at_small[p] / 1e-9);
@@ -124,7 +123,7 @@ fn perfectly_inelastic() {
             s[0].digits
         );
         // a_2 stays close to the paper's 16/241 = 0.0664 at every order
-        assert!((s[0].coefficients.as_ref().unwrap()[0] - 0.0664).abs() < 0.002);
+        assert!((s[0].coefficients().unwrap()[0] - 0.0664).abs() < 0.002);
     }
 }
 
@@ -138,28 +137,27 @@ fn hard_rods() {
     let lin = expansion("1", State::Cooling, Scheme::Linear, 2, Precision::Double)
         .solve(&grid)
         .unwrap();
-    assert_eq!(lin[2].status, Status::Singular);
+    assert_eq!(lin[2].status(), &Status::Singular);
     assert_eq!(
         lin[0].rational().unwrap()[0],
         closed_forms::a2(State::Cooling, &rods, &grid[0])
     );
-    assert!((lin[1].coefficients.as_ref().unwrap()[0] + 16.0 / 63.0).abs() < 1e-5);
+    assert!((lin[1].coefficients().unwrap()[0] + 16.0 / 63.0).abs() < 1e-5);
     let non = expansion("1", State::Cooling, Scheme::Nonlinear, 3, Precision::Double)
         .solve(&grid[..2])
         .unwrap();
     for s in &non {
-        assert!(s.converged(), "{:?}", s.status);
+        assert!(s.converged(), "{:?}", s.status());
         let tensor = CollisionTensor::build(&rods, Truncation::new(3).unwrap(), Scope::Quadratic);
         let eq = MomentEquations::<RBig>::from_tensor(
             &tensor,
             State::Cooling,
             Scheme::Nonlinear,
-            &s.alpha,
+            &s.alpha(),
         )
         .unwrap();
         let x: Vec<RBig> = s
-            .coefficients
-            .as_ref()
+            .coefficients()
             .unwrap()
             .iter()
             .map(|v| RBig::try_from(*v).unwrap())
@@ -193,16 +191,15 @@ fn large_dimension() {
             assert!(
                 row.converged() && row.digits.unwrap() > 8.0,
                 "{:?} {:?}",
-                row.status,
+                row.status(),
                 row.digits
             );
         }
-        let a2_20 = s[1].coefficients.as_ref().unwrap()[0];
+        let a2_20 = s[1].coefficients().unwrap()[0];
         let a2_3 = expansion("3", state, Scheme::Nonlinear, 6, Precision::Double)
             .solve(std::slice::from_ref(&half))
             .unwrap()[0]
-            .coefficients
-            .as_ref()
+            .coefficients()
             .unwrap()[0];
         assert!(
             a2_20.abs() < a2_3.abs() / 3.0,
@@ -230,7 +227,7 @@ fn high_order_f64_against_double_double() {
         .solve(&alphas)
         .unwrap();
         for (p, r) in plain.iter().zip(&refined) {
-            let (Some(x), Some(y)) = (&p.coefficients, &r.coefficients) else {
+            let (Some(x), Some(y)) = (p.coefficients(), r.coefficients()) else {
                 continue;
             };
             let norm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
@@ -244,7 +241,7 @@ fn high_order_f64_against_double_double() {
             assert!(
                 diff / norm <= 10f64.powf(-claimed),
                 "{state} N={order} alpha={}: difference {:e}, claimed {claimed} digits",
-                p.alpha,
+                p.alpha(),
                 diff / norm
             );
             assert!(
@@ -275,5 +272,5 @@ fn order_thirty() {
     .solve(&Restitution::parse_list("0.5").unwrap())
     .unwrap();
     assert!(s[0].converged());
-    assert!((s[0].coefficients.as_ref().unwrap()[0] - 0.025015).abs() < 1e-5);
+    assert!((s[0].coefficients().unwrap()[0] - 0.025015).abs() < 1e-5);
 }

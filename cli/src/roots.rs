@@ -49,7 +49,7 @@ pub(crate) fn run(
     search.write(std::io::stdout().lock())?;
     // exit 3 (as a row without solution) where no root can be marked physical or none is found
     let mut code = ExitCode::SUCCESS;
-    match &search.branch.status {
+    match &search.branch.status() {
         Status::Converged => {}
         Status::BranchLost { at } => {
             eprintln!(

@@ -81,7 +81,7 @@ pub(crate) fn run(
     let failed: Vec<&sonine::solve::Solution> =
         solutions.iter().filter(|s| !s.converged()).collect();
     let mut remedies: Vec<String> = Vec::new();
-    let seen = |f: fn(&sonine::solve::Status) -> bool| failed.iter().any(|s| f(&s.status));
+    let seen = |f: fn(&sonine::solve::Status) -> bool| failed.iter().any(|s| f(&s.status()));
     if seen(|s| matches!(s, sonine::solve::Status::BranchLost { .. })) {
         remedies.push("a lost branch is a property of the truncated equations: try a lower order, the linear scheme or --basis tail (README, \"The cooling state at strong inelasticity\")".into());
     }
@@ -90,8 +90,8 @@ pub(crate) fn run(
     }
     // why the first newton-failed row failed, in the library's words (the continuation stopped
     // without a fold, the branch not followed to its fold, Newton's iteration limit, ...)
-    if let Some((alpha, reason)) = failed.iter().find_map(|s| match &s.status {
-        sonine::solve::Status::NotConverged { reason } => Some((&s.alpha, reason)),
+    if let Some((alpha, reason)) = failed.iter().find_map(|s| match s.status() {
+        sonine::solve::Status::NotConverged { reason } => Some((s.alpha(), reason)),
         _ => None,
     }) {
         remedies.push(format!(
@@ -108,7 +108,7 @@ pub(crate) fn run(
     Ok(rows_exit(
         failed
             .iter()
-            .map(|s| format!("alpha={} ({})", s.alpha, s.status.label()))
+            .map(|s| format!("alpha={} ({})", s.alpha(), s.status().label()))
             .collect(),
         solutions.len(),
         "have no solution",

@@ -46,20 +46,20 @@ impl Status {
 #[derive(Clone, Debug)]
 pub struct Solution {
     /// Coefficient of restitution.
-    pub alpha: Restitution,
+    pub(crate) alpha: Restitution,
     /// What happened.
-    pub status: Status,
+    pub(crate) status: Status,
     /// `a_2 .. a_N` (present only when converged).
-    pub coefficients: Option<Vec<f64>>,
+    pub(crate) coefficients: Option<Vec<f64>>,
     /// `a_2 .. a_N` as exact rationals (the linear scheme with the exact tensor only).
-    pub rational: Option<Vec<RBig>>,
+    pub(crate) rational: Option<Vec<RBig>>,
     /// `gamma / gamma_0`, `omega / omega_0`, temperature ratio and tail coefficient, in the
     /// scheme's convention (present only when converged).
-    pub derived: Option<Derived>,
+    pub(crate) derived: Option<Derived>,
     /// Newton iterations at this alpha (0 for the linear scheme).
-    pub iterations: u64,
+    pub(crate) iterations: u64,
     /// Max-norm of the scaled residual at the reported coefficients (`f64` evaluation).
-    pub residual: Option<f64>,
+    pub(crate) residual: Option<f64>,
     /// Error bars of `a_2 .. a_N`, one per coefficient: exact rationals, their rounding to
     /// `f64`; Newton rows (exact tensor, and quadrature rows measured on it), twice the
     /// Newton correction on the exact equations in the checking arithmetic (double-double, or
@@ -77,7 +77,41 @@ pub struct Solution {
 /// Significant decimal digits of a correctly rounded `f64`: `53 log10(2)`.
 pub const F64_DIGITS: f64 = 15.95;
 
+/// The fields are read through the accessors below.
 impl Solution {
+    /// The coefficient of restitution of this row.
+    pub fn alpha(&self) -> &Restitution {
+        &self.alpha
+    }
+
+    /// `gamma / gamma_0`, `omega / omega_0`, the temperature ratio and the tail coefficient, in
+    /// the scheme's convention, when converged.
+    pub fn derived(&self) -> Option<&Derived> {
+        self.derived.as_ref()
+    }
+
+    /// Newton iterations at this alpha (0 for the linear scheme).
+    pub fn iterations(&self) -> u64 {
+        self.iterations
+    }
+
+    /// Max-norm of the scaled residual at the reported coefficients (`f64` evaluation).
+    pub fn residual(&self) -> Option<f64> {
+        self.residual
+    }
+
+    /// The error bars of `a_2 .. a_N`, one per coefficient (how each is made: the field's
+    /// documentation above).
+    pub fn errors(&self) -> Option<&[f64]> {
+        self.errors.as_deref()
+    }
+
+    /// Bits of the arithmetic that produced the coefficients (53 for `f64`, 106 for
+    /// double-double; `None` for exact rationals).
+    pub fn bits(&self) -> Option<usize> {
+        self.bits
+    }
+
     /// `a_2 .. a_N`, when converged.
     pub fn coefficients(&self) -> Option<&[f64]> {
         self.coefficients.as_deref()
