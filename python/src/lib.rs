@@ -175,11 +175,11 @@ fn roots(
 ) -> PyResult<(String, Option<f64>, String)> {
     py.allow_threads(|| {
         let search = sonine::request::roots(&dim, &state, &order, &alpha, &starts, &seed)?;
-        let lost = match search.branch.status {
-            sonine::solve::Status::BranchLost { at } => Some(at),
+        let lost = match search.branch.status() {
+            sonine::solve::Status::BranchLost { at } => Some(*at),
             _ => None,
         };
-        let status = search.branch.status.label();
+        let status = search.branch.status().label();
         Ok((csv(|out| search.write(out))?, lost, status))
     })
     .map_err(to_py)
