@@ -3,6 +3,7 @@
 //! the rows written by the same CSV writers — so a notebook and the `sonine solve` command print
 //! the same numbers, the same empty cells and the same refusals.
 
+use crate::dsmc::DsmcSize;
 use crate::error::{Result, SonineError};
 use crate::expansion::equations::{Scheme, State};
 use crate::method::Method;
@@ -30,6 +31,25 @@ pub fn count(setting: &'static str, text: &str, min: u64) -> Result<u64> {
             format!("'{text}' is not a whole number >= {min}"),
         )),
     }
+}
+
+/// A DSMC run size from its counts as text: each a whole number, then the size's own rules
+/// ([`DsmcSize::new`], one message per rule).
+pub fn dsmc_size(
+    particles: &str,
+    collisions_per_particle: &str,
+    relaxation: &str,
+    replicas: &str,
+    seed: &str,
+) -> Result<DsmcSize> {
+    let whole = |setting, text| count(setting, text, 0).map(|n| n as usize);
+    Ok(DsmcSize::new(
+        whole("particles", particles)?,
+        whole("collisions-per-particle", collisions_per_particle)?,
+        whole("relaxation", relaxation)?,
+        whole("replicas", replicas)?,
+        count("seed", seed, 0)?,
+    )?)
 }
 
 /// A truncation order `N >= 2` (bounded by [`Truncation::new`]).

@@ -174,7 +174,8 @@ fn error_bars_are_honest() {
 /// value where the heated series converges.
 #[test]
 fn small_comparison() {
-    use sonine::analysis::compare::{Comparison, DsmcSize};
+    use sonine::analysis::compare::Comparison;
+    use sonine::dsmc::DsmcSize;
     let size = DsmcSize {
         particles: 4000,
         collisions_per_particle: 100,
@@ -213,7 +214,8 @@ fn small_comparison() {
 
 #[test]
 fn a_comparison_refuses_its_dsmc_size_before_solving() {
-    use sonine::analysis::compare::{Comparison, DsmcSize};
+    use sonine::analysis::compare::Comparison;
+    use sonine::dsmc::DsmcSize;
     let size = |particles, replicas| DsmcSize {
         particles,
         collisions_per_particle: 40,
@@ -224,7 +226,7 @@ fn a_comparison_refuses_its_dsmc_size_before_solving() {
     let alphas = Restitution::parse_list("0.5,0.9").unwrap();
     let d3 = Dimension::integer(3).unwrap();
     for (bad, parameter) in [(size(8, 2), "particles"), (size(1000, 65), "replicas")] {
-        let err = bad.check(&d3, State::Cooling, &alphas).unwrap_err();
+        let err = bad.check_at(&d3, State::Cooling, &alphas).unwrap_err();
         assert_eq!(err.parameter().unwrap().parameter, parameter, "{err}");
         // Comparison::run refuses it the same way (the Sonine study is not run first)
         let err = Comparison::run(&d3, State::Cooling, &alphas, &bad).unwrap_err();
@@ -232,10 +234,10 @@ fn a_comparison_refuses_its_dsmc_size_before_solving() {
     }
     let half = Dimension::parse("5/2").unwrap();
     let err = size(1000, 2)
-        .check(&half, State::Cooling, &alphas)
+        .check_at(&half, State::Cooling, &alphas)
         .unwrap_err();
     assert_eq!(err.parameter().unwrap().parameter, "dim");
-    assert!(size(1000, 2).check(&d3, State::Heated, &alphas).is_ok());
+    assert!(size(1000, 2).check_at(&d3, State::Heated, &alphas).is_ok());
     // the DSMC setup itself: the same check as its run
     let setup = size(8, 1).setup(&d3, State::Cooling, &alphas[0]);
     assert!(setup.check().is_err() && setup.run().is_err());

@@ -3,8 +3,8 @@
 //! Sonine series does not. Its tensor against the exact one and the constraints at a solution
 //! are unit tests (`src/tail/tests.rs`).
 
-use sonine::analysis::compare::DsmcSize;
 use sonine::analysis::convergence::OrderStudy;
+use sonine::dsmc::DsmcSize;
 use sonine::expansion::equations::{Scheme, State};
 use sonine::tail::{TailExpansion, TailStatus};
 use sonine::{Dimension, Restitution};

@@ -78,21 +78,12 @@ pub(crate) fn run(
         order,
     }: CompareArgs,
 ) -> sonine::Result<ExitCode> {
-    let size = sonine::analysis::compare::DsmcSize {
-        particles: sonine::request::count("particles", &particles, 16)? as usize,
-        collisions_per_particle: sonine::request::count(
-            "collisions-per-particle",
-            &collisions_per_particle,
-            1,
-        )? as usize,
-        relaxation: 50,
-        replicas: sonine::request::count("replicas", &replicas, 1)? as usize,
-        seed: sonine::request::count("seed", &seed, 0)?,
-    };
+    let size =
+        sonine::request::dsmc_size(&particles, &collisions_per_particle, "50", &replicas, &seed)?;
     let (dim, state) = (Dimension::parse(&dim)?, state.parse::<State>()?);
     let alphas = Restitution::parse_list(&alpha)?;
     if let Some(tail) = basis.tail(&dim, state, &order)? {
-        size.check(&dim, state, &alphas)?;
+        size.check_at(&dim, state, &alphas)?;
         let study = sonine::analysis::convergence::OrderStudy::run(
             &dim,
             state,

@@ -75,20 +75,19 @@ pub(crate) fn run(
         histogram,
     }: DsmcArgs,
 ) -> sonine::Result<ExitCode> {
-    let setup = sonine::dsmc::DsmcSetup {
-        dim: Dimension::parse(&dim)?,
-        state: state.parse::<State>()?,
-        alpha: Restitution::parse(&alpha)?,
-        particles: sonine::request::count("particles", &particles, 16)? as usize,
-        collisions_per_particle: sonine::request::count(
-            "collisions-per-particle",
-            &collisions_per_particle,
-            1,
-        )? as usize,
-        relaxation: sonine::request::count("relaxation", &relaxation, 0)? as usize,
-        replicas: sonine::request::count("replicas", &replicas, 1)? as usize,
-        seed: sonine::request::count("seed", &seed, 0)?,
-    };
+    let setup = sonine::request::dsmc_size(
+        &particles,
+        &collisions_per_particle,
+        &relaxation,
+        &replicas,
+        &seed,
+    )?
+    .setup(
+        &Dimension::parse(&dim)?,
+        state.parse::<State>()?,
+        &Restitution::parse(&alpha)?,
+    );
+    setup.check()?;
     let histogram_file = histogram.as_deref().map(OutputFile::prepare).transpose()?;
     let bar = indicatif::ProgressBar::new(setup.replicas as u64);
     let result = setup.run_reporting(&|| bar.inc(1))?;

@@ -138,19 +138,19 @@ fn dsmc(
     replicas: String,
     seed: String,
 ) -> PyResult<(String, String)> {
-    use sonine::request::count;
     py.allow_threads(|| {
-        let setup = sonine::dsmc::DsmcSetup {
-            dim: Dimension::parse(&dim)?,
-            state: state.parse::<sonine::expansion::equations::State>()?,
-            alpha: Restitution::parse(&alpha)?,
-            particles: count("particles", &particles, 16)? as usize,
-            collisions_per_particle: count("collisions-per-particle", &collisions_per_particle, 1)?
-                as usize,
-            relaxation: count("relaxation", &relaxation, 0)? as usize,
-            replicas: count("replicas", &replicas, 1)? as usize,
-            seed: count("seed", &seed, 0)?,
-        };
+        let setup = sonine::request::dsmc_size(
+            &particles,
+            &collisions_per_particle,
+            &relaxation,
+            &replicas,
+            &seed,
+        )?
+        .setup(
+            &Dimension::parse(&dim)?,
+            state.parse::<sonine::expansion::equations::State>()?,
+            &Restitution::parse(&alpha)?,
+        );
         let result = setup.run()?;
         Ok((
             csv(|out| result.write(out))?,

@@ -2,8 +2,8 @@
 //! best Sonine estimate with its verdict, and the tail-adapted basis ([`crate::tail`]) with
 //! its verdict in the degree `K`; `tables/beyond_d{d}_{state}.csv` and its figure.
 
-use crate::analysis::compare::DsmcSize;
 use crate::analysis::convergence::OrderStudy;
+use crate::dsmc::DsmcSize;
 use crate::dsmc::{DsmcResult, Estimate};
 use crate::error::Result;
 use crate::expansion::equations::{Scheme, State};

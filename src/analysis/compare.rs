@@ -3,55 +3,13 @@
 
 use crate::analysis::convergence::OrderStudy;
 use crate::analysis::cumulants::CumulantTable;
-use crate::dsmc::{DsmcResult, DsmcSetup};
+use crate::dsmc::{DsmcResult, DsmcSize};
 use crate::error::Result;
 use crate::expansion::equations::State;
 use crate::params::{Dimension, Restitution};
 
 /// Highest order of the verdict in the comparison.
 pub const VERDICT_ORDER: usize = 12;
-
-/// DSMC run sizes of a comparison.
-#[derive(Clone, Debug)]
-pub struct DsmcSize {
-    /// Particles per replica.
-    pub particles: usize,
-    /// Measured collisions per particle.
-    pub collisions_per_particle: usize,
-    /// Relaxation, collisions per particle.
-    pub relaxation: usize,
-    /// Replicas.
-    pub replicas: usize,
-    /// Seed.
-    pub seed: u64,
-}
-
-impl DsmcSize {
-    /// The DSMC run of this size for `d`, `state` and `alpha`.
-    pub fn setup(&self, dim: &Dimension, state: State, alpha: &Restitution) -> DsmcSetup {
-        DsmcSetup {
-            dim: dim.clone(),
-            state,
-            alpha: alpha.clone(),
-            particles: self.particles,
-            collisions_per_particle: self.collisions_per_particle,
-            relaxation: self.relaxation,
-            replicas: self.replicas,
-            seed: self.seed,
-        }
-    }
-
-    /// Refuse runs of this size at any of `alphas` before any work ([`DsmcSetup::check`]): a
-    /// comparison solves the Sonine equations first, and its DSMC would fail only after them.
-    ///
-    /// # Errors
-    /// As [`DsmcSetup::check`].
-    pub fn check(&self, dim: &Dimension, state: State, alphas: &[Restitution]) -> Result<()> {
-        alphas
-            .iter()
-            .try_for_each(|alpha| self.setup(dim, state, alpha).check())
-    }
-}
 
 /// One comparison at a list of alphas.
 #[derive(Clone, Debug)]
@@ -72,7 +30,7 @@ impl Comparison {
         alphas: &[Restitution],
         size: &DsmcSize,
     ) -> Result<Self> {
-        size.check(dim, state, alphas)?;
+        size.check_at(dim, state, alphas)?;
         Self::from_study(OrderStudy::run(dim, state, alphas, VERDICT_ORDER)?, size)
     }
 

@@ -197,7 +197,7 @@ impl Profile {
 /// The DSMC run whose speed histogram goes on a profile's figure: 2 replicas × 20 000
 /// particles × 200 collisions per particle after 50 of relaxation, seed 1.
 pub fn histogram_run(dim: &Dimension, state: State, alpha: &Restitution) -> Result<DsmcResult> {
-    crate::analysis::compare::DsmcSize {
+    crate::dsmc::DsmcSize {
         particles: 20_000,
         collisions_per_particle: 200,
         relaxation: 50,

@@ -34,6 +34,7 @@
 mod gas;
 mod histogram;
 mod lookahead;
+mod size;
 
 use crate::error::{Result, SonineError};
 use crate::expansion::derived::{beta_1, collision_prefactor};
@@ -44,17 +45,12 @@ use lookahead::Lookahead;
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
+pub use size::{DsmcSize, MAX_COLLISIONS_PER_PARTICLE, MAX_PARTICLES, MAX_REPLICAS, MIN_PARTICLES};
 
 /// Snapshots per block of the block average.
 pub const BLOCK: usize = 20;
 /// Histogram bins of `c` on `[0, HISTOGRAM_MAX)`.
 pub const HISTOGRAM_BINS: usize = 60;
-/// Most particles per replica.
-pub const MAX_PARTICLES: usize = 50_000_000;
-/// Most replicas.
-pub const MAX_REPLICAS: usize = 64;
-/// Most collisions per particle (measured, and relaxation).
-pub const MAX_COLLISIONS_PER_PARTICLE: usize = 10_000_000;
 /// Collisions per particle, times `1 - alpha^2`, that the heated state relaxes at least
 /// ([`DsmcSetup::effective_relaxation`]).
 pub const HEATED_RELAXATION: f64 = 20.0;
@@ -166,50 +162,19 @@ impl DsmcSetup {
                 "DSMC needs a whole dimension from 1 to 16",
             ));
         }
-        if self.particles < 16 {
-            return Err(SonineError::invalid("particles", "at least 16 particles"));
-        }
-        if !(1..=MAX_REPLICAS).contains(&self.replicas) {
-            return Err(SonineError::invalid(
-                "replicas",
-                format!("the replicas must number 1..={MAX_REPLICAS}"),
-            ));
-        }
-        if self.particles > MAX_PARTICLES {
-            return Err(SonineError::invalid(
-                "particles",
-                format!("at most {MAX_PARTICLES} particles per replica (about 1.6 GB in 3D)"),
-            ));
-        }
-        for (parameter, what, count) in [
-            (
-                "collisions-per-particle",
-                "measured",
-                self.collisions_per_particle,
-            ),
-            ("relaxation", "of relaxation", self.relaxation),
-        ] {
-            if count > MAX_COLLISIONS_PER_PARTICLE {
-                return Err(SonineError::invalid(
-                    parameter,
-                    format!(
-                        "at most {MAX_COLLISIONS_PER_PARTICLE} collisions per particle {what}, got {count}"
-                    ),
-                ));
-            }
-        }
-        // an error bar needs two block means
-        if (self.collisions_per_particle / BLOCK) * self.replicas < 2 {
-            return Err(SonineError::invalid(
-                "collisions-per-particle",
-                format!(
-                    "at least two blocks of {BLOCK} collisions per particle in all replicas ({} with {} replica(s)), so that every value has an error bar",
-                    (2usize).div_ceil(self.replicas) * BLOCK,
-                    self.replicas
-                ),
-            ));
-        }
+        self.size().check()?;
         Ok(d as usize)
+    }
+
+    /// The size of this run (the counts and the seed).
+    pub fn size(&self) -> DsmcSize {
+        DsmcSize {
+            particles: self.particles,
+            collisions_per_particle: self.collisions_per_particle,
+            relaxation: self.relaxation,
+            replicas: self.replicas,
+            seed: self.seed,
+        }
     }
 
     /// The relaxation actually run: the heated state's temperature relaxes over about
