@@ -15,7 +15,14 @@ fn profile(state: State, scheme: Scheme, order: usize, alpha: &str) -> Profile {
         .solve(&[Restitution::parse(alpha).unwrap()])
         .unwrap()
         .remove(0);
-    Profile::new(&s, e.dim(), state, e.truncation(), 5.0, 0.25).unwrap()
+    Profile::new(
+        &s,
+        e.dim(),
+        state,
+        e.truncation(),
+        &sonine::analysis::distribution::SpeedGrid::new(5.0, 0.25).unwrap(),
+    )
+    .unwrap()
 }
 
 #[test]

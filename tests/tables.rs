@@ -273,8 +273,7 @@ fn tail_distribution_figure_is_current() {
     let profile = sonine::analysis::distribution::Profile::tail(
         &tail,
         &tail.solve_at(&alpha).unwrap(),
-        12.0,
-        0.05,
+        &sonine::analysis::distribution::SpeedGrid::new(12.0, 0.05).unwrap(),
     )
     .unwrap();
     let dsmc = sonine::analysis::distribution::histogram_run(&dim, state, &alpha).unwrap();

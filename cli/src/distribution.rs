@@ -1,8 +1,6 @@
 //! `sonine distribution`.
 
 use crate::BasisArgs;
-use sonine::Dimension;
-use sonine::expansion::equations::State;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -66,13 +64,10 @@ pub(crate) fn run(
         basis: basis.basis,
         tail_scale: basis.tail_scale,
     };
-    let (dim, state) = (
-        Dimension::parse(&request.dim)?,
-        request.state.parse::<State>()?,
-    );
-    let alpha = request.alpha()?;
+    let plan = request.parse()?;
+    let alpha = &plan.alpha;
     let svg_file = crate::prepare_plot(plot.as_deref())?;
-    let profile = match request.run()? {
+    let profile = match plan.run()? {
         Ok(profile) => profile,
         Err(status) => {
             eprintln!("sonine: no solution at alpha = {alpha} ({status}): no distribution to draw");
@@ -81,7 +76,11 @@ pub(crate) fn run(
     };
     profile.write(std::io::stdout().lock())?;
     if let Some(svg) = svg_file {
-        let dsmc = sonine::analysis::distribution::histogram_run(&dim, state, &alpha)?;
+        let dsmc = sonine::analysis::distribution::histogram_run(
+            plan.trial.dim(),
+            plan.trial.state(),
+            alpha,
+        )?;
         profile.plot(svg.temp_path(), Some(&dsmc))?;
         svg.commit()?;
     }

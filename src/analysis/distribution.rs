@@ -44,15 +44,50 @@ fn no_solution(alpha: &Restitution, status: String) -> SonineError {
     )
 }
 
+/// The speeds a profile is sampled at: `c = 0, step, .., c_max`, checked when made.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpeedGrid {
+    c_max: f64,
+    step: f64,
+}
+
+impl SpeedGrid {
+    /// The grid `0, step, .., c_max`: `c_max` in `(0, C_MAX]`, `step > 0`, at most `10^6`
+    /// points.
+    ///
+    /// # Errors
+    /// [`SonineError::InvalidParameter`] naming `cmax` or `step`.
+    pub fn new(c_max: f64, step: f64) -> Result<Self> {
+        if !(c_max > 0.0 && c_max <= C_MAX) {
+            return Err(SonineError::invalid(
+                "cmax",
+                format!("the largest speed must lie in (0, {C_MAX}], got {c_max}"),
+            ));
+        }
+        if !(step > 0.0 && c_max / step <= 1e6) {
+            return Err(SonineError::invalid(
+                "step",
+                "need step > 0 and at most 1e6 points (cmax / step)",
+            ));
+        }
+        Ok(SpeedGrid { c_max, step })
+    }
+
+    /// The speeds.
+    pub fn speeds(&self) -> Vec<f64> {
+        let count = (self.c_max / self.step).round() as usize;
+        (0..=count).map(|i| i as f64 * self.step).collect()
+    }
+}
+
 impl Profile {
-    /// The profile of a solved Sonine row on `c = 0, step, .., c_max`.
+    /// The profile of a solved Sonine row on the grid.
     pub fn new(
         solution: &Solution,
         dim: &Dimension,
         state: State,
         truncation: Truncation,
-        c_max: f64,
-        step: f64,
+        grid: &SpeedGrid,
     ) -> Result<Self> {
         let a = solution
             .coefficients
@@ -85,15 +120,14 @@ impl Profile {
             solution.alpha,
             truncation.order()
         );
-        Self::sample(state, dim, tail, at, c_max, step, title)
+        Ok(Self::sample(state, dim, tail, at, grid, title))
     }
 
-    /// The profile of a tail-basis row at its degree on `c = 0, step, .., c_max`.
+    /// The profile of a tail-basis row at its degree on the grid.
     pub fn tail(
         expansion: &TailExpansion,
         solution: &TailSolution,
-        c_max: f64,
-        step: f64,
+        grid: &SpeedGrid,
     ) -> Result<Self> {
         let last = solution
             .last()
@@ -116,15 +150,14 @@ impl Profile {
                 .map(|k| format!("{k:.4}"))
                 .unwrap_or_else(|| "none (Gaussian)".into())
         );
-        Self::sample(
+        Ok(Self::sample(
             expansion.state(),
             expansion.dim(),
             expansion.tail_coefficient(solution),
             at,
-            c_max,
-            step,
+            grid,
             title,
-        )
+        ))
     }
 
     /// Sample `at(c) = (f / phi, f)` on the grid.
@@ -133,25 +166,11 @@ impl Profile {
         dim: &Dimension,
         tail_coefficient: Option<f64>,
         at: impl Fn(f64) -> (f64, f64),
-        c_max: f64,
-        step: f64,
+        grid: &SpeedGrid,
         title: String,
-    ) -> Result<Self> {
-        if !(c_max > 0.0 && c_max <= C_MAX) {
-            return Err(SonineError::invalid(
-                "cmax",
-                format!("the largest speed must lie in (0, {C_MAX}], got {c_max}"),
-            ));
-        }
-        if !(step > 0.0 && c_max / step <= 1e6) {
-            return Err(SonineError::invalid(
-                "step",
-                "need step > 0 and at most 1e6 points (cmax / step)",
-            ));
-        }
+    ) -> Self {
         let d = dim.to_f64();
-        let count = (c_max / step).round() as usize;
-        let c: Vec<f64> = (0..=count).map(|i| i as f64 * step).collect();
+        let c = grid.speeds();
         let (ratio, f): (Vec<f64>, Vec<f64>) = c.iter().map(|&v| at(v)).unzip();
         let phi = c
             .iter()
@@ -172,7 +191,7 @@ impl Profile {
                     0.5 * (lo + hi)
                 })
         };
-        Ok(Profile {
+        Profile {
             state,
             tail_coefficient,
             c,
@@ -181,7 +200,7 @@ impl Profile {
             f,
             first_negative,
             title,
-        })
+        }
     }
 
     /// The tail law's exponent `-A c` (HCS) or `-A c^(3/2)` (heated) at `c`.

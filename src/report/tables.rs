@@ -166,8 +166,11 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
         Restitution::parse("0").expect("0 is a valid alpha"),
     );
     let tail = beyond_tail(&dim, State::Cooling)?;
-    let profile =
-        crate::analysis::distribution::Profile::tail(&tail, &tail.solve_at(&alpha)?, 12.0, 0.05)?;
+    let profile = crate::analysis::distribution::Profile::tail(
+        &tail,
+        &tail.solve_at(&alpha)?,
+        &crate::analysis::distribution::SpeedGrid::new(12.0, 0.05)?,
+    )?;
     let svg = figures.join(TAIL_DISTRIBUTION_FIGURE);
     let dsmc = crate::analysis::distribution::histogram_run(&dim, State::Cooling, &alpha)?;
     plot_file(&svg, |p| profile.plot(p, Some(&dsmc)))?;
