@@ -67,7 +67,7 @@
 //! let rows = expansion.solve(&Restitution::parse_list("0,0.5")?)?;
 //! // eq:a2 exactly: a_2(alpha = 0) = 16/81 in three dimensions
 //! let a2 = &rows[0].rational().unwrap()[0];
-//! assert_eq!(*a2, sonine::expansion::closed_forms::a2(State::Cooling, expansion.dim(), &rows[0].alpha));
+//! assert_eq!(*a2, sonine::expansion::closed_forms::a2(State::Cooling, expansion.dim(), rows[0].alpha()));
 //! assert_eq!(a2.to_string(), "16/81");
 //! # Ok::<(), sonine::SonineError>(())
 //! ```

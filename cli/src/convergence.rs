@@ -1,11 +1,10 @@
 //! `sonine convergence`.
 
 use crate::{BasisArgs, tail_exit};
+use sonine::analysis::convergence::{Over, Study, StudyPlan};
 use sonine::expansion::equations::{Scheme, State};
-use sonine::report::OutputFile;
-use sonine::solve::{Expansion, Precision};
-use sonine::{Dimension, Restitution, SonineError};
-use sonine::{analysis::convergence, report};
+use sonine::report::{self, OutputFile};
+use sonine::{Dimension, Restitution};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -91,99 +90,54 @@ pub(crate) fn run(
     report::distinct_outputs(&flags)?;
     let csv_file = out.as_deref().map(OutputFile::prepare).transpose()?;
     let svg_file = crate::prepare_plot(plot.as_deref())?;
-    let csv_out = |write: &dyn Fn(&mut dyn std::io::Write) -> sonine::Result<()>| match &csv_file {
-        Some(f) => write(&mut f.file()?),
-        None => write(&mut std::io::stdout().lock()),
+    let over = over.parse::<Over>()?;
+    let plan = match basis.tail(&dim, state, &order)? {
+        Some(tail) => StudyPlan::tail(tail, &alphas, over)?,
+        None => StudyPlan::sonine(
+            &dim,
+            state,
+            &alphas,
+            sonine::request::order(&order)?,
+            over,
+            scheme.parse::<Scheme>()?,
+            sonine::request::count("seed", &seed, 0)?,
+        )?,
     };
-    let finish = |csv: Option<OutputFile>, svg: Option<OutputFile>| -> sonine::Result<()> {
-        if let Some(f) = csv {
-            f.commit()?;
-        }
-        if let Some(f) = svg {
-            f.commit()?;
-        }
-        Ok(())
+    let summary_file = match over {
+        Over::Method => summary_path
+            .as_deref()
+            .map(OutputFile::prepare)
+            .transpose()?,
+        Over::Order => None,
     };
-    if let Some(tail) = basis.tail(&dim, state, &order)? {
-        if over != "order" {
-            return Err(SonineError::invalid(
-                "over",
-                "the tail basis has one method of its own: use --over order",
-            ));
-        }
-        let solutions = tail.solve(&alphas)?;
-        csv_out(&|w| sonine::report::tail::write_orders(w, &tail, &solutions))?;
-        if let Some(svg) = &svg_file {
-            sonine::report::tail::plot_orders(svg.temp_path(), &solutions)?;
-        }
-        finish(csv_file, svg_file)?;
-        return Ok(tail_exit(&solutions));
+    let bar = indicatif::ProgressBar::new(plan.steps() as u64);
+    let study = plan.run(&|| bar.inc(1))?;
+    bar.finish_and_clear();
+    match &csv_file {
+        Some(f) => study.write(&mut f.file()?)?,
+        None => study.write(&mut std::io::stdout().lock())?,
     }
-    let truncation = sonine::request::order(&order)?;
-    match over.as_str() {
-        "method" => {
-            let [alpha] = alphas.as_slice() else {
-                return Err(SonineError::invalid(
-                    "alpha",
-                    "--over method takes one alpha",
-                ));
-            };
-            let summary_file = summary_path
-                .as_deref()
-                .map(OutputFile::prepare)
-                .transpose()?;
-            let expansion = Expansion::new(dim, state, truncation.order())?
-                .with_scheme(scheme.parse::<Scheme>()?)
-                .with_precision(Precision::Double)?;
-            let settings = convergence::default_settings(
-                truncation,
-                sonine::request::count("seed", &seed, 0)?,
-            );
-            let bar = indicatif::ProgressBar::new(settings.len() as u64);
-            let study =
-                convergence::MethodStudy::run_reporting(&expansion, alpha, &settings, &|_| {
-                    bar.inc(1)
-                })?;
-            bar.finish_and_clear();
-            csv_out(&|w| study.write(w))?;
-            match &summary_file {
-                Some(f) => study.write_summary(f.file()?)?,
-                None => study.write_summary(std::io::stderr().lock())?,
-            }
-            if let Some(svg) = &svg_file {
-                study.plot(svg.temp_path())?;
-            }
-            if let Some(f) = summary_file {
-                f.commit()?;
-            }
-            finish(csv_file, svg_file)?;
-        }
-        "order" => {
-            let study = convergence::OrderStudy::run(&dim, state, &alphas, truncation.order())?;
-            csv_out(&|w| study.write(w))?;
-            if let Some(svg) = &svg_file {
-                study.plot(svg.temp_path())?;
-            }
-            finish(csv_file, svg_file)?;
-            let (total, failed) = study.rows.iter().fold((0, 0), |(t, f), (_, _, sols)| {
-                (
-                    t + sols.len(),
-                    f + sols.iter().filter(|s| !s.converged()).count(),
-                )
-            });
-            if failed > 0 {
-                eprintln!(
-                    "sonine: {failed} of {total} (scheme, order, alpha) rows have no solution; their status column says why"
-                );
-                return Ok(ExitCode::from(3));
-            }
-        }
-        other => {
-            return Err(SonineError::invalid(
-                "over",
-                format!("unknown '{other}' (expected method or order)"),
-            ));
+    if over == Over::Method {
+        match &summary_file {
+            Some(f) => study.write_summary(f.file()?)?,
+            None => study.write_summary(std::io::stderr().lock())?,
         }
     }
-    Ok(ExitCode::SUCCESS)
+    if let Some(svg) = &svg_file {
+        study.plot(svg.temp_path())?;
+    }
+    for file in [summary_file, csv_file, svg_file].into_iter().flatten() {
+        file.commit()?;
+    }
+    let (failed, total) = study.unsolved();
+    if failed == 0 {
+        return Ok(ExitCode::SUCCESS);
+    }
+    if let Study::Tail { solutions, .. } = &study {
+        return Ok(tail_exit(solutions));
+    }
+    eprintln!(
+        "sonine: {failed} of {total} (scheme, order, alpha) rows have no solution; their status column says why"
+    );
+    Ok(ExitCode::from(3))
 }

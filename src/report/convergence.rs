@@ -1,7 +1,9 @@
 //! The CSVs and figures of [`crate::analysis::convergence`]: error against run time
 //! (`tables/convergence_*`) and the truncation-order study (`tables/orders_*`).
 
-use crate::analysis::convergence::{MethodPoint, MethodStudy, OrderStudy, STUDY_COEFFICIENTS};
+use crate::analysis::convergence::{
+    MethodPoint, MethodStudy, OrderStudy, STUDY_COEFFICIENTS, Study,
+};
 use crate::error::Result;
 use crate::expansion::equations::Scheme;
 use crate::method::Method;
@@ -357,5 +359,36 @@ impl OrderStudy {
         }
         root.present().map_err(|e| io(e.to_string()))?;
         Ok(())
+    }
+}
+
+impl Study {
+    /// The study's CSV table (`sonine convergence`).
+    pub fn write<W: Write>(&self, out: W) -> Result<()> {
+        match self {
+            Study::Method(study) => study.write(out),
+            Study::Order(study) => study.write(out),
+            Study::Tail {
+                expansion,
+                solutions,
+            } => crate::report::tail::write_orders(out, expansion, solutions),
+        }
+    }
+
+    /// The method study's summary (fastest setting per target, slopes); nothing for the others.
+    pub fn write_summary<W: Write>(&self, out: W) -> Result<()> {
+        match self {
+            Study::Method(study) => study.write_summary(out),
+            _ => Ok(()),
+        }
+    }
+
+    /// The study's SVG figure at `path`.
+    pub fn plot(&self, path: &std::path::Path) -> Result<()> {
+        match self {
+            Study::Method(study) => study.plot(path),
+            Study::Order(study) => study.plot(path),
+            Study::Tail { solutions, .. } => crate::report::tail::plot_orders(path, solutions),
+        }
     }
 }

@@ -10,6 +10,8 @@
 
 mod method_study;
 mod order_study;
+mod study;
 
 pub use method_study::{MethodPoint, MethodStudy, SLOPE_MIN_SAMPLES, default_settings};
 pub use order_study::{OrderStudy, STUDY_COEFFICIENTS};
+pub use study::{Over, Study, StudyPlan};
