@@ -1,18 +1,15 @@
 //! `sonine compare`.
 
-use crate::{BasisArgs, rows_exit, tail_exit};
-use sonine::expansion::equations::{Scheme, State};
-use sonine::{Dimension, Restitution};
+use crate::args::{BasisArgs, DsmcSizeArgs, ProblemArgs};
+use crate::{rows_exit, tail_exit};
+use sonine::Restitution;
+use sonine::expansion::equations::Scheme;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub(crate) struct CompareArgs {
-    /// Spatial dimension, a whole number.
-    #[arg(long, value_name = "D", allow_hyphen_values = true)]
-    pub(crate) dim: String,
-    /// hcs or heated.
-    #[arg(long, value_name = "STATE")]
-    pub(crate) state: String,
+    #[command(flatten)]
+    pub(crate) problem: ProblemArgs,
     /// Coefficients of restitution: a comma list or start:step:stop.
     #[arg(
         long,
@@ -21,38 +18,8 @@ pub(crate) struct CompareArgs {
         allow_hyphen_values = true
     )]
     pub(crate) alpha: String,
-    /// DSMC particles per replica.
-    #[arg(
-        long,
-        value_name = "N",
-        default_value = "20000",
-        allow_hyphen_values = true
-    )]
-    pub(crate) particles: String,
-    /// DSMC measured collisions per particle.
-    #[arg(
-        long,
-        value_name = "C",
-        default_value = "1000",
-        allow_hyphen_values = true
-    )]
-    pub(crate) collisions_per_particle: String,
-    /// DSMC replicas.
-    #[arg(
-        long,
-        value_name = "R",
-        default_value = "2",
-        allow_hyphen_values = true
-    )]
-    pub(crate) replicas: String,
-    /// DSMC seed.
-    #[arg(
-        long,
-        value_name = "S",
-        default_value = "1",
-        allow_hyphen_values = true
-    )]
-    pub(crate) seed: String,
+    #[command(flatten)]
+    pub(crate) size: DsmcSizeArgs,
     #[command(flatten)]
     pub(crate) basis: BasisArgs,
     /// Tail basis: the degree K (the verdict runs over the degrees of its parity).
@@ -67,20 +34,15 @@ pub(crate) struct CompareArgs {
 
 pub(crate) fn run(
     CompareArgs {
-        dim,
-        state,
+        problem,
         alpha,
-        particles,
-        collisions_per_particle,
-        replicas,
-        seed,
+        size,
         basis,
         order,
     }: CompareArgs,
 ) -> sonine::Result<ExitCode> {
-    let size =
-        sonine::request::dsmc_size(&particles, &collisions_per_particle, "50", &replicas, &seed)?;
-    let (dim, state) = (Dimension::parse(&dim)?, state.parse::<State>()?);
+    let size = size.size("20000", "1000", "50")?;
+    let (dim, state) = problem.parse()?;
     let alphas = Restitution::parse_list(&alpha)?;
     if let Some(tail) = basis.tail(&dim, state, &order)? {
         size.check_at(&dim, state, &alphas)?;

@@ -1,21 +1,18 @@
 //! `sonine convergence`.
 
-use crate::{BasisArgs, tail_exit};
+use crate::args::{BasisArgs, ProblemArgs};
+use crate::tail_exit;
+use sonine::Restitution;
 use sonine::analysis::convergence::{Over, Study, StudyPlan};
-use sonine::expansion::equations::{Scheme, State};
+use sonine::expansion::equations::Scheme;
 use sonine::report::{self, OutputFile};
-use sonine::{Dimension, Restitution};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub(crate) struct ConvergenceArgs {
-    /// Spatial dimension d >= 1.
-    #[arg(long, value_name = "D", allow_hyphen_values = true)]
-    pub(crate) dim: String,
-    /// hcs or heated.
-    #[arg(long, value_name = "STATE")]
-    pub(crate) state: String,
+    #[command(flatten)]
+    pub(crate) problem: ProblemArgs,
     /// Truncation order N (--over order: the highest order).
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub(crate) order: String,
@@ -51,8 +48,7 @@ pub(crate) struct ConvergenceArgs {
 
 pub(crate) fn run(
     ConvergenceArgs {
-        dim,
-        state,
+        problem,
         order,
         alpha,
         scheme,
@@ -63,8 +59,7 @@ pub(crate) fn run(
         basis,
     }: ConvergenceArgs,
 ) -> sonine::Result<ExitCode> {
-    let dim = Dimension::parse(&dim)?;
-    let state = state.parse::<State>()?;
+    let (dim, state) = problem.parse()?;
     let alphas = Restitution::parse_list(&alpha)?;
     // every output is checked (and distinct) before the work; written atomically
     let summary_path = out.as_ref().map(|path| {

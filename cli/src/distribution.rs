@@ -1,17 +1,13 @@
 //! `sonine distribution`.
 
-use crate::BasisArgs;
+use crate::args::{BasisArgs, ProblemArgs};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub(crate) struct DistributionArgs {
-    /// Spatial dimension d >= 1.
-    #[arg(long, value_name = "D", allow_hyphen_values = true)]
-    pub(crate) dim: String,
-    /// hcs or heated.
-    #[arg(long, value_name = "STATE")]
-    pub(crate) state: String,
+    #[command(flatten)]
+    pub(crate) problem: ProblemArgs,
     /// linear or nonlinear.
     #[arg(long, value_name = "SCHEME", default_value = "nonlinear")]
     pub(crate) scheme: String,
@@ -42,8 +38,7 @@ pub(crate) struct DistributionArgs {
 
 pub(crate) fn run(
     DistributionArgs {
-        dim,
-        state,
+        problem: ProblemArgs { dim, state },
         scheme,
         order,
         alpha,

@@ -1,39 +1,21 @@
 //! `sonine dsmc`.
 
-use sonine::expansion::equations::State;
+use crate::args::{DsmcSizeArgs, ProblemArgs};
+use sonine::Restitution;
 use sonine::report::OutputFile;
-use sonine::{Dimension, Restitution};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub(crate) struct DsmcArgs {
-    /// Spatial dimension, a whole number 1..16.
-    #[arg(long, value_name = "D", allow_hyphen_values = true)]
-    pub(crate) dim: String,
-    /// hcs or heated.
-    #[arg(long, value_name = "STATE")]
-    pub(crate) state: String,
+    #[command(flatten)]
+    pub(crate) problem: ProblemArgs,
     /// One coefficient of restitution in [0, 1].
     #[arg(long, value_name = "A", allow_hyphen_values = true)]
     pub(crate) alpha: String,
-    /// Particles per replica.
-    #[arg(
-        long,
-        value_name = "N",
-        default_value = "10000",
-        allow_hyphen_values = true
-    )]
-    pub(crate) particles: String,
-    /// Measured collisions per particle (after relaxation), per replica.
-    #[arg(
-        long,
-        value_name = "C",
-        default_value = "200",
-        allow_hyphen_values = true
-    )]
-    pub(crate) collisions_per_particle: String,
-    /// Relaxation, collisions per particle, before measuring.
+    #[command(flatten)]
+    pub(crate) size: DsmcSizeArgs,
+    /// Relaxation, collisions per particle before measuring, at most 10000000.
     #[arg(
         long,
         value_name = "C",
@@ -41,22 +23,6 @@ pub(crate) struct DsmcArgs {
         allow_hyphen_values = true
     )]
     pub(crate) relaxation: String,
-    /// Independent replicas, run in parallel.
-    #[arg(
-        long,
-        value_name = "R",
-        default_value = "2",
-        allow_hyphen_values = true
-    )]
-    pub(crate) replicas: String,
-    /// Seed (same seed, same output, on any number of threads).
-    #[arg(
-        long,
-        value_name = "S",
-        default_value = "1",
-        allow_hyphen_values = true
-    )]
-    pub(crate) seed: String,
     /// Also write the histogram of the scaled speed c (and the Maxwellian's) to FILE.
     #[arg(long, value_name = "FILE")]
     pub(crate) histogram: Option<PathBuf>,
@@ -64,29 +30,17 @@ pub(crate) struct DsmcArgs {
 
 pub(crate) fn run(
     DsmcArgs {
-        dim,
-        state,
+        problem,
         alpha,
-        particles,
-        collisions_per_particle,
+        size,
         relaxation,
-        replicas,
-        seed,
         histogram,
     }: DsmcArgs,
 ) -> sonine::Result<ExitCode> {
-    let setup = sonine::request::dsmc_size(
-        &particles,
-        &collisions_per_particle,
-        &relaxation,
-        &replicas,
-        &seed,
-    )?
-    .setup(
-        &Dimension::parse(&dim)?,
-        state.parse::<State>()?,
-        &Restitution::parse(&alpha)?,
-    );
+    let (dim, state) = problem.parse()?;
+    let setup =
+        size.size("10000", "200", &relaxation)?
+            .setup(&dim, state, &Restitution::parse(&alpha)?);
     setup.check()?;
     let histogram_file = histogram.as_deref().map(OutputFile::prepare).transpose()?;
     let bar = indicatif::ProgressBar::new(setup.replicas as u64);

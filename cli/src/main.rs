@@ -3,9 +3,6 @@
 //! and empty coefficients in those rows); 1 anything else (I/O).
 
 use clap::{Parser, Subcommand};
-use sonine::Dimension;
-use sonine::expansion::equations::State;
-use sonine::tail::TailExpansion;
 use std::process::ExitCode;
 
 /// mimalloc instead of the system's allocator: the continuation's rows allocate many small
@@ -14,6 +11,7 @@ use std::process::ExitCode;
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
+mod args;
 mod compare;
 mod convergence;
 mod distribution;
@@ -66,51 +64,6 @@ enum Command {
     /// Regenerate the CSV tables of tables/ (a_2, a_3 against alpha for d = 2, 3, both states,
     /// orders 2..8, linear and nonlinear, beside the paper's closed form).
     Table(tables::TableArgs),
-}
-
-/// How the collision moments are built.
-#[derive(clap::Args)]
-pub(crate) struct MethodArgs {
-    /// exact (rational polynomials in alpha; the reference), quadrature (Gauss rules, exact to
-    /// rounding from --nodes 3N+1) or montecarlo (seeded sampling, with standard errors).
-    #[arg(long, value_name = "METHOD", default_value = "exact")]
-    method: String,
-    /// Quadrature: nodes per one-dimensional rule [default: 3N+1, where it is exact].
-    #[arg(long, value_name = "K", allow_hyphen_values = true)]
-    nodes: Option<String>,
-    /// Monte Carlo: number of samples, 4096..2^27 [default: 100000].
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    samples: Option<String>,
-    /// Monte Carlo: seed (same seed, same numbers, on any number of threads) [default: 1].
-    #[arg(long, value_name = "S", allow_hyphen_values = true)]
-    seed: Option<String>,
-}
-
-/// Which trial space.
-#[derive(clap::Args)]
-pub(crate) struct BasisArgs {
-    /// sonine (phi times Sonine polynomials, the paper's expansion) or tail (a weight that
-    /// carries the high-energy tail, exp(-k c) cooling, exp(-k c^(3/2)) heated: converges at
-    /// every alpha; --order is then the polynomial degree K in c^2, 2..40, and the scheme
-    /// nonlinear).
-    #[arg(long, value_name = "BASIS", default_value = "sonine")]
-    basis: String,
-    /// Tail basis: the scale k of the weight's tail, a finite number >= 0.01 [default: 1.5 A at each
-    /// alpha, A the tail coefficient of the paper's N = 2 solution].
-    #[arg(long, value_name = "K", allow_hyphen_values = true)]
-    tail_scale: Option<String>,
-}
-
-impl BasisArgs {
-    /// `Some(expansion)` for `--basis tail`, `None` for `sonine`.
-    fn tail(
-        &self,
-        dim: &Dimension,
-        state: State,
-        order: &str,
-    ) -> sonine::Result<Option<TailExpansion>> {
-        sonine::request::tail_basis(&self.basis, self.tail_scale.as_deref(), dim, state, order)
-    }
 }
 
 /// `--plot FILE.svg` checked before the work: the figures are SVG (plotters' SVG backend), so a

@@ -1,16 +1,13 @@
 //! `sonine roots`.
 
+use crate::args::ProblemArgs;
 use sonine::solve::Status;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub(crate) struct RootsArgs {
-    /// Spatial dimension d >= 1.
-    #[arg(long, value_name = "D", allow_hyphen_values = true)]
-    pub(crate) dim: String,
-    /// hcs or heated.
-    #[arg(long, value_name = "STATE")]
-    pub(crate) state: String,
+    #[command(flatten)]
+    pub(crate) problem: ProblemArgs,
     /// Truncation order N >= 2.
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub(crate) order: String,
@@ -37,8 +34,7 @@ pub(crate) struct RootsArgs {
 
 pub(crate) fn run(
     RootsArgs {
-        dim,
-        state,
+        problem: ProblemArgs { dim, state },
         order,
         alpha,
         starts,

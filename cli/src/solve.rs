@@ -1,16 +1,13 @@
 //! `sonine solve`.
 
-use crate::{BasisArgs, MethodArgs, rows_exit, tail_exit};
+use crate::args::{BasisArgs, MethodArgs, ProblemArgs};
+use crate::{rows_exit, tail_exit};
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub(crate) struct SolveArgs {
-    /// Spatial dimension d >= 1 (integer, decimal or fraction: 2, 3, 2.5, 5/2).
-    #[arg(long, value_name = "D", allow_hyphen_values = true)]
-    pub(crate) dim: String,
-    /// hcs (homogeneous cooling state, eq:mu2) or heated (white-noise thermostat, eq:rec1).
-    #[arg(long, value_name = "STATE")]
-    pub(crate) state: String,
+    #[command(flatten)]
+    pub(crate) problem: ProblemArgs,
     /// linear (first order in the a's, the paper's scheme; exact rationals) or nonlinear
     /// (every term; Newton with continuation from alpha = 1 on the physical branch).
     #[arg(long, value_name = "SCHEME")]
@@ -38,8 +35,7 @@ pub(crate) struct SolveArgs {
 
 pub(crate) fn run(
     SolveArgs {
-        dim,
-        state,
+        problem: ProblemArgs { dim, state },
         scheme,
         order,
         alpha,
