@@ -1,9 +1,15 @@
 //! The numbers the paper states, reproduced by `sonine` (the closed forms themselves:
 //! [`crate::expansion::closed_forms`]).
 
+use crate::analysis::convergence::OrderStudy;
+use crate::error::{Result, SolveError};
 use crate::expansion::closed_forms::{a2, a2_goldshtein_shapiro};
-use crate::expansion::equations::State;
-use crate::params::{Dimension, Restitution};
+use crate::expansion::collision::CollisionTensor;
+use crate::expansion::derived::HeatedSystem;
+use crate::expansion::equations::{Scheme, State};
+use crate::params::{Dimension, Restitution, to_f64};
+use crate::solve::Expansion;
+use crate::solve::assessment::verdict::VerdictKind;
 
 /// One number the paper states, reproduced.
 #[derive(Clone, Debug)]
@@ -38,27 +44,18 @@ fn printed_match(text: &str, rounded: &str, value: f64) -> bool {
         })
 }
 
-/// The paper's stated numbers (MATH.md, "Numbers stated in the paper").
-pub fn report() -> crate::error::Result<Vec<PaperLine>> {
-    use crate::analysis::convergence::OrderStudy;
-    use crate::expansion::derived::HeatedSystem;
-    use crate::expansion::equations::Scheme;
-    use crate::params::to_f64;
-    use crate::solve::Expansion;
-    use crate::solve::assessment::verdict::VerdictKind;
-
-    let d2 = Dimension::integer(2)?;
-    let d3 = Dimension::integer(3)?;
-    let exact_a2 = |state, dim: &Dimension, a: &str| -> crate::error::Result<f64> {
-        Ok(to_f64(&a2(state, dim, &Restitution::parse(a)?)))
-    };
-    let line = |quantity: &str,
-                paper: &str,
-                value: f64,
-                digits: &dyn Fn(f64) -> String,
-                best: Option<f64>,
-                how: &str,
-                note: &str| {
+impl PaperLine {
+    /// The line of `quantity`: the paper's printed text, `sonine`'s value at the paper's order
+    /// (printed by `digits` as the paper prints it), and the best truncation's value.
+    fn new(
+        quantity: &str,
+        paper: &str,
+        value: f64,
+        digits: &dyn Fn(f64) -> String,
+        best: Option<f64>,
+        how: &str,
+        note: &str,
+    ) -> Self {
         let rounded = digits(value);
         PaperLine {
             quantity: quantity.into(),
@@ -70,69 +67,100 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
             best_how: how.into(),
             note: note.into(),
         }
-    };
-    // best estimates from the truncation-order verdict (nonlinear scheme, N = 2..12)
-    let best = |state, dim: &Dimension, a: &str| -> crate::error::Result<(Option<f64>, String)> {
-        let study = OrderStudy::run(dim, state, &[Restitution::parse(a)?], 12)?;
-        let v = study.verdict(Scheme::Nonlinear, 0);
-        let how = match (v.kind, v.best_order, v.error) {
-            (VerdictKind::Converged | VerdictKind::Asymptotic, Some(n), Some(e)) => {
-                format!("nonlinear, {} at N = {n}, ± {e:.1e}", v.kind.label())
-            }
-            _ => format!("nonlinear: {}", v.kind.label()),
-        };
-        Ok((v.estimate, how))
-    };
-    let expansion = Expansion::double;
-    let fixed = |n: usize| move |x: f64| format!("{x:.n$}");
-    let mut lines = Vec::new();
+    }
+}
 
-    // zero of a_2 at 1/sqrt 2: bisection on the exact N = 2 solution and on N = 12 (linear),
-    // down to two adjacent doubles (the sign of an exact solution at an exact alpha is exact):
-    // the one with the smaller |a_2|, right to the 17 digits printed (40 halvings of [0.6, 0.8]
-    // stopped 2e-13 short, and printed 0.70710678118657599 for 1/sqrt 2)
-    let zero_of = |order: usize| -> crate::error::Result<f64> {
-        let e = expansion(&d3, State::Cooling, Scheme::Linear, order)?;
-        let tensor = crate::expansion::collision::CollisionTensor::build(
-            e.dim(),
-            e.truncation(),
-            e.scheme().scope(),
-        );
-        let value = |a: f64| -> crate::error::Result<f64> {
-            let s = e
-                .solve_with(&tensor, &[Restitution::from_f64(a)?])?
-                .remove(0);
-            Ok(s.coefficients.map(|c| c[0]).unwrap_or(f64::NAN))
-        };
-        let (mut lo, mut hi) = (0.6f64, 0.8f64);
-        loop {
-            let mid = 0.5 * (lo + hi);
-            if mid <= lo || mid >= hi {
-                break;
-            }
-            if value(mid)? > 0.0 {
-                lo = mid
-            } else {
-                hi = mid
-            }
+/// The paper's stated numbers, section by section: where `a_2` vanishes, the cooling state's
+/// `a_2`, the heated state's, the first-order cooling rate and the comparison with Peng and
+/// Ohta's simulations.
+pub fn report() -> Result<Vec<PaperLine>> {
+    let mut lines = vec![zero_of_a2()?];
+    lines.extend(cooling_a2()?);
+    lines.extend(heated_a2()?);
+    lines.push(cooling_rate()?);
+    lines.extend(peng_ohta()?);
+    Ok(lines)
+}
+
+/// `x` printed with `n` decimals.
+fn fixed(n: usize) -> impl Fn(f64) -> String {
+    move |x: f64| format!("{x:.n$}")
+}
+
+/// The paper's closed form `a_2` (linear, N = 2) at `a`.
+fn exact_a2(state: State, dim: &Dimension, a: &str) -> Result<f64> {
+    Ok(to_f64(&a2(state, dim, &Restitution::parse(a)?)))
+}
+
+/// The best estimate from the truncation-order verdict (nonlinear scheme, N = 2..12), and how
+/// it was obtained.
+fn best(state: State, dim: &Dimension, a: &str) -> Result<(Option<f64>, String)> {
+    let study = OrderStudy::run(dim, state, &[Restitution::parse(a)?], 12)?;
+    let v = study.verdict(Scheme::Nonlinear, 0);
+    let how = match (v.kind, v.best_order, v.error) {
+        (VerdictKind::Converged | VerdictKind::Asymptotic, Some(n), Some(e)) => {
+            format!("nonlinear, {} at N = {n}, ± {e:.1e}", v.kind.label())
         }
-        Ok(if value(lo)?.abs() <= value(hi)?.abs() {
-            lo
-        } else {
-            hi
-        })
+        _ => format!("nonlinear: {}", v.kind.label()),
     };
-    lines.push(line(
+    Ok((v.estimate, how))
+}
+
+/// The zero of `a_2` at `1/sqrt 2`: bisection on the exact solution of order `order` (linear,
+/// d = 3) down to two adjacent doubles (the sign of an exact solution at an exact alpha is
+/// exact), the one with the smaller `|a_2|`, right to the 17 digits printed.
+fn zero_at_order(order: usize) -> Result<f64> {
+    let e = Expansion::double(
+        &Dimension::integer(3)?,
+        State::Cooling,
+        Scheme::Linear,
+        order,
+    )?;
+    let tensor = CollisionTensor::build(e.dim(), e.truncation(), e.scheme().scope());
+    let value = |a: f64| -> Result<f64> {
+        let s = e
+            .solve_with(&tensor, &[Restitution::from_f64(a)?])?
+            .remove(0);
+        Ok(s.coefficients().map(|c| c[0]).unwrap_or(f64::NAN))
+    };
+    let (mut lo, mut hi) = (0.6f64, 0.8f64);
+    loop {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if value(mid)? > 0.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    Ok(if value(lo)?.abs() <= value(hi)?.abs() {
+        lo
+    } else {
+        hi
+    })
+}
+
+/// The linear N = 2 `a_2` vanishes at `alpha = 1/sqrt 2`; N = 12 moves the zero.
+fn zero_of_a2() -> Result<PaperLine> {
+    Ok(PaperLine::new(
         "alpha where a_2 = 0 (d = 3, HCS)",
         "1/sqrt(2) = 0.7071",
-        zero_of(2)?,
+        zero_at_order(2)?,
         &fixed(4),
-        Some(zero_of(12)?),
+        Some(zero_at_order(12)?),
         "linear N = 12 (converged there)",
         "same zero in every d and in the heated state at N = 2 (numerator 1 - 2 alpha^2)",
-    ));
+    ))
+}
+
+/// The cooling state: `a_2(0) = 16/81`, the bound on Goldshtein and Shapiro's `a_2`, and the
+/// bounds for `0.6 <= alpha < 1` (which the text gives with the dimensions swapped).
+fn cooling_a2() -> Result<Vec<PaperLine>> {
+    let (d2, d3) = (Dimension::integer(2)?, Dimension::integer(3)?);
     let (b, how) = best(State::Cooling, &d3, "0")?;
-    lines.push(line(
+    let mut lines = vec![PaperLine::new(
         "HCS a_2 at alpha = 0 (d = 3)",
         "16/81 = 0.198 (|a_2| <~ 0.2)",
         exact_a2(State::Cooling, &d3, "0")?,
@@ -140,12 +168,12 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
         b,
         &how,
         "",
-    ));
+    )];
     let gs_max = Restitution::parse_list("0:0.001:1")?
         .iter()
         .map(|a| to_f64(&a2_goldshtein_shapiro(a)).abs())
         .fold(0.0, f64::max);
-    lines.push(line(
+    lines.push(PaperLine::new(
         "max |a_2^GS| over alpha (d = 3)",
         "<~ 0.04",
         gs_max,
@@ -158,7 +186,7 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
         [(&d3, "<~ 0.04", "0.024", 2), (&d2, "<~ 0.024", "0.04", 3)]
     {
         let v = exact_a2(State::Cooling, dim, "0.6")?.abs();
-        lines.push(line(
+        lines.push(PaperLine::new(
             &format!("max |a_2| for 0.6 <= alpha < 1 (d = {dim}, HCS)"),
             text,
             v,
@@ -170,10 +198,17 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
             ),
         ));
     }
+    Ok(lines)
+}
+
+/// The heated state: the maxima of `a_2`, at `alpha = 0`, which the text rounds.
+fn heated_a2() -> Result<Vec<PaperLine>> {
+    let (d2, d3) = (Dimension::integer(2)?, Dimension::integer(3)?);
+    let mut lines = Vec::new();
     for (dim, text, exact) in [(&d2, "< 0.086", "16/185"), (&d3, "< 0.067", "16/241")] {
         let v = exact_a2(State::Heated, dim, "0")?;
         let (b, how) = best(State::Heated, dim, "0")?;
-        lines.push(line(
+        lines.push(PaperLine::new(
             &format!("heated max a_2 = a_2(alpha = 0) (d = {dim})"),
             text,
             v,
@@ -183,16 +218,22 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
             &format!("eq:a2h's maximum is {exact} = {v:.4}; the text rounds it"),
         ));
     }
-    // first-order cooling rate: (gamma/gamma_0 - 1)/eps near alpha = 1
-    let slope = |order| -> crate::error::Result<f64> {
+    Ok(lines)
+}
+
+/// The first-order cooling rate `gamma = gamma_0 (1 + c eps)`: `c` from `(gamma/gamma_0 - 1)
+/// / eps` near `alpha = 1`.
+fn cooling_rate() -> Result<PaperLine> {
+    let d3 = Dimension::integer(3)?;
+    let slope = |order| -> Result<f64> {
         let a = "0.999999";
-        let s = expansion(&d3, State::Cooling, Scheme::Linear, order)?
+        let s = Expansion::double(&d3, State::Cooling, Scheme::Linear, order)?
             .solve(&[Restitution::parse(a)?])?
             .remove(0);
         let eps = 1.0 - 0.999999f64 * 0.999999;
         Ok((s.gamma_ratio().unwrap_or(f64::NAN) - 1.0) / eps)
     };
-    lines.push(line(
+    Ok(PaperLine::new(
         "gamma/gamma_0 = 1 + c eps: c (d = 3)",
         "-3/128 = -0.0234",
         slope(2)?,
@@ -200,8 +241,13 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
         Some(slope(12)?),
         "linear N = 12 at alpha = 1 - 1e-6 (converged: -0.02506, -0.02521, -0.02525 at N = 3, 4, 6)",
         "Sela-Goldhirsch's numerical perturbation theory: -0.0258",
-    ));
-    // Peng-Ohta
+    ))
+}
+
+/// Peng and Ohta's heated simulation (d = 2, m = 2, area fraction 0.16, `L / sigma = 70.9`):
+/// the stationary temperature, `c_0`, the relaxation time and the Enskog collision frequency.
+fn peng_ohta() -> Result<Vec<PaperLine>> {
+    let d2 = Dimension::integer(2)?;
     let phi = 0.16f64;
     let sigma = 1.0 / 70.9;
     let (dv, tau_h) = (1e-3f64, 2e-3f64);
@@ -213,16 +259,14 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
         chi: (1.0 - 7.0 * phi / 16.0) / (1.0 - phi).powi(2),
         noise: dv * dv / (3.0 * tau_h),
     };
-    let heated_best = |a: &str| -> crate::error::Result<(f64, f64)> {
-        let s = expansion(&d2, State::Heated, Scheme::Nonlinear, 12)?
+    let heated_best = |a: &str| -> Result<(f64, f64)> {
+        let s = Expansion::double(&d2, State::Heated, Scheme::Nonlinear, 12)?
             .solve(&[Restitution::parse(a)?])?
             .remove(0);
-        let d = s
-            .derived
-            .ok_or_else(|| crate::error::SolveError::NoSolution {
-                alpha: s.alpha.to_f64(),
-                status: s.status.label(),
-            })?;
+        let d = s.derived().ok_or_else(|| SolveError::NoSolution {
+            alpha: s.alpha().to_f64(),
+            status: s.status().label(),
+        })?;
         Ok((d.gamma_ratio, d.omega_ratio))
     };
     let point8 = Restitution::parse("0.8")?;
@@ -230,35 +274,37 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
     let (g8, _) = heated_best("0.8")?;
     let t_best = system.temperature(&point8, g8)?;
     let how = "nonlinear N = 12 mu_2 (converged)";
-    lines.push(line(
-        "Peng-Ohta T_0 at alpha = 0.8",
-        "1.15e-3",
-        t0,
-        &|x| format!("{x:.2e}"),
-        Some(t_best),
-        how,
-        "the paper uses the Maxwellian mu_2 (eq:Tstat0)",
-    ));
     let eps = 1.0 - 0.64;
     let scale = (dv * dv / (tau_h * eps)).powf(2.0 / 3.0);
-    lines.push(line(
-        "Peng-Ohta c_0",
-        "0.092",
-        t0 / scale,
-        &fixed(3),
-        Some(t_best / scale),
-        how,
-        "",
-    ));
-    lines.push(line(
-        "Peng-Ohta tau_0 at alpha = 0.8",
-        "2.3",
-        system.relaxation_time(t0),
-        &fixed(1),
-        Some(system.relaxation_time(t_best)),
-        how,
-        "",
-    ));
+    let mut lines = vec![
+        PaperLine::new(
+            "Peng-Ohta T_0 at alpha = 0.8",
+            "1.15e-3",
+            t0,
+            &|x| format!("{x:.2e}"),
+            Some(t_best),
+            how,
+            "the paper uses the Maxwellian mu_2 (eq:Tstat0)",
+        ),
+        PaperLine::new(
+            "Peng-Ohta c_0",
+            "0.092",
+            t0 / scale,
+            &fixed(3),
+            Some(t_best / scale),
+            how,
+            "",
+        ),
+        PaperLine::new(
+            "Peng-Ohta tau_0 at alpha = 0.8",
+            "2.3",
+            system.relaxation_time(t0),
+            &fixed(1),
+            Some(system.relaxation_time(t_best)),
+            how,
+            "",
+        ),
+    ];
     for (a, printed) in [
         ("0.2", "1.17"),
         ("0.4", "1.22"),
@@ -269,7 +315,7 @@ pub fn report() -> crate::error::Result<Vec<PaperLine>> {
         let t = system.temperature(&alpha, 1.0)?;
         let (g, w) = heated_best(a)?;
         let best = system.enskog_frequency(system.temperature(&alpha, g)?) * w;
-        lines.push(line(
+        lines.push(PaperLine::new(
             &format!("Peng-Ohta Enskog omega_0 at alpha = {a}"),
             printed,
             system.enskog_frequency(t),
