@@ -8,8 +8,7 @@ use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::numeric::dense::solve_dense;
 use crate::params::{Dimension, Restitution, to_f64};
 use crate::solve::assessment::rounding_errors;
-use crate::solve::continuation::Continuation;
-use crate::solve::newton::newton;
+use crate::solve::newton::{MAX_ITERATIONS, TOLERANCE, max_norm, newton, to_mat};
 use crate::solve::solution::{F64_DIGITS, Solution, Status};
 use dashu::rational::RBig;
 use faer::Mat;
@@ -56,8 +55,8 @@ pub(super) fn solve_moments_from(
             let outcome = newton(
                 &equations,
                 branch.map_or(start, <[f64]>::to_vec),
-                Continuation::default().tolerance,
-                Continuation::default().max_iters,
+                TOLERANCE,
+                MAX_ITERATIONS,
             );
             if let Some(reason) = outcome.failure {
                 return Ok(Solution::failed(
@@ -149,38 +148,4 @@ pub fn solve_linear(
         digits: Some(F64_DIGITS),
         bits: None,
     })
-}
-
-pub(super) fn max_norm(v: &[f64]) -> f64 {
-    // `f64::max` drops a NaN: an all-NaN residual had norm 0 and passed for converged
-    v.iter().fold(0.0f64, |m, x| {
-        if m.is_nan() || x.is_nan() {
-            f64::NAN
-        } else {
-            m.max(x.abs())
-        }
-    })
-}
-
-pub(super) fn to_mat(rows: &[Vec<f64>]) -> Mat<f64> {
-    Mat::from_fn(rows.len(), rows.first().map_or(0, Vec::len), |i, j| {
-        rows[i][j]
-    })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::max_norm;
-
-    #[test]
-    fn max_norm_keeps_a_nan() {
-        assert_eq!(max_norm(&[1.0, -3.0, 2.0]), 3.0);
-        assert_eq!(max_norm(&[]), 0.0);
-        // f64::max drops a NaN: the norm of an overflowed residual must not be 0 or finite
-        for v in [[f64::NAN, 1.0], [1.0, f64::NAN]] {
-            assert!(max_norm(&v).is_nan(), "{v:?}");
-        }
-        assert!(max_norm(&[f64::NAN; 3]).is_nan());
-        assert_eq!(max_norm(&[f64::NEG_INFINITY, 1.0]), f64::INFINITY);
-    }
 }

@@ -3,7 +3,6 @@
 //! the residual's rounding floor.
 
 use crate::expansion::equations::MomentEquations;
-use crate::solve::moments::{max_norm, to_mat};
 use argmin::core::{
     CostFunction, Error as ArgminError, Executor, Gradient, IterState, Jacobian, KV, Operator,
     Problem, Solver, State as ArgminState, TerminationReason, TerminationStatus,
@@ -12,6 +11,14 @@ use argmin::solver::linesearch::condition::ArmijoCondition;
 use argmin::solver::linesearch::{BacktrackingLineSearch, LineSearch};
 use faer::Mat;
 use faer::linalg::solvers::Solve;
+
+/// Newton's residual tolerance (max-norm of the scaled equations), unless a [`Continuation`]
+/// sets its own.
+///
+/// [`Continuation`]: crate::solve::Continuation
+pub(crate) const TOLERANCE: f64 = 1e-13;
+/// Newton's iteration limit, likewise.
+pub(crate) const MAX_ITERATIONS: u64 = 40;
 
 /// A square system `R(x) = 0` with its Jacobian, in `f64`: what Newton solves (the Sonine
 /// moment equations, and those of the tail-adapted basis, [`crate::tail`]).
@@ -275,5 +282,41 @@ pub(crate) fn newton_to_floor<S: SquareSystem + ?Sized>(
             residual: f64::INFINITY,
             failure: Some(error.to_string()),
         },
+    }
+}
+
+/// The max-norm of `v`, NaN where any component is.
+pub(super) fn max_norm(v: &[f64]) -> f64 {
+    // `f64::max` drops a NaN: an all-NaN residual had norm 0 and passed for converged
+    v.iter().fold(0.0f64, |m, x| {
+        if m.is_nan() || x.is_nan() {
+            f64::NAN
+        } else {
+            m.max(x.abs())
+        }
+    })
+}
+
+/// The faer matrix of `rows`.
+pub(super) fn to_mat(rows: &[Vec<f64>]) -> Mat<f64> {
+    Mat::from_fn(rows.len(), rows.first().map_or(0, Vec::len), |i, j| {
+        rows[i][j]
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::max_norm;
+
+    #[test]
+    fn max_norm_keeps_a_nan() {
+        assert_eq!(max_norm(&[1.0, -3.0, 2.0]), 3.0);
+        assert_eq!(max_norm(&[]), 0.0);
+        // f64::max drops a NaN: the norm of an overflowed residual must not be 0 or finite
+        for v in [[f64::NAN, 1.0], [1.0, f64::NAN]] {
+            assert!(max_norm(&v).is_nan(), "{v:?}");
+        }
+        assert!(max_norm(&[f64::NAN; 3]).is_nan());
+        assert_eq!(max_norm(&[f64::NEG_INFINITY, 1.0]), f64::INFINITY);
     }
 }

@@ -16,7 +16,7 @@ use crate::error::{Result, SonineError};
 use crate::expansion::collision::{CollisionTensor, Scope};
 use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::params::{Dimension, Restitution, Truncation};
-use crate::solve::moments::max_norm;
+use crate::solve::newton::max_norm;
 use crate::solve::{Continuation, Expansion, Solution, assess, newton};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -14,7 +14,7 @@ use crate::solve::assessment::precision::Precision;
 use crate::solve::assessment::{assess, relative_difference};
 use crate::solve::assessment::{distance, norm};
 use crate::solve::moments::solve_moments;
-use crate::solve::newton::{NewtonOutcome, newton_to_floor};
+use crate::solve::newton::{MAX_ITERATIONS, NewtonOutcome, TOLERANCE, newton_to_floor};
 use crate::solve::solution::{Solution, Status};
 use branch::{AtAlpha, Branch, double_double_sign};
 use dashu::rational::RBig;
@@ -41,8 +41,8 @@ impl Default for Continuation {
         Continuation {
             max_step: RBig::from_parts(1.into(), 10u8.into()),
             min_step: RBig::from_parts(1.into(), 100_000u32.into()),
-            tolerance: 1e-13,
-            max_iters: 40,
+            tolerance: TOLERANCE,
+            max_iters: MAX_ITERATIONS,
             precision: Precision::Double,
         }
     }

@@ -10,7 +10,7 @@ use crate::expansion::equations::{MomentEquations, Scheme};
 use crate::numeric::float::wide::{self, Wide};
 use crate::solve::assessment::{adaptive, assess, unresolved};
 use crate::solve::continuation::Continuation;
-use crate::solve::moments::max_norm;
+use crate::solve::newton::max_norm;
 use crate::solve::newton::newton_to_floor;
 use crate::solve::solution::{Solution, Status};
 use faer::fx128;
