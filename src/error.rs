@@ -187,6 +187,20 @@ impl SonineError {
         .into()
     }
 
+    /// This error, where it is an output's (an I/O or CSV error of a writer that had no path,
+    /// or a temporary file's), naming `path` instead: the file the user asked for.
+    pub fn at_path(self, path: &str) -> Self {
+        match self {
+            SonineError::Output(OutputError::Io { source, .. }) => SonineError::io(path, source),
+            #[cfg(feature = "report")]
+            SonineError::Output(OutputError::Csv(error)) => match error.into_kind() {
+                csv::ErrorKind::Io(source) => SonineError::io(path, source),
+                other => SonineError::io(path, std::io::Error::other(format!("{other:?}"))),
+            },
+            other => other,
+        }
+    }
+
     /// The [`ParameterError`], if this is one.
     pub fn parameter(&self) -> Option<&ParameterError> {
         match self {

@@ -53,12 +53,12 @@ pub(crate) fn run(
             sonine::analysis::beyond::SONINE_ORDER,
         )?;
         let beyond = sonine::analysis::beyond::Beyond::theory(&study, tail)?.with_dsmc(&size)?;
-        beyond.write(std::io::stdout().lock())?;
+        crate::print(|w| beyond.write(w))?;
         let tails: Vec<_> = beyond.rows.into_iter().map(|r| r.tail).collect();
         return Ok(tail_exit(&tails));
     }
     let comparison = sonine::analysis::compare::Comparison::run(&dim, state, &alphas, &size)?;
-    comparison.write(std::io::stdout().lock())?;
+    crate::print(|w| comparison.write(w))?;
     let without: Vec<String> = alphas
         .iter()
         .enumerate()

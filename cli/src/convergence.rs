@@ -62,7 +62,8 @@ pub(crate) fn run(
     let (dim, state) = problem.parse()?;
     let alphas = Restitution::parse_list(&alpha)?;
     // every output is checked (and distinct) before the work; written atomically
-    let summary_path = out.as_ref().map(|path| {
+    // `--out -` is the standard output; its summary goes to stderr, as without `--out`
+    let summary_path = out.as_ref().filter(|p| p.as_os_str() != "-").map(|path| {
         path.with_file_name(format!(
             "{}_summary.csv",
             path.file_stem()
@@ -109,17 +110,17 @@ pub(crate) fn run(
     let study = plan.run(&|| bar.inc(1))?;
     bar.finish_and_clear();
     match &csv_file {
-        Some(f) => study.write(&mut f.file()?)?,
-        None => study.write(&mut std::io::stdout().lock())?,
+        Some(f) => f.write(|w| study.write(w))?,
+        None => crate::print(|w| study.write(w))?,
     }
     if over == Over::Method {
         match &summary_file {
-            Some(f) => study.write_summary(f.file()?)?,
-            None => study.write_summary(std::io::stderr().lock())?,
+            Some(f) => f.write(|w| study.write_summary(w))?,
+            None => study.write_summary(crate::Stderr)?,
         }
     }
     if let Some(svg) = &svg_file {
-        study.plot(svg.temp_path())?;
+        svg.draw(|p| study.plot(p))?;
     }
     for file in [summary_file, csv_file, svg_file].into_iter().flatten() {
         file.commit()?;
@@ -131,7 +132,7 @@ pub(crate) fn run(
     if let Study::Tail { solutions, .. } = &study {
         return Ok(tail_exit(solutions));
     }
-    eprintln!(
+    say!(
         "sonine: {failed} of {total} (scheme, order, alpha) rows have no solution; their status column says why"
     );
     Ok(ExitCode::from(3))

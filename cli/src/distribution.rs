@@ -65,22 +65,22 @@ pub(crate) fn run(
     let profile = match plan.run()? {
         Ok(profile) => profile,
         Err(status) => {
-            eprintln!("sonine: no solution at alpha = {alpha} ({status}): no distribution to draw");
+            say!("sonine: no solution at alpha = {alpha} ({status}): no distribution to draw");
             return Ok(ExitCode::from(3));
         }
     };
-    profile.write(std::io::stdout().lock())?;
+    crate::print(|w| profile.write(w))?;
     if let Some(svg) = svg_file {
         let dsmc = sonine::analysis::distribution::histogram_run(
             plan.trial.dim(),
             plan.trial.state(),
             alpha,
         )?;
-        profile.plot(svg.temp_path(), Some(&dsmc))?;
+        svg.draw(|p| profile.plot(p, Some(&dsmc)))?;
         svg.commit()?;
     }
     if let Some(c) = profile.first_negative {
-        eprintln!(
+        say!(
             "sonine: f turns negative at c = {c:.6} (a truncated series is not a distribution there)"
         );
     }

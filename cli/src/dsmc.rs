@@ -46,12 +46,12 @@ pub(crate) fn run(
     let bar = indicatif::ProgressBar::new(setup.replicas as u64);
     let result = setup.run_reporting(&|| bar.inc(1))?;
     bar.finish_and_clear();
-    result.write(std::io::stdout().lock())?;
+    crate::print(|w| result.write(w))?;
     if let Some(file) = histogram_file {
-        result.write_histogram(file.file()?)?;
+        file.write(|w| result.write_histogram(w))?;
         file.commit()?;
     }
-    eprintln!(
+    say!(
         "sonine: {} collisions in {:.2} s ({:.2e} per second)",
         result.collisions,
         result.seconds,

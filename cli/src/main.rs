@@ -3,7 +3,101 @@
 //! and empty coefficients in those rows); 1 anything else (I/O).
 
 use clap::{Parser, Subcommand};
+use std::io::Write;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Whether a line to stderr failed (`2>/dev/full`): the exit code is then 1.
+static STDERR_FAILED: AtomicBool = AtomicBool::new(false);
+
+/// A line on stderr, as `eprintln!` but without its panic when stderr cannot be written: the
+/// failure is remembered and the command exits 1.
+macro_rules! say {
+    ($($arg:tt)*) => {
+        $crate::say_line(format_args!($($arg)*))
+    };
+}
+
+/// [`say!`]'s line.
+pub(crate) fn say_line(line: std::fmt::Arguments<'_>) {
+    if writeln!(std::io::stderr(), "{line}").is_err() {
+        STDERR_FAILED.store(true, Ordering::Relaxed);
+    }
+}
+
+/// Standard error as a writer whose failures are remembered as [`say!`]'s are (for a table
+/// printed there).
+pub(crate) struct Stderr;
+
+impl Write for Stderr {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        std::io::stderr().write(buf).inspect_err(|_| {
+            STDERR_FAILED.store(true, Ordering::Relaxed);
+        })
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        std::io::stderr().flush()
+    }
+}
+
+/// Whether the standard output was closed when the process started. Rust's runtime opens
+/// `/dev/null` (read-write) on a standard descriptor it finds closed, so `sonine solve ... >&-`
+/// printed into nothing and exited 0; a shell's `> /dev/null` opens it write-only. Read from
+/// `/proc` (Linux; elsewhere a closed output is not detected).
+fn stdout_was_closed() -> bool {
+    let target = std::fs::read_link("/proc/self/fd/1");
+    let flags = std::fs::read_to_string("/proc/self/fdinfo/1");
+    match (target, flags) {
+        (Ok(target), Ok(info)) if target == std::path::Path::new("/dev/null") => info
+            .lines()
+            .find_map(|l| l.strip_prefix("flags:"))
+            .and_then(|f| u32::from_str_radix(f.trim(), 8).ok())
+            // O_ACCMODE == O_RDWR
+            .is_some_and(|f| f & 3 == 2),
+        _ => false,
+    }
+}
+
+/// The error of a closed standard output.
+fn closed_stdout() -> sonine::SonineError {
+    sonine::SonineError::io(
+        "standard output",
+        std::io::Error::other(
+            "it is closed: redirect it to a file, or to /dev/null to discard the table",
+        ),
+    )
+}
+
+/// Print a table on the standard output with `write`, refused where the standard output is
+/// closed; an I/O error names the standard output.
+pub(crate) fn print(
+    write: impl FnOnce(&mut std::io::StdoutLock<'static>) -> sonine::Result<()>,
+) -> sonine::Result<()> {
+    if stdout_was_closed() {
+        return Err(closed_stdout());
+    }
+    let mut out = std::io::stdout().lock();
+    write(&mut out)
+        .and_then(|()| {
+            out.flush()
+                .map_err(|e| sonine::SonineError::io("standard output", e))
+        })
+        .map_err(|e| e.at_path("standard output"))
+}
+
+/// On SIGINT, SIGTERM or SIGHUP: remove the temporary files of the outputs not yet written
+/// (a drop does not run when a signal ends the process) and exit with `128 + signal`.
+fn remove_temporaries_on_signals() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    if let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) {
+        std::thread::spawn(move || {
+            if let Some(signal) = signals.forever().next() {
+                sonine::report::remove_temporaries();
+                std::process::exit(128 + signal);
+            }
+        });
+    }
+}
 
 /// mimalloc instead of the system's allocator: the continuation's rows allocate many small
 /// matrices, and glibc's `malloc` and `free` were a tenth of a 101-alpha sweep (README,
@@ -96,7 +190,7 @@ pub(crate) fn rows_exit(failed: Vec<String>, total: usize, what: &str, remedy: &
     if failed.is_empty() {
         return ExitCode::SUCCESS;
     }
-    eprintln!(
+    say!(
         "sonine: {} of {total} rows {what}: {}. {remedy}",
         failed.len(),
         failed.join(", ")
@@ -118,7 +212,22 @@ pub(crate) fn tail_exit(solutions: &[sonine::tail::TailSolution]) -> ExitCode {
     )
 }
 
+impl Command {
+    /// Whether the command prints its table on the standard output (checked open before the
+    /// work).
+    fn prints_to_stdout(&self) -> bool {
+        match self {
+            Command::Convergence(args) => args.out.as_ref().is_none_or(|p| p.as_os_str() == "-"),
+            Command::Stability(_) | Command::Folds(_) | Command::Table(_) => false,
+            _ => true,
+        }
+    }
+}
+
 fn run(cli: Cli) -> sonine::Result<ExitCode> {
+    if cli.command.prints_to_stdout() && stdout_was_closed() {
+        return Err(closed_stdout());
+    }
     match cli.command {
         Command::Solve(args) => solve::run(args),
         Command::Convergence(args) => convergence::run(args),
@@ -134,17 +243,24 @@ fn run(cli: Cli) -> sonine::Result<ExitCode> {
 }
 
 fn main() -> ExitCode {
-    match run(Cli::parse()) {
+    remove_temporaries_on_signals();
+    let code = match run(Cli::parse()) {
         Ok(code) => code,
         Err(error) => match error.parameter() {
             Some(p) => {
-                eprintln!("sonine: --{}: {}", p.parameter, p.message);
+                say!("sonine: --{}: {}", p.parameter, p.message);
                 ExitCode::from(2)
             }
             None => {
-                eprintln!("sonine: {error}");
+                say!("sonine: {error}");
                 ExitCode::FAILURE
             }
         },
+    };
+    // a line that could not be written to stderr (the report of a failure, or a note) is a
+    // failure of its own
+    if STDERR_FAILED.load(Ordering::Relaxed) {
+        return ExitCode::FAILURE;
     }
+    code
 }

@@ -42,19 +42,19 @@ pub(crate) fn run(
     }: RootsArgs,
 ) -> sonine::Result<ExitCode> {
     let search = sonine::request::roots(&dim, &state, &order, &alpha, &starts, &seed)?;
-    search.write(std::io::stdout().lock())?;
+    crate::print(|w| search.write(w))?;
     // exit 3 (as a row without solution) where no root can be marked physical or none is found
     let mut code = ExitCode::SUCCESS;
     match &search.branch.status() {
         Status::Converged => {}
         Status::BranchLost { at } => {
-            eprintln!(
+            say!(
                 "sonine: the physical branch was lost below alpha = {at}; every root listed is spurious"
             );
             code = ExitCode::from(3);
         }
         other => {
-            eprintln!(
+            say!(
                 "sonine: the physical branch was not followed to alpha = {} ({}); no root listed is marked physical",
                 search.alpha,
                 other.label()
@@ -63,7 +63,7 @@ pub(crate) fn run(
         }
     }
     if search.roots.is_empty() {
-        eprintln!(
+        say!(
             "sonine: Newton converged from none of the starts (a = 0, the linear solution, the branch where it was followed, and {} random ones): no root found",
             search.starts
         );

@@ -67,7 +67,7 @@ pub(crate) fn run(
         tail_scale: basis.tail_scale,
     };
     let rows = request.run()?;
-    rows.write(std::io::stdout().lock())?;
+    crate::print(|w| rows.write(w))?;
     let solutions = match rows {
         sonine::request::SolveRows::Tail(_, solutions) => {
             return Ok(tail_exit(&solutions));

@@ -18,7 +18,7 @@ pub(crate) fn stability(StabilityArgs { out }: StabilityArgs) -> sonine::Result<
         let rows = sonine::analysis::stability::run(&sonine::analysis::stability::default_cases())?;
         sonine::report::stability::write(&rows, file)
     })?;
-    eprintln!("wrote {}", out.display());
+    say!("wrote {}", out.display());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -34,7 +34,7 @@ pub(crate) fn folds(FoldsArgs { out }: FoldsArgs) -> sonine::Result<ExitCode> {
         let rows = sonine::analysis::folds::fold_table(&report::fold_dims(), report::FOLD_ORDERS)?;
         sonine::report::folds::write_fold_table(&rows, file)
     })?;
-    eprintln!("wrote {}", out.display());
+    say!("wrote {}", out.display());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -56,11 +56,8 @@ pub(crate) fn paper(PaperArgs { format }: PaperArgs) -> sonine::Result<ExitCode>
             ));
         }
     };
-    sonine::report::paper::write_report(
-        &sonine::analysis::paper::report()?,
-        csv_format,
-        std::io::stdout().lock(),
-    )?;
+    let lines = sonine::analysis::paper::report()?;
+    crate::print(|w| sonine::report::paper::write_report(&lines, csv_format, w))?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -77,7 +74,7 @@ pub(crate) struct TableArgs {
 
 pub(crate) fn table(TableArgs { out, plots }: TableArgs) -> sonine::Result<ExitCode> {
     for path in report::write_tables(&out, plots)? {
-        eprintln!("wrote {path}");
+        say!("wrote {path}");
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -23,7 +23,7 @@ use crate::error::{Result, SonineError};
 use crate::numeric::float::format::format_float;
 use std::path::Path;
 
-pub use file::{OutputFile, distinct_outputs, plot_file, write_file};
+pub use file::{OutputFile, OutputSet, distinct_outputs, remove_temporaries, write_file};
 pub use solution::{solution_header, solution_record, write_solutions};
 pub use tables::{
     CONVERGENCE_STEM, FOLD_FILE, FOLD_ORDERS, ORDER_MAX, STABILITY_FILE, TAIL_DISTRIBUTION_FIGURE,

@@ -6,7 +6,7 @@ use crate::analysis::cumulants::{CumulantTable, TABLE_ORDERS};
 use crate::error::{Result, SonineError};
 use crate::expansion::equations::{Scheme, State};
 use crate::params::{Dimension, Restitution};
-use crate::report::{plot_file, write_file};
+use crate::report::OutputSet;
 use crate::solve::Expansion;
 use crate::tail::TailExpansion;
 use std::path::Path;
@@ -99,7 +99,7 @@ pub fn order_stem(dim: &Dimension, state: State) -> String {
 pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
     std::fs::create_dir_all(dir)
         .map_err(|source| SonineError::io(dir.display().to_string(), source))?;
-    let mut written = Vec::new();
+    let mut set = OutputSet::default();
     let figures = dir.join("figures");
     std::fs::create_dir_all(&figures)
         .map_err(|source| SonineError::io(figures.display().to_string(), source))?;
@@ -110,21 +110,18 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
         let (fine, study) = table_studies(&dim, state)?;
         let table = CumulantTable::from_study(&fine)?;
         let path = dir.join(CumulantTable::file_name(&dim, state));
-        write_file(&path, |f| table.write(f))?;
-        written.push(path);
+        set.write(&path, |f| table.write(f))?;
         if plots {
             let svg = figures.join(CumulantTable::figure_name(&dim, state));
-            plot_file(&svg, |p| table.plot(&dim, state, p))?;
-            written.push(svg);
+            set.draw(&svg, |p| table.plot(&dim, state, p))?;
         }
         let stem = order_stem(&dim, state);
         let (csv, svg) = (
             dir.join(format!("{stem}.csv")),
             dir.join(format!("{stem}.svg")),
         );
-        write_file(&csv, |f| study.write(f))?;
-        plot_file(&svg, |p| study.plot(p))?;
-        written.extend([csv, svg]);
+        set.write(&csv, |f| study.write(f))?;
+        set.draw(&svg, |p| study.plot(p))?;
         let beyond = Beyond::theory(&study, beyond_tail(&dim, state)?)?
             .with_dsmc(&crate::analysis::beyond::table_size())?;
         let stem = Beyond::stem(&dim, state);
@@ -132,9 +129,8 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
             dir.join(format!("{stem}.csv")),
             figures.join(format!("{stem}.svg")),
         );
-        write_file(&csv, |f| beyond.write(f))?;
-        plot_file(&svg, |p| beyond.plot(p))?;
-        written.extend([csv, svg]);
+        set.write(&csv, |f| beyond.write(f))?;
+        set.draw(&svg, |p| beyond.plot(p))?;
         comparisons.push((
             dim,
             state,
@@ -147,18 +143,16 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
     let csv = dir.join(format!("{CONVERGENCE_STEM}.csv"));
     let summary = dir.join(format!("{CONVERGENCE_STEM}_summary.csv"));
     let svg = dir.join(format!("{CONVERGENCE_STEM}.svg"));
-    write_file(&csv, |f| study.write(f))?;
-    write_file(&summary, |f| study.write_summary(f))?;
-    plot_file(&svg, |p| study.plot(p))?;
-    written.extend([csv, summary, svg]);
+    set.write(&csv, |f| study.write(f))?;
+    set.write(&summary, |f| study.write_summary(f))?;
+    set.draw(&svg, |p| study.plot(p))?;
     for (dim, state, study) in comparisons {
         let comparison = crate::analysis::compare::Comparison::from_study(
             study,
             &crate::analysis::compare::table_size(),
         )?;
         let path = dir.join(format!("compare_d{dim}_{}.csv", state.name()));
-        write_file(&path, |f| comparison.write(f))?;
-        written.push(path);
+        set.write(&path, |f| comparison.write(f))?;
     }
     // the tail basis's f / phi far out, with a DSMC histogram (d = 3, HCS, alpha = 0)
     let (dim, alpha) = (
@@ -173,15 +167,17 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
     )?;
     let svg = figures.join(TAIL_DISTRIBUTION_FIGURE);
     let dsmc = crate::analysis::distribution::histogram_run(&dim, State::Cooling, &alpha)?;
-    plot_file(&svg, |p| profile.plot(p, Some(&dsmc)))?;
-    written.push(svg);
+    set.draw(&svg, |p| profile.plot(p, Some(&dsmc)))?;
     let path = dir.join(FOLD_FILE);
     let folds = crate::analysis::folds::fold_table(&fold_dims(), FOLD_ORDERS)?;
-    write_file(&path, |f| crate::report::folds::write_fold_table(&folds, f))?;
-    written.push(path);
+    set.write(&path, |f| crate::report::folds::write_fold_table(&folds, f))?;
     let path = dir.join(STABILITY_FILE);
     let rows = crate::analysis::stability::run(&crate::analysis::stability::default_cases())?;
-    write_file(&path, |f| crate::report::stability::write(&rows, f))?;
-    written.push(path);
-    Ok(written.iter().map(|p| p.display().to_string()).collect())
+    set.write(&path, |f| crate::report::stability::write(&rows, f))?;
+    // every file replaces its target only now: an interrupted run leaves the old set whole
+    Ok(set
+        .commit()?
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect())
 }
