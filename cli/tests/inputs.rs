@@ -217,3 +217,24 @@ fn a_search_too_long_to_finish_is_refused() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("--starts: at most 100000"), "{stderr}");
 }
+
+/// A DSMC run larger than the memory the process may have is refused before it allocates
+/// (it aborted with "memory allocation of 6800000000 bytes failed"): d = 16, 5e7 particles and
+/// 64 replicas under a 4 GB address-space limit (`ulimit -v`).
+#[test]
+fn a_dsmc_run_larger_than_the_memory_is_refused() {
+    let out = Command::new("bash")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 4000000 && exec {} dsmc --dim 16 --state hcs --alpha 0.5 --particles 50000000 --replicas 64",
+            env!("CARGO_BIN_EXE_sonine")
+        ))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.starts_with("sonine: --particles:") && err.contains("GB of memory"),
+        "{err}"
+    );
+}

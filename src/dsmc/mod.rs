@@ -34,6 +34,7 @@
 mod gas;
 mod histogram;
 mod lookahead;
+mod memory;
 mod size;
 
 use crate::error::{Result, SonineError};
@@ -163,6 +164,18 @@ impl DsmcSetup {
             ));
         }
         self.size().check()?;
+        // the replicas run at once on every thread rayon has
+        let concurrent = self.replicas.min(rayon::current_num_threads());
+        memory::check(
+            memory::run_bytes(d as usize, self.particles, concurrent),
+            memory::available_bytes(),
+            || {
+                format!(
+                    "a run of {} particles in d = {d} with {concurrent} replica(s) at once",
+                    self.particles
+                )
+            },
+        )?;
         Ok(d as usize)
     }
 
