@@ -20,6 +20,17 @@ pub const MAX_NUMBER_LENGTH: usize = 200;
 pub const MAX_EXPONENT: i64 = 400;
 /// Largest dimension: `Γ(d/2)` and `Omega_d` stay finite in `f64` well beyond it.
 pub const MAX_DIMENSION: u32 = 300;
+/// Most alphas in one list or range.
+pub const MAX_ALPHAS: usize = 1_000_000;
+
+/// The refusal of a list or range longer than [`MAX_ALPHAS`].
+fn too_many_alphas() -> ParameterError {
+    ParameterError::new(
+        "alpha",
+        format!("more than {MAX_ALPHAS} alphas (a list or a range has at most that many)"),
+    )
+}
+
 /// Largest truncation order (N = 36 takes about a minute and 1 GB here; the cost grows as
 /// `N^6`).
 pub const MAX_ORDER: usize = 40;
@@ -181,7 +192,13 @@ impl Restitution {
     pub fn parse_list(text: &str) -> Result<Vec<Self>> {
         let parts: Vec<&str> = text.split(':').collect();
         match parts.len() {
-            1 => text.split(',').map(Self::parse).collect(),
+            1 => {
+                // counted before any value is parsed
+                if text.bytes().filter(|&b| b == b',').count() >= MAX_ALPHAS {
+                    return Err(too_many_alphas());
+                }
+                text.split(',').map(Self::parse).collect()
+            }
             3 => {
                 let start = Self::parse(parts[0])?.0;
                 let stop = Self::parse(parts[2])?.0;
@@ -200,23 +217,15 @@ impl Restitution {
                         "range start must not exceed stop",
                     ));
                 }
-                let mut values = Vec::new();
-                let mut k = 0u64;
-                loop {
-                    let a = &start + &step * RBig::from(k);
-                    if a > stop {
-                        break;
-                    }
-                    values.push(Restitution(a));
-                    k += 1;
-                    if k > 1_000_000 {
-                        return Err(ParameterError::new(
-                            "alpha",
-                            "range has more than 10^6 points",
-                        ));
-                    }
+                // counted before any point is made: floor((stop - start) / step) + 1 points
+                let intervals = ((&stop - &start) / &step).floor();
+                if intervals >= IBig::from(MAX_ALPHAS) {
+                    return Err(too_many_alphas());
                 }
-                Ok(values)
+                let count = usize::try_from(&intervals).map_err(|_| too_many_alphas())? + 1;
+                Ok((0..count)
+                    .map(|k| Restitution(&start + &step * RBig::from(k)))
+                    .collect())
             }
             _ => Err(ParameterError::new(
                 "alpha",
@@ -379,5 +388,26 @@ mod tests {
         assert_eq!(grid[100], Restitution::elastic());
         assert!(Restitution::parse_list("0,1.5").is_err());
         assert!(Restitution::parse_list("0:0:1").is_err());
+        // the stop is kept only where a point lands on it
+        assert_eq!(Restitution::parse_list("0:0.3:1").unwrap().len(), 4);
+        assert_eq!(Restitution::parse_list("0.5:1:0.5").unwrap().len(), 1);
+    }
+
+    /// A list and a range have the same cap and message: exactly [`MAX_ALPHAS`] points are
+    /// accepted, one more is refused (a range is counted before its points are made: the
+    /// range `0:1e-300:1` took 1.25 s and 243 MB to be refused).
+    #[test]
+    fn lists_and_ranges_share_one_cap() {
+        let err = Restitution::parse_list("0:1e-300:1").unwrap_err();
+        assert_eq!(err.parameter, "alpha");
+        assert!(err.message.starts_with("more than 1000000 alphas"), "{err}");
+        let grid = Restitution::parse_list("0:0.000001:0.999999").unwrap();
+        assert_eq!(grid.len(), MAX_ALPHAS);
+        assert!(Restitution::parse_list("0:0.000001:1").is_err());
+        let list = vec!["0.5"; MAX_ALPHAS + 1].join(",");
+        assert_eq!(
+            Restitution::parse_list(&list).unwrap_err().message,
+            err.message
+        );
     }
 }

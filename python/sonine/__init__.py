@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import csv as _csv
 import io as _io
+import itertools as _itertools
+from decimal import Decimal as _Decimal
 from fractions import Fraction as _Fraction
 from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
 
@@ -42,26 +44,60 @@ __all__ = [
 Number = Union[int, float, str, _Fraction]
 
 
-def _text(x: Number) -> str:
+# the cap of an alpha list, the command line's (`sonine::params::MAX_ALPHAS`)
+_MAX_ALPHAS = 1_000_000
+
+
+def _text(x: Number, keyword: str) -> str:
     """A setting as the CLI reads it: floats by their shortest repr (``0.1`` is the decimal
-    one tenth, as on the command line), fractions as ``p/q``."""
-    if isinstance(x, bool):
-        raise ValueError(f"{x!r} is not a number")
+    one tenth, as on the command line), fractions as ``p/q``, decimals exactly; numpy scalars
+    and 0-d arrays as the Python number they hold."""
+    if isinstance(x, (bool, _np.bool_)):
+        raise ValueError(f"{keyword}=: {x!r} is not a number")
+    if isinstance(x, _np.ndarray) and x.ndim == 0:
+        x = x.item()
+    if isinstance(x, _np.floating):
+        x = float(x)
+    elif isinstance(x, _np.integer):
+        x = int(x)
     if isinstance(x, float):
         return repr(x)
     if isinstance(x, _Fraction):
         return f"{x.numerator}/{x.denominator}" if x.denominator != 1 else str(x.numerator)
-    return str(x)
+    if isinstance(x, _Decimal):
+        if not x.is_finite():
+            raise ValueError(f"{keyword}=: {x!r} is not a number")
+        return str(x)
+    if isinstance(x, (int, str)):
+        text = str(x)
+        if "\0" in text:
+            raise ValueError(f"{keyword}=: the text holds a NUL character")
+        return text
+    raise TypeError(f"{keyword}=: {type(x).__name__} is not a number")
+
+
+def _is_scalar(x: Any) -> bool:
+    return isinstance(x, (int, float, str, _Fraction, _Decimal, _np.generic)) or (
+        isinstance(x, _np.ndarray) and x.ndim == 0
+    )
 
 
 def _alphas(alpha: Union[Number, Iterable[Number]]) -> str:
-    if isinstance(alpha, str):
-        return alpha
-    if isinstance(alpha, (int, float, _Fraction)) and not isinstance(alpha, bool):
-        return _text(alpha)
-    values = [_text(float(a)) if isinstance(a, _np.floating) else _text(a) for a in alpha]
+    if _is_scalar(alpha):
+        return _text(alpha, "alpha")
+    try:
+        count = len(alpha)  # type: ignore[arg-type]
+    except TypeError:
+        alpha = list(_itertools.islice(alpha, _MAX_ALPHAS + 1))
+        count = len(alpha)
+    # counted before any value is converted, at the command line's cap and with its message
+    if count > _MAX_ALPHAS:
+        raise ValueError(
+            f"alpha=: more than {_MAX_ALPHAS} alphas (a list or a range has at most that many)"
+        )
+    values = [_text(a, "alpha") for a in alpha]  # type: ignore[union-attr]
     if not values:
-        raise ValueError("--alpha: give at least one alpha")
+        raise ValueError("alpha=: give at least one alpha")
     return ",".join(values)
 
 
@@ -181,20 +217,20 @@ def solve(
     ``"quadrature"`` (``nodes``) or ``"montecarlo"`` (``samples``, ``seed``); ``precision``
     ``"auto"``, 53, 106 or any width in bits; ``basis`` ``"sonine"`` or ``"tail"``.
     """
-    opt = lambda x: None if x is None else _text(x)  # noqa: E731
+    opt = lambda x, k: None if x is None else _text(x, k)  # noqa: E731
     text, exact = _core.solve(
-        _text(dim),
+        _text(dim, "dim"),
         state,
         scheme,
-        _text(order),
+        _text(order, "order"),
         _alphas(alpha),
         method,
-        nodes=opt(nodes),
-        samples=opt(samples),
-        seed=opt(seed),
-        precision=opt(precision),
+        nodes=opt(nodes, "nodes"),
+        samples=opt(samples, "samples"),
+        seed=opt(seed, "seed"),
+        precision=opt(precision, "precision"),
         basis=basis or "sonine",
-        tail_scale=opt(tail_scale),
+        tail_scale=opt(tail_scale, "tail_scale"),
     )
     return Solution(text, exact)
 
@@ -208,7 +244,9 @@ def convergence(
     """How ``a_p`` and ``gamma_ratio`` change with the truncation order 2..N in both schemes,
     with the verdict, the best order and the estimate per alpha (``convergence --over
     order``)."""
-    return Table(_core.convergence(_text(dim), state, _text(order), _alphas(alpha)))
+    return Table(
+        _core.convergence(_text(dim, "dim"), state, _text(order, "order"), _alphas(alpha))
+    )
 
 
 class Roots(Table):
@@ -236,7 +274,12 @@ def roots(
     command: Newton from ``a = 0``, the linear solution, the continued branch and ``starts``
     random points)."""
     text, lost, status = _core.roots(
-        _text(dim), state, _text(order), _text(alpha), _text(starts), _text(seed)
+        _text(dim, "dim"),
+        state,
+        _text(order, "order"),
+        _text(alpha, "alpha"),
+        _text(starts, "starts"),
+        _text(seed, "seed"),
     )
     return Roots(text, lost, status)
 
@@ -256,15 +299,15 @@ def distribution(
     ``distribution`` command). Raises ``ValueError`` when the row has no solution (its status
     says why)."""
     text, status = _core.distribution(
-        _text(dim),
+        _text(dim, "dim"),
         state,
         scheme,
-        _text(order),
+        _text(order, "order"),
         _alphas(alpha),
-        _text(step),
-        cmax=None if cmax is None else _text(cmax),
+        _text(step, "step"),
+        cmax=None if cmax is None else _text(cmax, "cmax"),
         basis=basis or "sonine",
-        tail_scale=None if tail_scale is None else _text(tail_scale),
+        tail_scale=None if tail_scale is None else _text(tail_scale, "tail_scale"),
     )
     if text is None:
         raise ValueError(f"no solution at alpha = {alpha} ({status}): no distribution to draw")
@@ -293,14 +336,14 @@ def dsmc(
     """Direct Simulation Monte Carlo of the same homogeneous equation (the ``dsmc`` command;
     the same defaults)."""
     text, histogram = _core.dsmc(
-        _text(dim),
+        _text(dim, "dim"),
         state,
-        _text(alpha),
-        _text(particles),
-        _text(collisions_per_particle),
-        _text(relaxation),
-        _text(replicas),
-        _text(seed),
+        _text(alpha, "alpha"),
+        _text(particles, "particles"),
+        _text(collisions_per_particle, "collisions_per_particle"),
+        _text(relaxation, "relaxation"),
+        _text(replicas, "replicas"),
+        _text(seed, "seed"),
     )
     return DsmcResult(text, histogram)
 

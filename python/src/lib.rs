@@ -17,9 +17,9 @@ static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 fn to_py(error: SonineError) -> PyErr {
     match &error {
         SonineError::Output(_) => PyIOError::new_err(error.to_string()),
-        // the command line's message, flag included
+        // the library's message, naming the Python keyword (`collisions_per_particle=`)
         SonineError::InvalidParameter(p) => {
-            PyValueError::new_err(format!("--{}: {}", p.parameter, p.message))
+            PyValueError::new_err(format!("{}=: {}", p.parameter.replace('-', "_"), p.message))
         }
         other => PyValueError::new_err(other.to_string()),
     }

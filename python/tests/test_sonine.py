@@ -5,6 +5,7 @@ import csv
 import io
 import os
 import subprocess
+from decimal import Decimal
 from fractions import Fraction
 
 import numpy as np
@@ -87,19 +88,52 @@ def test_numpy_alphas_read_like_the_command_line():
 @pytest.mark.parametrize(
     "kwargs, flag",
     [
-        (dict(alpha=1.5), "--alpha"),
-        (dict(order=1), "--order"),
-        (dict(dim=-1), "--dim"),
-        (dict(state="hot"), "--state"),
-        (dict(method="quadrature", samples=10), "--samples"),
-        (dict(precision=40, scheme="nonlinear"), "--precision"),
-        (dict(alpha=[]), "--alpha"),
+        (dict(alpha=1.5), "alpha="),
+        (dict(order=1), "order="),
+        (dict(dim=-1), "dim="),
+        (dict(state="hot"), "state="),
+        (dict(method="quadrature", samples=10), "samples="),
+        (dict(precision=40, scheme="nonlinear"), "precision="),
+        (dict(alpha=[]), "alpha="),
     ],
 )
 def test_bad_input_raises_value_error_naming_the_setting(kwargs, flag):
     with pytest.raises(ValueError) as e:
         sonine.solve(**kwargs)
-    assert flag in str(e.value)
+    assert str(e.value).startswith(flag)
+
+
+@pytest.mark.parametrize(
+    "alpha, expected",
+    [
+        (np.float32(0.5), 0.5),
+        (np.float64(0.25), 0.25),
+        (np.array(0.5), 0.5),
+        (Decimal("0.5"), 0.5),
+        (np.int64(1), 1.0),
+        ([np.float32(0.5), Decimal("0.25")], 0.5),
+    ],
+)
+def test_numbers_of_every_python_kind_are_accepted(alpha, expected):
+    s = sonine.solve(dim=3, state="hcs", scheme="linear", order=2, alpha=alpha)
+    assert s["alpha"][0] == expected
+
+
+@pytest.mark.parametrize(
+    "alpha, message",
+    [
+        (True, "alpha=: True is not a number"),
+        (np.bool_(False), "alpha=: np.False_ is not a number"),
+        ("0.5\0", "alpha=: the text holds a NUL character"),
+        (Decimal("NaN"), "alpha=: Decimal('NaN') is not a number"),
+        (np.zeros(1_000_001), "alpha=: more than 1000000 alphas"),
+        ((0.5 for _ in range(2_000_000)), "alpha=: more than 1000000 alphas"),
+    ],
+)
+def test_what_is_not_an_alpha_is_refused_naming_the_keyword(alpha, message):
+    with pytest.raises(ValueError) as e:
+        sonine.solve(dim=3, state="hcs", scheme="linear", order=2, alpha=alpha)
+    assert str(e.value).startswith(message), str(e.value)
 
 
 def test_tail_basis_and_dsmc_and_paper():
