@@ -93,12 +93,23 @@ pub fn to_f64(x: &RBig) -> f64 {
     x.to_f64().value()
 }
 
+/// `x` in its shortest form that reads back as the same `f64`, in scientific notation where
+/// its exponent is below -4 or at least 16 (as Python's `repr`): `0.5`, `1e-300`, not the
+/// 302-digit fixed-point decimal of `1e-300`.
+pub fn shortest(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e16).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// A refused value as its message shows it: its `f64` where that is the value exactly, else the
 /// exact fraction (an alpha just above 1 is not "1").
 fn shown(x: &RBig) -> String {
     let nearest = to_f64(x);
     match RBig::try_from(nearest) {
-        Ok(exact) if &exact == x => nearest.to_string(),
+        Ok(exact) if &exact == x => shortest(nearest),
         _ => x.to_string(),
     }
 }
@@ -150,8 +161,9 @@ impl Dimension {
 }
 
 impl fmt::Display for Dimension {
+    /// The nearest `f64`, [`shortest`].
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.to_f64())
+        f.write_str(&shortest(self.to_f64()))
     }
 }
 
@@ -251,8 +263,9 @@ impl Restitution {
 }
 
 impl fmt::Display for Restitution {
+    /// The nearest `f64`, [`shortest`].
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.to_f64())
+        f.write_str(&shortest(self.to_f64()))
     }
 }
 
@@ -379,6 +392,26 @@ mod tests {
             dim.ends_with("got 99999999999999999999/100000000000000000000"),
             "{dim}"
         );
+    }
+
+    /// Printed in the shortest form that reads back (the CSV's alpha column): `1e-300` was a
+    /// 302-character decimal.
+    #[test]
+    fn values_print_in_their_shortest_form() {
+        let shown = |t: &str| Restitution::parse(t).unwrap().to_string();
+        assert_eq!(shown("1e-300"), "1e-300");
+        assert_eq!(shown("0.5"), "0.5");
+        assert_eq!(shown("1"), "1");
+        assert_eq!(shown("0"), "0");
+        assert_eq!(shown("0.0001"), "0.0001");
+        assert_eq!(shown("0.00001"), "1e-5");
+        assert_eq!(shown("0.999999999999"), "0.999999999999");
+        assert_eq!(shown("1/3"), "0.3333333333333333");
+        for t in ["1e-300", "0.00001", "1/3", "0.1"] {
+            let x = Restitution::parse(t).unwrap().to_f64();
+            assert_eq!(shown(t).parse::<f64>().unwrap(), x, "{t} reads back");
+        }
+        assert_eq!(Dimension::parse("5/2").unwrap().to_string(), "2.5");
     }
 
     #[test]
