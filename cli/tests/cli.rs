@@ -657,3 +657,65 @@ fn flags_of_another_method_are_refused_and_stderr_names_only_the_remedy_seen() {
         );
     }
 }
+
+/// Every printed error bar covers the printed coefficient's text, not only its `f64`: against
+/// the exact rationals of the linear scheme, `|text - exact| <= a_k_err` read back exactly
+/// (the `f64`'s rounding alone left 314 of 1627 printed coefficients outside their bars, by up
+/// to half a unit in the 17th digit).
+#[test]
+fn printed_error_bars_cover_the_printed_digits() {
+    use sonine::dashu::rational::RBig;
+    use sonine::expansion::equations::{Scheme, State};
+    use sonine::params::parse_rational;
+    use sonine::solve::Expansion;
+    let mut checked = 0;
+    for (dim, state, name) in [(3, State::Cooling, "hcs"), (2, State::Heated, "heated")] {
+        let alphas = "0:0.05:1";
+        let out = sonine(&[
+            "solve",
+            "--dim",
+            &dim.to_string(),
+            "--state",
+            name,
+            "--scheme",
+            "linear",
+            "--order",
+            "6",
+            "--alpha",
+            alphas,
+        ]);
+        assert!(out.status.success());
+        let text = String::from_utf8(out.stdout).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let rows = Expansion::new(dim, state, 6)
+            .unwrap()
+            .with_scheme(Scheme::Linear)
+            .solve(&sonine::Restitution::parse_list(alphas).unwrap())
+            .unwrap();
+        for (line, row) in lines.zip(&rows) {
+            let cells: Vec<&str> = line.split(',').collect();
+            let Some(exact) = row.rational() else {
+                continue;
+            };
+            for (k, exact) in exact.iter().enumerate() {
+                let at = |name: String| cells[header.iter().position(|h| *h == name).unwrap()];
+                let printed = parse_rational(at(format!("a{}", k + 2))).unwrap();
+                let bar = parse_rational(at(format!("a{}_err", k + 2))).unwrap();
+                let off: RBig = if &printed > exact {
+                    &printed - exact
+                } else {
+                    exact - &printed
+                };
+                assert!(
+                    off <= bar,
+                    "d = {dim} {name} alpha = {} a{}",
+                    row.alpha(),
+                    k + 2
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 200, "{checked}");
+}

@@ -1,7 +1,7 @@
 //! The rows of `sonine solve`: one CSV record per solved alpha, with its provenance.
 
 use crate::error::Result;
-use crate::numeric::float::format::format_float;
+use crate::numeric::float::format::{covering_error, format_float};
 use crate::report::cell;
 use crate::report::flush;
 use crate::solve::{Expansion, Solution};
@@ -72,7 +72,14 @@ pub fn solution_record(expansion: &Expansion, solution: &Solution) -> Vec<String
     record.push(cell(d.map(|d| d.omega_ratio)));
     record.push(cell(d.and_then(|d| d.temperature_ratio)));
     record.push(cell(d.and_then(|d| d.tail_coefficient)));
-    record.extend(cells(&solution.errors));
+    // each bar covers its coefficient's printed text, not only its f64
+    record.extend(cells(&solution.errors.as_ref().map(|errors| {
+        errors
+            .iter()
+            .zip(solution.coefficients.iter().flatten())
+            .map(|(e, a)| covering_error(*a, *e))
+            .collect()
+    })));
     record
 }
 
