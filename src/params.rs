@@ -263,9 +263,16 @@ impl Restitution {
 }
 
 impl fmt::Display for Restitution {
-    /// The nearest `f64`, [`shortest`].
+    /// The nearest `f64`, [`shortest`]; an alpha below the `f64`'s normal range (`1e-400`,
+    /// whose nearest `f64` is 0) by 17 significant digits of its exact value.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&shortest(self.to_f64()))
+        let x = self.to_f64();
+        if self.0 != RBig::ZERO && !x.is_normal() {
+            use dashu::float::round::mode::HalfEven;
+            let decimal = self.0.to_float::<HalfEven, 10>(17).value();
+            return write!(f, "{decimal:e}");
+        }
+        f.write_str(&shortest(x))
     }
 }
 
@@ -407,6 +414,10 @@ mod tests {
         assert_eq!(shown("0.00001"), "1e-5");
         assert_eq!(shown("0.999999999999"), "0.999999999999");
         assert_eq!(shown("1/3"), "0.3333333333333333");
+        // below the f64's range: not "0"
+        assert_eq!(shown("1e-400"), "1e-400");
+        assert_eq!(shown("3e-320"), "3e-320");
+        assert_eq!(shown("1e-330").len(), "1e-330".len());
         for t in ["1e-300", "0.00001", "1/3", "0.1"] {
             let x = Restitution::parse(t).unwrap().to_f64();
             assert_eq!(shown(t).parse::<f64>().unwrap(), x, "{t} reads back");

@@ -6,13 +6,14 @@ use crate::expansion::collision::{CollisionMoments, CollisionTensor};
 use crate::expansion::derived::Derived;
 use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::numeric::dense::solve_dense;
-use crate::params::{Dimension, Restitution, to_f64};
-use crate::solve::assessment::rounding_errors;
+use crate::numeric::scalar::Scalar;
+use crate::params::{Dimension, Restitution, Truncation, to_f64};
+use crate::solve::assessment::{assess, rounding_errors, unresolved};
 use crate::solve::newton::{MAX_ITERATIONS, TOLERANCE, max_norm, newton, to_mat};
 use crate::solve::solution::{F64_DIGITS, Solution, Status};
 use dashu::rational::RBig;
-use faer::Mat;
 use faer::linalg::solvers::Solve;
+use faer::{Mat, fx128};
 
 /// Solve from collision moments in `f64` (quadrature, Monte Carlo): the linear scheme by faer's
 /// partially pivoted LU; the nonlinear scheme by Newton started from that linear solution
@@ -114,8 +115,42 @@ pub(super) fn jackknife_errors(
     ))
 }
 
-/// The linear scheme at one alpha, exactly: `J(0) a = -R(0)` by rational Gaussian elimination.
+/// The longest alpha, in bits of its numerator and denominator together, that the linear
+/// scheme at order `N` solves exactly: `max(16, 640 / N)` (every decimal of four digits at any
+/// order; 80 bits, `1 - 1e-12`, to N = 8). The exact evaluation's numbers grow with alpha's
+/// size times the polynomials' degree: at N = 20 an exact row took 0.13 s at 1/2, 1.7 s at
+/// 1e-20 and 14 s at 1e-77; at N = 40, 2.2 s at 1/2, 38 s at 1 - 1e-12 and 161 s at 1e-28.
+pub fn exact_alpha_bits(truncation: Truncation) -> u64 {
+    (640 / truncation.order() as u64).max(16)
+}
+
+/// The size of `alpha`'s exact value: the bits of its numerator and of its denominator.
+fn alpha_bits(alpha: &Restitution) -> u64 {
+    use dashu::base::{BitTest, UnsignedAbs};
+    let (num, den) = (alpha.value().numerator(), alpha.value().denominator());
+    (num.unsigned_abs().bit_len() + den.bit_len()) as u64
+}
+
+/// The linear scheme at one alpha, `J(0) a = -R(0)`: exactly, by rational Gaussian elimination,
+/// for an alpha of at most [`exact_alpha_bits`]; a longer alpha (`1e-400`, a 200-digit
+/// decimal) in double-double, at a cost that does not depend on how alpha is written: the
+/// tensor by Horner's rule at alpha's nearest double-double (with a bound on each entry's
+/// error), the system solved and refined in double-double, and every error bar from that
+/// assessment (the row's precision is then 106 bits, and it has no exact rational).
 pub fn solve_linear(
+    tensor: &CollisionTensor,
+    state: State,
+    alpha: &Restitution,
+) -> Result<Solution> {
+    if alpha_bits(alpha) > exact_alpha_bits(tensor.truncation()) {
+        solve_linear_double_double(tensor, state, alpha)
+    } else {
+        solve_linear_exact(tensor, state, alpha)
+    }
+}
+
+/// [`solve_linear`] exactly, by rational Gaussian elimination.
+fn solve_linear_exact(
     tensor: &CollisionTensor,
     state: State,
     alpha: &Restitution,
@@ -148,4 +183,77 @@ pub fn solve_linear(
         digits: Some(F64_DIGITS),
         bits: None,
     })
+}
+
+/// [`solve_linear`] for a long alpha, in double-double.
+fn solve_linear_double_double(
+    tensor: &CollisionTensor,
+    state: State,
+    alpha: &Restitution,
+) -> Result<Solution> {
+    let dim = tensor.dim();
+    let equations =
+        MomentEquations::<fx128>::new(&tensor.at_double_double(alpha), dim, state, Scheme::Linear)?;
+    let (r0, j0) = equations.linearization();
+    let rhs: Vec<fx128> = r0.into_iter().map(|r| -r).collect();
+    let Some(x) = solve_dense(j0, rhs) else {
+        return Ok(Solution::failed(alpha, Status::Singular, 0));
+    };
+    let x: Vec<f64> = x.iter().map(Scalar::to_f64).collect();
+    let bounds = MomentEquations::<f64>::new(
+        &tensor.horner_error_bounds(alpha),
+        dim,
+        state,
+        Scheme::Linear,
+    )?;
+    let assessed = assess(&equations, alpha, &x, 106, true, Some(&bounds))?;
+    let float_eq =
+        MomentEquations::<f64>::new(&tensor.at_rounded(alpha), dim, state, Scheme::Linear)?;
+    let solution = Solution {
+        alpha: alpha.clone(),
+        status: Status::Converged,
+        rational: None,
+        derived: Some(Derived::of(&float_eq, &assessed.x, dim, alpha)),
+        iterations: assessed.iterations,
+        residual: Some(max_norm(&float_eq.residual(&assessed.x))),
+        errors: Some(assessed.errors),
+        digits: Some(assessed.digits),
+        coefficients: Some(assessed.x),
+        bits: Some(106),
+    };
+    Ok(unresolved(&solution, alpha).unwrap_or(solution))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::expansion::collision::Scope;
+
+    /// A long alpha takes the double-double route, whose every coefficient lies within its
+    /// error bar of the exact solution (the exact route, forced here at an alpha it would not
+    /// take on its own: 177 bits at N = 8, where it takes 80), with the row's precision 106.
+    #[test]
+    fn a_long_alpha_is_solved_in_double_double_within_its_bars() {
+        let dim = Dimension::integer(3).unwrap();
+        let truncation = Truncation::new(8).unwrap();
+        let tensor = CollisionTensor::build(&dim, truncation, Scope::Linear);
+        let alpha = Restitution::parse("0.123456789012345678901234567").unwrap();
+        assert!(alpha_bits(&alpha) > exact_alpha_bits(truncation));
+        for state in [State::Cooling, State::Heated] {
+            let dd = solve_linear(&tensor, state, &alpha).unwrap();
+            let exact = solve_linear_exact(&tensor, state, &alpha).unwrap();
+            assert_eq!((dd.bits, exact.bits), (Some(106), None));
+            assert!(dd.rational.is_none() && exact.rational.is_some());
+            let (x, bars) = (dd.coefficients.unwrap(), dd.errors.unwrap());
+            for ((a, e), b) in x.iter().zip(&bars).zip(exact.coefficients.unwrap()) {
+                assert!((a - b).abs() <= *e, "{state:?}: {a} vs {b} ± {e}");
+            }
+            assert!(dd.digits.unwrap() >= 14.0, "{:?}", dd.digits);
+        }
+        // the alphas of the tables stay exact at every order
+        for (text, order) in [("0.37", 40), ("999999999999/1000000000000", 8)] {
+            let a = Restitution::parse(text).unwrap();
+            assert!(alpha_bits(&a) <= exact_alpha_bits(Truncation::new(order).unwrap()));
+        }
+    }
 }

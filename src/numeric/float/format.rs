@@ -9,6 +9,7 @@ pub(crate) fn format_float(x: f64) -> String {
 /// `f64`, plus the rounding of the 17-digit decimal text itself (up to half a unit in its last
 /// digit), widened by four ulps so that the bar's own printing and the power of ten cannot
 /// shrink it. What a user reads then covers the text they read, not only the `f64` behind it.
+#[cfg(any(feature = "report", test))]
 pub(crate) fn covering_error(value: f64, error: f64) -> f64 {
     let text = format_float(value);
     let exponent: i32 = text
