@@ -49,11 +49,14 @@ fn solve_prints_one_row_per_alpha_with_17_digits() {
             "3", "hcs", "linear", "exact", "", "3", "0.5", "true", "ok", "0"
         ]
     );
-    // exact rationals, rounded once: error bar half an ulp
+    // exact rationals, rounded once: error bar half an ulp, plus the rounding of the 17-digit
+    // text printed (half a unit in its last digit), rounded up by at most four ulps
     assert_eq!(rows[2][12], "exact");
     let a2: f64 = rows[2][13].parse().unwrap();
     let err: f64 = rows[2][19].parse().unwrap();
-    assert_eq!(err, a2.abs() * f64::EPSILON / 2.0);
+    let exponent: i32 = rows[2][13].split_once('e').unwrap().1.parse().unwrap();
+    let bar = a2.abs() * f64::EPSILON / 2.0 + 0.5 * 10f64.powi(exponent - 16);
+    assert!(err >= bar && err <= bar * (1.0 + 1e-14), "{err} vs {bar}");
     // a2 at alpha = 0.5, N = 3 (exact rational, rounded once), 17 significant digits
     let a2 = rows[2][13];
     assert_eq!(

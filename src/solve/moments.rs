@@ -116,12 +116,15 @@ pub(super) fn jackknife_errors(
 }
 
 /// The longest alpha, in bits of its numerator and denominator together, that the linear
-/// scheme at order `N` solves exactly: `max(16, 640 / N)` (every decimal of four digits at any
-/// order; 80 bits, `1 - 1e-12`, to N = 8). The exact evaluation's numbers grow with alpha's
-/// size times the polynomials' degree: at N = 20 an exact row took 0.13 s at 1/2, 1.7 s at
-/// 1e-20 and 14 s at 1e-77; at N = 40, 2.2 s at 1/2, 38 s at 1 - 1e-12 and 161 s at 1e-28.
+/// scheme at order `N` solves exactly: `max(16, 128 (12 / N)^2)`, so 128 bits (every `f64`
+/// alpha, whose sign of `a_2` the paper's zero is bisected on) to N = 12, 46 at N = 20 and 16
+/// (every decimal of four digits) from N = 35. The exact evaluation's numbers grow with
+/// alpha's size times the polynomials' degree: at N = 20 an exact row took 0.13 s at 1/2,
+/// 1.7 s at 1e-20 and 14 s at 1e-77; at N = 40, 2.2 s at 1/2, 38 s at 1 - 1e-12 and 161 s at
+/// 1e-28.
 pub fn exact_alpha_bits(truncation: Truncation) -> u64 {
-    (640 / truncation.order() as u64).max(16)
+    let n = truncation.order() as u64;
+    (128 * 144 / (n * n)).max(16)
 }
 
 /// The size of `alpha`'s exact value: the bits of its numerator and of its denominator.
@@ -231,13 +234,15 @@ mod tests {
 
     /// A long alpha takes the double-double route, whose every coefficient lies within its
     /// error bar of the exact solution (the exact route, forced here at an alpha it would not
-    /// take on its own: 177 bits at N = 8, where it takes 80), with the row's precision 106.
+    /// take on its own: 399 bits at N = 8, where it takes 288), with the row's precision 106.
     #[test]
     fn a_long_alpha_is_solved_in_double_double_within_its_bars() {
         let dim = Dimension::integer(3).unwrap();
         let truncation = Truncation::new(8).unwrap();
         let tensor = CollisionTensor::build(&dim, truncation, Scope::Linear);
-        let alpha = Restitution::parse("0.123456789012345678901234567").unwrap();
+        let alpha =
+            Restitution::parse("0.123456789012345678901234567890123456789012345678901234567890")
+                .unwrap();
         assert!(alpha_bits(&alpha) > exact_alpha_bits(truncation));
         for state in [State::Cooling, State::Heated] {
             let dd = solve_linear(&tensor, state, &alpha).unwrap();
@@ -250,10 +255,14 @@ mod tests {
             }
             assert!(dd.digits.unwrap() >= 14.0, "{:?}", dd.digits);
         }
-        // the alphas of the tables stay exact at every order
-        for (text, order) in [("0.37", 40), ("999999999999/1000000000000", 8)] {
-            let a = Restitution::parse(text).unwrap();
-            assert!(alpha_bits(&a) <= exact_alpha_bits(Truncation::new(order).unwrap()));
+        // the alphas of the tables stay exact at every order, and every f64 alpha to N = 12
+        for (alpha, order) in [
+            (Restitution::parse("0.37").unwrap(), 40),
+            (Restitution::parse("999999999999/1000000000000").unwrap(), 8),
+            (Restitution::from_f64(0.6967466527348248).unwrap(), 12),
+            (Restitution::from_f64(f64::MIN_POSITIVE.sqrt()).unwrap(), 4),
+        ] {
+            assert!(alpha_bits(&alpha) <= exact_alpha_bits(Truncation::new(order).unwrap()));
         }
     }
 }
