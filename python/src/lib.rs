@@ -4,7 +4,7 @@
 //! (plus exact rationals where the library has them); `sonine/__init__.py` turns that into
 //! numpy arrays. One writer for both, so a notebook and `sonine solve` agree cell by cell.
 
-use pyo3::exceptions::{PyIOError, PyValueError};
+use pyo3::exceptions::{PyIOError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use sonine::request::{SolveRequest, SolveRows};
 use sonine::{Dimension, Restitution, SonineError};
@@ -22,6 +22,38 @@ fn to_py(error: SonineError) -> PyErr {
             PyValueError::new_err(format!("{}=: {}", p.parameter.replace('-', "_"), p.message))
         }
         other => PyValueError::new_err(other.to_string()),
+    }
+}
+
+/// Run `work` on a thread of its own while this one waits without the GIL, checking every
+/// 50 ms for a signal: Ctrl-C raises `KeyboardInterrupt` at once instead of after the work
+/// (a DSMC or a high-order sweep can take minutes). The library has no cancellation point, so
+/// an interrupted computation runs on to its end in the background and its result is dropped.
+fn interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    work: impl FnOnce() -> sonine::Result<T> + Send + 'static,
+) -> PyResult<T> {
+    use std::sync::mpsc::RecvTimeoutError;
+    let (sender, receiver) = std::sync::mpsc::channel();
+    // waited on without the GIL: shared with that closure behind a lock
+    let receiver = std::sync::Mutex::new(receiver);
+    std::thread::spawn(move || {
+        let _ = sender.send(work());
+    });
+    loop {
+        let waited = py.allow_threads(|| {
+            let receiver = receiver.lock().unwrap_or_else(|e| e.into_inner());
+            receiver.recv_timeout(std::time::Duration::from_millis(50))
+        });
+        match waited {
+            Ok(result) => return result.map_err(to_py),
+            Err(RecvTimeoutError::Timeout) => py.check_signals()?,
+            Err(RecvTimeoutError::Disconnected) => {
+                return Err(PyRuntimeError::new_err(
+                    "the computation ended without a result (a panic in sonine: please report it)",
+                ));
+            }
+        }
     }
 }
 
@@ -71,7 +103,7 @@ fn solve(
         basis,
         tail_scale,
     };
-    py.allow_threads(|| {
+    interruptible(py, move || {
         let rows = request.run()?;
         let table = csv(|out| rows.write(out))?;
         let exact = match &rows {
@@ -94,7 +126,6 @@ fn solve(
         };
         Ok((table, exact))
     })
-    .map_err(to_py)
 }
 
 /// The change of `a_p` and `gamma_ratio` with truncation order 2..N, both schemes, and the
@@ -107,7 +138,7 @@ fn convergence(
     order: String,
     alpha: String,
 ) -> PyResult<String> {
-    py.allow_threads(|| {
+    interruptible(py, move || {
         let dim = Dimension::parse(&dim)?;
         let state = state.parse::<sonine::expansion::equations::State>()?;
         let alphas = Restitution::parse_list(&alpha)?;
@@ -120,7 +151,6 @@ fn convergence(
         )?;
         csv(|out| study.write(out))
     })
-    .map_err(to_py)
 }
 
 /// A DSMC run of the same equation (the `dsmc` command): `(csv, histogram_csv)`.
@@ -138,7 +168,7 @@ fn dsmc(
     replicas: String,
     seed: String,
 ) -> PyResult<(String, String)> {
-    py.allow_threads(|| {
+    interruptible(py, move || {
         let setup = sonine::request::dsmc_size(
             &particles,
             &collisions_per_particle,
@@ -157,7 +187,6 @@ fn dsmc(
             csv(|out| result.write_histogram(out))?,
         ))
     })
-    .map_err(to_py)
 }
 
 /// Every real root the search finds of the nonlinear equations at one alpha, each marked
@@ -173,7 +202,7 @@ fn roots(
     starts: String,
     seed: String,
 ) -> PyResult<(String, Option<f64>, String)> {
-    py.allow_threads(|| {
+    interruptible(py, move || {
         let search = sonine::request::roots(&dim, &state, &order, &alpha, &starts, &seed)?;
         let lost = match search.branch.status() {
             sonine::solve::Status::BranchLost { at } => Some(*at),
@@ -182,7 +211,6 @@ fn roots(
         let status = search.branch.status().label();
         Ok((csv(|out| search.write(out))?, lost, status))
     })
-    .map_err(to_py)
 }
 
 /// The truncated distribution `f / phi` along `c` (the `distribution` command): `(csv, None)`,
@@ -213,21 +241,19 @@ fn distribution(
         basis,
         tail_scale,
     };
-    py.allow_threads(|| match request.run()? {
+    interruptible(py, move || match request.run()? {
         Ok(profile) => Ok((Some(csv(|out| profile.write(out))?), None)),
         Err(status) => Ok((None, Some(status))),
     })
-    .map_err(to_py)
 }
 
 /// The paper's closed forms and stated numbers (the `paper` command), as CSV.
 #[pyfunction]
 fn paper(py: Python<'_>) -> PyResult<String> {
-    py.allow_threads(|| {
+    interruptible(py, move || {
         let lines = sonine::analysis::paper::report()?;
         csv(|out| sonine::report::paper::write_report(&lines, true, out))
     })
-    .map_err(to_py)
 }
 
 #[pymodule]

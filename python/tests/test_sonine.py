@@ -183,3 +183,20 @@ def test_exact_rationals_of_any_length():
     # at alpha -> 0 the coefficients tend to the alpha = 0 ones
     zero = sonine.solve(dim=3, state="hcs", scheme="linear", order=4, alpha=0)
     assert np.allclose(r.a[0], zero.a[0], rtol=1e-12)
+
+
+def test_a_long_call_is_interrupted_by_ctrl_c():
+    """Ctrl-C (SIGINT) during a long computation raises KeyboardInterrupt at once, not after
+    the computation: a DSMC of about a minute, interrupted after half a second."""
+    import signal
+    import threading
+    import time
+
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        sonine.dsmc(dim=3, state="hcs", alpha=0.5, particles=100_000,
+                    collisions_per_particle=20_000, replicas=1)
+    # a minute of work: interrupted long before it would have ended
+    assert time.monotonic() - start < 15
