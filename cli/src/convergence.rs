@@ -106,9 +106,9 @@ pub(crate) fn run(
             .transpose()?,
         Over::Order => None,
     };
-    let bar = indicatif::ProgressBar::new(plan.steps() as u64);
-    let study = plan.run(&|| bar.inc(1))?;
-    bar.finish_and_clear();
+    let bar = crate::Progress::new(plan.steps(), "steps");
+    let study = plan.run(&|| bar.step())?;
+    bar.finish();
     match &csv_file {
         Some(f) => f.write(|w| study.write(w))?,
         None => crate::print(|w| study.write(w))?,

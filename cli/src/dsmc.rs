@@ -43,9 +43,9 @@ pub(crate) fn run(
             .setup(&dim, state, &Restitution::parse(&alpha)?);
     setup.check()?;
     let histogram_file = histogram.as_deref().map(OutputFile::prepare).transpose()?;
-    let bar = indicatif::ProgressBar::new(setup.replicas as u64);
-    let result = setup.run_reporting(&|| bar.inc(1))?;
-    bar.finish_and_clear();
+    let bar = crate::Progress::new(setup.replicas, "replicas");
+    let result = setup.run_reporting(&|| bar.step())?;
+    bar.finish();
     crate::print(|w| result.write(w))?;
     if let Some(file) = histogram_file {
         file.write(|w| result.write_histogram(w))?;

@@ -85,6 +85,56 @@ pub(crate) fn print(
         .map_err(|e| e.at_path("standard output"))
 }
 
+/// A progress bar of `len` steps on stderr, with the time elapsed and the time left (shown only
+/// where stderr is a terminal), which says once on stderr how long the work will take where,
+/// after two seconds, the rate so far puts it above a minute.
+pub(crate) struct Progress {
+    bar: indicatif::ProgressBar,
+    what: &'static str,
+    announced: AtomicBool,
+}
+
+impl Progress {
+    /// A bar of `len` steps, each one of `what` (`rows`, `settings`, `replicas`).
+    pub(crate) fn new(len: usize, what: &'static str) -> Self {
+        let bar = indicatif::ProgressBar::new(len as u64);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(&format!(
+            "{{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} {what}, {{eta}} left"
+        )) {
+            bar.set_style(style);
+        }
+        Progress {
+            bar,
+            what,
+            announced: AtomicBool::new(false),
+        }
+    }
+
+    /// One step done.
+    pub(crate) fn step(&self) {
+        self.bar.inc(1);
+        let elapsed = self.bar.elapsed().as_secs_f64();
+        let (done, len) = (self.bar.position(), self.bar.length().unwrap_or(0));
+        if elapsed > 2.0 && done > 0 && done < len {
+            let left = elapsed / done as f64 * (len - done) as f64;
+            if left > 60.0 && !self.announced.swap(true, Ordering::Relaxed) {
+                self.bar.suspend(|| {
+                    say!(
+                        "sonine: {done} of {len} {} in {elapsed:.0} s: about {:.0} min more at this rate",
+                        self.what,
+                        left / 60.0
+                    )
+                });
+            }
+        }
+    }
+
+    /// Remove the bar.
+    pub(crate) fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
 /// On SIGINT, SIGTERM or SIGHUP: remove the temporary files of the outputs not yet written
 /// (a drop does not run when a signal ends the process) and exit with `128 + signal`.
 fn remove_temporaries_on_signals() {

@@ -2,7 +2,13 @@
 
 use crate::args::{BasisArgs, MethodArgs, ProblemArgs};
 use crate::{rows_exit, tail_exit};
+use sonine::report::SolutionWriter;
+use sonine::request::Trial;
+use sonine::solve::{Expansion, Solution};
+use sonine::{Restitution, SonineError};
+use std::collections::BTreeMap;
 use std::process::ExitCode;
+use std::sync::Mutex;
 
 #[derive(clap::Args)]
 pub(crate) struct SolveArgs {
@@ -66,13 +72,14 @@ pub(crate) fn run(
         basis: basis.basis,
         tail_scale: basis.tail_scale,
     };
-    let rows = request.run()?;
-    crate::print(|w| rows.write(w))?;
-    let solutions = match rows {
-        sonine::request::SolveRows::Tail(_, solutions) => {
+    let plan = request.parse()?;
+    let solutions = match &plan.trial {
+        Trial::Tail(tail) => {
+            let solutions = tail.solve(&plan.alphas)?;
+            crate::print(|w| sonine::report::tail::write_solutions(w, tail, &solutions))?;
             return Ok(tail_exit(&solutions));
         }
-        sonine::request::SolveRows::Sonine(_, solutions) => solutions,
+        Trial::Sonine(expansion) => stream(expansion, &plan.alphas)?,
     };
     let failed: Vec<&sonine::solve::Solution> =
         solutions.iter().filter(|s| !s.converged()).collect();
@@ -110,4 +117,52 @@ pub(crate) fn run(
         "have no solution",
         &remedy,
     ))
+}
+
+/// The rows not yet printed: each row is printed once every row before it is (in the order of
+/// the alphas given), as the solve finishes them.
+struct Pending {
+    next: usize,
+    waiting: BTreeMap<usize, Solution>,
+    out: SolutionWriter<std::io::Stdout>,
+    failed: Option<SonineError>,
+}
+
+/// Solve with a progress bar, printing the rows as they come (in the order given).
+fn stream(expansion: &Expansion, alphas: &[Restitution]) -> sonine::Result<Vec<Solution>> {
+    let at_stdout = |e: SonineError| e.at_path("standard output");
+    let out = SolutionWriter::new(std::io::stdout(), expansion).map_err(at_stdout)?;
+    let pending = Mutex::new(Pending {
+        next: 0,
+        waiting: BTreeMap::new(),
+        out,
+        failed: None,
+    });
+    let bar = crate::Progress::new(alphas.len(), "rows");
+    let solutions = expansion.solve_reporting(alphas, &|i, row| {
+        bar.step();
+        let mut pending = pending.lock().unwrap_or_else(|e| e.into_inner());
+        pending.waiting.insert(i, row.clone());
+        loop {
+            let next = pending.next;
+            let Some(row) = pending.waiting.remove(&next) else {
+                break;
+            };
+            if pending.failed.is_none()
+                && let Err(e) = pending.out.write(&row)
+            {
+                pending.failed = Some(e);
+            }
+            pending.next += 1;
+        }
+    })?;
+    bar.finish();
+    match pending
+        .into_inner()
+        .unwrap_or_else(|e| e.into_inner())
+        .failed
+    {
+        Some(e) => Err(at_stdout(e)),
+        None => Ok(solutions),
+    }
 }

@@ -722,3 +722,52 @@ fn printed_error_bars_cover_the_printed_digits() {
     }
     assert!(checked >= 200, "{checked}");
 }
+
+/// `solve` prints each row as soon as it and every row before it are solved, not all at the
+/// end: Monte Carlo rows (solved one after another, about 0.7 s each here) whose first row is
+/// read while the command is still running.
+#[test]
+fn solve_streams_its_rows() {
+    use std::io::BufRead;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sonine"))
+        .args([
+            "solve",
+            "--dim",
+            "3",
+            "--state",
+            "hcs",
+            "--scheme",
+            "linear",
+            "--order",
+            "3",
+            "--method",
+            "montecarlo",
+            "--samples",
+            "4000000",
+            "--alpha",
+            "0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut lines = std::io::BufReader::new(child.stdout.take().unwrap()).lines();
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .unwrap()
+            .starts_with("dim,state,scheme")
+    );
+    let first = lines.next().unwrap().unwrap();
+    assert!(first.contains(",0.1,true,ok,"), "{first}");
+    // seven rows are still to come: the command has not ended
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the rows came only at the end"
+    );
+    let rest: Vec<String> = lines.map(Result::unwrap).collect();
+    assert_eq!(rest.len(), 7);
+    assert!(rest[6].contains(",0.8,true,ok,"));
+    assert!(child.wait().unwrap().success());
+}

@@ -24,7 +24,7 @@ use crate::numeric::float::format::format_float;
 use std::path::Path;
 
 pub use file::{OutputFile, OutputSet, distinct_outputs, remove_temporaries, write_file};
-pub use solution::{solution_header, solution_record, write_solutions};
+pub use solution::{SolutionWriter, solution_header, solution_record, write_solutions};
 pub use tables::{
     CONVERGENCE_STEM, FOLD_FILE, FOLD_ORDERS, ORDER_MAX, STABILITY_FILE, TAIL_DISTRIBUTION_FIGURE,
     beyond_tail, convergence_case, fold_dims, order_alphas, order_stem, table_alphas, table_cases,

@@ -83,6 +83,43 @@ pub fn solution_record(expansion: &Expansion, solution: &Solution) -> Vec<String
     record
 }
 
+/// The table of `sonine solve` written a row at a time (the header at once), each row flushed:
+/// for rows printed as they are solved.
+pub struct SolutionWriter<W: Write> {
+    writer: csv::Writer<W>,
+    expansion: Expansion,
+}
+
+impl<W: Write> SolutionWriter<W> {
+    /// Write the header of `expansion`'s table.
+    ///
+    /// # Errors
+    /// The writer's.
+    pub fn new(out: W, expansion: &Expansion) -> Result<Self> {
+        let mut writer = csv::Writer::from_writer(out);
+        writer.write_record(solution_header(expansion))?;
+        writer
+            .flush()
+            .map_err(|e| crate::error::SonineError::io("<stdout>", e))?;
+        Ok(SolutionWriter {
+            writer,
+            expansion: expansion.clone(),
+        })
+    }
+
+    /// Write one row and flush it.
+    ///
+    /// # Errors
+    /// The writer's.
+    pub fn write(&mut self, solution: &Solution) -> Result<()> {
+        self.writer
+            .write_record(solution_record(&self.expansion, solution))?;
+        self.writer
+            .flush()
+            .map_err(|e| crate::error::SonineError::io("<stdout>", e))
+    }
+}
+
 /// Write the rows of `sonine solve`.
 pub fn write_solutions<W: Write>(
     out: W,

@@ -23,6 +23,7 @@ use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::method::{BuiltMoments, Method};
 use crate::params::{Dimension, Restitution, Truncation};
 use faer::fx128;
+use rayon::prelude::*;
 
 // the steps of a solve, in order: the equations' solution (linear, or from f64 moments), Newton,
 // the branch followed in alpha, the digits the result carries; then the row it gives
@@ -187,11 +188,22 @@ impl Expansion {
     /// Build the collision moments this expansion needs (only the linear entries for the
     /// linear scheme) by its method, and solve at every alpha, in the order given.
     pub fn solve(&self, alphas: &[Restitution]) -> Result<Vec<Solution>> {
+        self.solve_reporting(alphas, &|_, _| {})
+    }
+
+    /// [`Expansion::solve`], calling `row_done(i, row)` as the row of `alphas[i]` is finished
+    /// (from the thread that finished it, in any order): for a progress display, or for rows
+    /// printed as they come (the command line prints each once every row before it is done).
+    pub fn solve_reporting(
+        &self,
+        alphas: &[Restitution],
+        row_done: &(dyn Fn(usize, &Solution) + Sync),
+    ) -> Result<Vec<Solution>> {
         let scope = self.scheme.scope();
         match &self.method {
             Method::Exact => {
                 let tensor = CollisionTensor::build(&self.dim, self.truncation, scope);
-                self.solve_with(&tensor, alphas)
+                self.solve_with_reporting(&tensor, alphas, row_done)
             }
             approximate => {
                 approximate.check_solvable()?;
@@ -199,50 +211,55 @@ impl Expansion {
                 let exact = matches!(approximate, Method::Quadrature { .. })
                     .then(|| CollisionTensor::build(&self.dim, self.truncation, scope));
                 let branch = self.exact_branch(exact.as_ref(), alphas)?;
-                alphas
-                    .iter()
-                    .zip(&branch)
-                    .map(|(a, branch)| {
-                        let start = match branch {
-                            Err(lost) => return Ok(Solution::clone(lost)),
-                            Ok(start) => start.as_deref(),
-                        };
-                        let built = approximate.moments(&self.dim, self.truncation, scope, a)?;
-                        let mut solution = solve_moments_from(
-                            built.mean(),
+                let row = |a: &Restitution, branch: &Start| -> Result<Solution> {
+                    let start = match branch {
+                        Err(lost) => return Ok(Solution::clone(lost)),
+                        Ok(start) => start.as_deref(),
+                    };
+                    let built = approximate.moments(&self.dim, self.truncation, scope, a)?;
+                    let mut solution = solve_moments_from(
+                        built.mean(),
+                        &self.dim,
+                        self.state,
+                        self.scheme,
+                        a,
+                        start,
+                    )?;
+                    let Some(x) = solution.coefficients.clone() else {
+                        return Ok(solution);
+                    };
+                    if let BuiltMoments::MonteCarlo(mc) = &built {
+                        solution.errors = jackknife_errors(
+                            &mc.jackknife,
                             &self.dim,
                             self.state,
                             self.scheme,
                             a,
                             start,
                         )?;
-                        let Some(x) = solution.coefficients.clone() else {
-                            return Ok(solution);
-                        };
-                        if let BuiltMoments::MonteCarlo(mc) = &built {
-                            solution.errors = jackknife_errors(
-                                &mc.jackknife,
-                                &self.dim,
-                                self.state,
-                                self.scheme,
-                                a,
-                                start,
-                            )?;
-                            // statistical digits: the fewest over the coefficients
-                            solution.digits =
-                                solution.errors.as_ref().map(|e| fewest_digits(e, &x));
-                        } else if let Some(exact) = &exact {
-                            let checked = MomentEquations::<fx128>::from_tensor(
-                                exact,
-                                self.state,
-                                self.scheme,
-                                a,
-                            )?;
-                            let assessed = assess(&checked, a, &x, 106, false, None)?;
-                            solution.digits = Some(assessed.digits);
-                            solution.errors = Some(assessed.errors);
-                        }
-                        Ok(unresolved(&solution, a).unwrap_or(solution))
+                        // statistical digits: the fewest over the coefficients
+                        solution.digits = solution.errors.as_ref().map(|e| fewest_digits(e, &x));
+                    } else if let Some(exact) = &exact {
+                        let checked = MomentEquations::<fx128>::from_tensor(
+                            exact,
+                            self.state,
+                            self.scheme,
+                            a,
+                        )?;
+                        let assessed = assess(&checked, a, &x, 106, false, None)?;
+                        solution.digits = Some(assessed.digits);
+                        solution.errors = Some(assessed.errors);
+                    }
+                    Ok(unresolved(&solution, a).unwrap_or(solution))
+                };
+                alphas
+                    .iter()
+                    .zip(&branch)
+                    .enumerate()
+                    .map(|(i, (a, branch))| {
+                        let solution = row(a, branch)?;
+                        row_done(i, &solution);
+                        Ok(solution)
                     })
                     .collect()
             }
@@ -286,16 +303,31 @@ impl Expansion {
         tensor: &CollisionTensor,
         alphas: &[Restitution],
     ) -> Result<Vec<Solution>> {
+        self.solve_with_reporting(tensor, alphas, &|_, _| {})
+    }
+
+    /// [`Expansion::solve_with`], reporting each row as [`Expansion::solve_reporting`] does.
+    pub fn solve_with_reporting(
+        &self,
+        tensor: &CollisionTensor,
+        alphas: &[Restitution],
+        row_done: &(dyn Fn(usize, &Solution) + Sync),
+    ) -> Result<Vec<Solution>> {
         match self.scheme {
             Scheme::Linear => alphas
-                .iter()
-                .map(|a| solve_linear(tensor, self.state, a))
+                .par_iter()
+                .enumerate()
+                .map(|(i, a)| {
+                    let row = solve_linear(tensor, self.state, a)?;
+                    row_done(i, &row);
+                    Ok(row)
+                })
                 .collect(),
             Scheme::Nonlinear => Continuation {
                 precision: self.precision,
                 ..Continuation::default()
             }
-            .follow(tensor, self.state, alphas),
+            .follow_reporting(tensor, self.state, alphas, row_done),
         }
     }
 }

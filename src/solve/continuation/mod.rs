@@ -150,6 +150,19 @@ impl Continuation {
         state: State,
         alphas: &[Restitution],
     ) -> Result<Vec<Solution>> {
+        self.follow_reporting(tensor, state, alphas, &|_, _| {})
+    }
+
+    /// [`Continuation::follow`], calling `row_done(i, row)` as the row of `alphas[i]` is
+    /// finished (from the thread that finished it, in any order): for progress and for rows
+    /// printed as they come.
+    pub fn follow_reporting(
+        &self,
+        tensor: &CollisionTensor,
+        state: State,
+        alphas: &[Restitution],
+        row_done: &(dyn Fn(usize, &Solution) + Sync),
+    ) -> Result<Vec<Solution>> {
         let branch = Branch::new(tensor, state);
         let unknowns = tensor.truncation().unknowns();
         let elastic = branch.at(Restitution::elastic());
@@ -161,13 +174,16 @@ impl Continuation {
             // Solve each alpha by Newton from its own linear solution instead.
             return alphas
                 .iter()
-                .map(|a| {
+                .enumerate()
+                .map(|(i, a)| {
                     let moments = tensor.at::<f64>(a);
                     let s = solve_moments(&moments, tensor.dim(), state, Scheme::Nonlinear, a)?;
-                    match &s.coefficients {
-                        Some(x) => self.finish(&branch, &branch.at(a.clone()), x, s.iterations),
-                        None => Ok(s),
-                    }
+                    let row = match &s.coefficients {
+                        Some(x) => self.finish(&branch, &branch.at(a.clone()), x, s.iterations)?,
+                        None => s,
+                    };
+                    row_done(i, &row);
+                    Ok(row)
                 })
                 .collect();
         }
@@ -214,7 +230,14 @@ impl Continuation {
         // points alone
         let mut rows: Vec<Result<Solution>> = alphas
             .par_iter()
-            .map(|target| self.row_from(&branch, &points, lost.as_ref(), target))
+            .enumerate()
+            .map(|(i, target)| {
+                let row = self.row_from(&branch, &points, lost.as_ref(), target);
+                if let Ok(row) = &row {
+                    row_done(i, row);
+                }
+                row
+            })
             .collect();
         // the first failure in the order the alphas lie on the branch, from alpha = 1 down
         let mut order: Vec<usize> = (0..alphas.len()).collect();
