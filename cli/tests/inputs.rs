@@ -238,3 +238,127 @@ fn a_dsmc_run_larger_than_the_memory_is_refused() {
         "{err}"
     );
 }
+
+/// `sonine ARGS` under a 4 GB address-space limit, killed after 60 s: its exit code (`None`
+/// for a signal, or the watchdog's kill), stdout and stderr.
+fn limited(args: &[String]) -> (Option<i32>, String, String) {
+    use std::io::Read;
+    let quoted: Vec<String> = args
+        .iter()
+        .map(|a| format!("'{}'", a.replace('\'', "'\\''")))
+        .collect();
+    let mut child = Command::new("bash")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 4000000 && exec {} {}",
+            env!("CARGO_BIN_EXE_sonine"),
+            quoted.join(" ")
+        ))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (mut out, mut err) = (child.stdout.take().unwrap(), child.stderr.take().unwrap());
+    let reader = std::thread::spawn(move || {
+        let mut text = String::new();
+        out.read_to_string(&mut text).unwrap();
+        text
+    });
+    let errors = std::thread::spawn(move || {
+        let mut text = String::new();
+        err.read_to_string(&mut text).unwrap();
+        text
+    });
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break Some(status);
+        }
+        if std::time::Instant::now() > deadline {
+            child.kill().unwrap();
+            child.wait().unwrap();
+            break None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    };
+    let (stdout, stderr) = (reader.join().unwrap(), errors.join().unwrap());
+    assert!(status.is_some(), "{args:?} ran past 60 s: {stderr}");
+    (status.and_then(|s| s.code()), stdout, stderr)
+}
+
+/// One command's run judged: exit 0 with a table, 2 with one line naming a flag, 3 with rows
+/// whose status says why, or 1 for an I/O failure; never a panic, an abort or a signal, and
+/// never exit 0 having printed nothing.
+fn judged(args: &[String]) -> Result<(), TestCaseError> {
+    let (code, stdout, stderr) = limited(args);
+    prop_assert!(matches!(code, Some(0..=3)), "{args:?}: {code:?} {stderr}");
+    prop_assert!(
+        !stderr.contains("panicked") && !stderr.contains("memory allocation"),
+        "{args:?}: {stderr}"
+    );
+    if code == Some(0) {
+        prop_assert!(!stdout.trim().is_empty(), "{args:?}: exit 0 and no table");
+    }
+    if code == Some(2) {
+        prop_assert!(
+            stderr.starts_with("sonine: --") || stderr.starts_with("error:"),
+            "{args:?}: {stderr}"
+        );
+    }
+    Ok(())
+}
+
+fn flags(command: &str, pairs: &[(&str, &str)]) -> Vec<String> {
+    std::iter::once(command.to_string())
+        .chain(
+            pairs
+                .iter()
+                .flat_map(|(f, v)| [f.to_string(), v.to_string()]),
+        )
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+
+    /// Every command but `solve` (above) and the table recipes (no flag but their files),
+    /// with valid small values and odd ones of each flag.
+    #[test]
+    fn every_command_under_a_memory_limit_never_panics(
+        dim in prop_oneof![Just("3"), Just("2"), Just("2.5"), Just("0"), Just("17"), Just("x")],
+        state in prop_oneof![Just("hcs"), Just("heated"), Just("cooling"), Just("hot")],
+        order in prop_oneof![Just("2"), Just("4"), Just("1"), Just("41"), Just("-3")],
+        alpha in prop_oneof![Just("0.5"), Just("0,0.9"), Just("1e-400"), Just("1.5"), Just("0:1e-300:1"), Just("")],
+        particles in prop_oneof![Just("1000"), Just("16"), Just("15"), Just("50000001"), Just("-1"), Just("1e9")],
+        collisions in prop_oneof![Just("40"), Just("0"), Just("10000001"), Just("z")],
+        replicas in prop_oneof![Just("1"), Just("2"), Just("0"), Just("65")],
+        starts in prop_oneof![Just("3"), Just("0"), Just("100001"), Just("-2")],
+        step in prop_oneof![Just("0.5"), Just("0"), Just("1e-9"), Just("nan")],
+        over in prop_oneof![Just("order"), Just("method"), Just("time")],
+        basis in prop_oneof![Just("sonine"), Just("tail")],
+    ) {
+        judged(&flags("dsmc", &[
+            ("--dim", dim), ("--state", state), ("--alpha", alpha), ("--particles", particles),
+            ("--collisions-per-particle", collisions), ("--replicas", replicas),
+            ("--relaxation", "5"),
+        ]))?;
+        judged(&flags("compare", &[
+            ("--dim", dim), ("--state", state), ("--alpha", alpha), ("--particles", particles),
+            ("--collisions-per-particle", collisions), ("--replicas", replicas),
+        ]))?;
+        judged(&flags("roots", &[
+            ("--dim", dim), ("--state", state), ("--order", order), ("--alpha", alpha),
+            ("--starts", starts),
+        ]))?;
+        judged(&flags("distribution", &[
+            ("--dim", dim), ("--state", state), ("--order", order), ("--alpha", alpha),
+            ("--step", step), ("--basis", basis),
+        ]))?;
+        // the study over the method is tens of seconds at N = 4: the order study, or a refusal
+        let order_for_over = if over == "method" { "2" } else { order };
+        judged(&flags("convergence", &[
+            ("--dim", dim), ("--state", state), ("--order", order_for_over), ("--alpha", alpha),
+            ("--over", over), ("--basis", basis),
+        ]))?;
+    }
+}
