@@ -41,7 +41,10 @@ pub(crate) fn run(
         seed,
     }: RootsArgs,
 ) -> sonine::Result<ExitCode> {
-    let search = sonine::request::roots(&dim, &state, &order, &alpha, &starts, &seed)?;
+    let plan = sonine::request::roots(&dim, &state, &order, &alpha, &starts, &seed)?;
+    let bar = crate::Progress::new(plan.starts + 3, "Newton starts");
+    let search = plan.run(&|| bar.step())?;
+    bar.finish();
     crate::print(|w| search.write(w))?;
     // exit 3 (as a row without solution) where no root can be marked physical or none is found
     let mut code = ExitCode::SUCCESS;

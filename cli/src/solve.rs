@@ -75,7 +75,9 @@ pub(crate) fn run(
     let plan = request.parse()?;
     let solutions = match &plan.trial {
         Trial::Tail(tail) => {
-            let solutions = tail.solve(&plan.alphas)?;
+            let bar = crate::Progress::new(plan.alphas.len(), "rows");
+            let solutions = tail.solve_reporting(&plan.alphas, &|| bar.step())?;
+            bar.finish();
             crate::print(|w| sonine::report::tail::write_solutions(w, tail, &solutions))?;
             return Ok(tail_exit(&solutions));
         }

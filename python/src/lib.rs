@@ -203,7 +203,8 @@ fn roots(
     seed: String,
 ) -> PyResult<(String, Option<f64>, String)> {
     interruptible(py, move || {
-        let search = sonine::request::roots(&dim, &state, &order, &alpha, &starts, &seed)?;
+        let search =
+            sonine::request::roots(&dim, &state, &order, &alpha, &starts, &seed)?.run(&|| {})?;
         let lost = match search.branch.status() {
             sonine::solve::Status::BranchLost { at } => Some(*at),
             _ => None,

@@ -167,8 +167,46 @@ pub fn tail_basis(
     }
 }
 
-/// The root search of `roots` from its settings as text: every real root of the nonlinear
+/// A root search with its settings parsed ([`roots`]): every real root of the nonlinear
 /// equations at one alpha, from `starts` random points besides the branch.
+#[derive(Clone, Debug)]
+pub struct RootsPlan {
+    /// Dimension.
+    pub dim: Dimension,
+    /// State.
+    pub state: State,
+    /// Order.
+    pub truncation: Truncation,
+    /// The alpha.
+    pub alpha: Restitution,
+    /// Random Newton starts.
+    pub starts: usize,
+    /// Their seed.
+    pub seed: u64,
+}
+
+impl RootsPlan {
+    /// Search, calling `start_done` after each of the `starts + 3` Newton starts.
+    ///
+    /// # Errors
+    /// As [`crate::solve::roots::RootSearch::run`].
+    pub fn run(&self, start_done: &(dyn Fn() + Sync)) -> Result<crate::solve::roots::RootSearch> {
+        crate::solve::roots::RootSearch::run_reporting(
+            &self.dim,
+            self.state,
+            self.truncation,
+            &self.alpha,
+            self.starts,
+            self.seed,
+            start_done,
+        )
+    }
+}
+
+/// The root search of `roots` from its settings as text, parsed.
+///
+/// # Errors
+/// [`SonineError::InvalidParameter`] naming the first setting out of range.
 pub fn roots(
     dim: &str,
     state: &str,
@@ -176,13 +214,13 @@ pub fn roots(
     alpha: &str,
     starts: &str,
     seed: &str,
-) -> Result<crate::solve::roots::RootSearch> {
-    crate::solve::roots::RootSearch::run(
-        &Dimension::parse(dim)?,
-        state.parse::<State>()?,
-        order(order_text)?,
-        &Restitution::parse(alpha)?,
-        count("starts", starts, 0)? as usize,
-        count("seed", seed, 0)?,
-    )
+) -> Result<RootsPlan> {
+    Ok(RootsPlan {
+        dim: Dimension::parse(dim)?,
+        state: state.parse::<State>()?,
+        truncation: order(order_text)?,
+        alpha: Restitution::parse(alpha)?,
+        starts: count("starts", starts, 0)? as usize,
+        seed: count("seed", seed, 0)?,
+    })
 }

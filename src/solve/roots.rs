@@ -103,6 +103,23 @@ impl RootSearch {
         starts: usize,
         seed: u64,
     ) -> Result<Self> {
+        Self::run_reporting(dim, state, truncation, alpha, starts, seed, &|| {})
+    }
+
+    /// [`RootSearch::run`], calling `start_done` after each Newton start (the random ones and
+    /// the three others): for a progress display.
+    ///
+    /// # Errors
+    /// As [`RootSearch::run`].
+    pub fn run_reporting(
+        dim: &Dimension,
+        state: State,
+        truncation: Truncation,
+        alpha: &Restitution,
+        starts: usize,
+        seed: u64,
+        start_done: &(dyn Fn() + Sync),
+    ) -> Result<Self> {
         if starts > MAX_STARTS {
             return Err(SonineError::invalid(
                 "starts",
@@ -139,6 +156,7 @@ impl RootSearch {
         let mut roots: Vec<Root> = Vec::new();
         for start in guesses {
             let outcome = newton(&equations, start, settings.tolerance, 100);
+            start_done();
             if !outcome.converged() {
                 continue;
             }

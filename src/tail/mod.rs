@@ -349,7 +349,24 @@ impl TailExpansion {
 
     /// Solve at every alpha (in the order given).
     pub fn solve(&self, alphas: &[Restitution]) -> Result<Vec<TailSolution>> {
-        alphas.iter().map(|a| self.solve_at(a)).collect()
+        self.solve_reporting(alphas, &|| {})
+    }
+
+    /// [`TailExpansion::solve`], calling `row_done` as each alpha's row is finished: for a
+    /// progress display (the rows are solved one after another, in the order given).
+    pub fn solve_reporting(
+        &self,
+        alphas: &[Restitution],
+        row_done: &(dyn Fn() + Sync),
+    ) -> Result<Vec<TailSolution>> {
+        alphas
+            .iter()
+            .map(|a| {
+                let row = self.solve_at(a)?;
+                row_done();
+                Ok(row)
+            })
+            .collect()
     }
 
     /// The tail coefficient `A` of a solution (from its own `mu_2`).

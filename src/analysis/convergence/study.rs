@@ -126,11 +126,13 @@ impl StudyPlan {
         })
     }
 
-    /// The steps [`StudyPlan::run`] reports (the method settings; one for the other studies).
+    /// The steps [`StudyPlan::run`] reports: the method settings, the tail basis's alphas, or
+    /// one for the order study.
     pub fn steps(&self) -> usize {
         match self {
             StudyPlan::Method { settings, .. } => settings.len(),
-            _ => 1,
+            StudyPlan::Tail { alphas, .. } => alphas.len(),
+            StudyPlan::Order { .. } => 1,
         }
     }
 
@@ -161,8 +163,7 @@ impl StudyPlan {
                 Study::Order(study)
             }
             StudyPlan::Tail { expansion, alphas } => {
-                let solutions = expansion.solve(alphas)?;
-                step_done();
+                let solutions = expansion.solve_reporting(alphas, step_done)?;
                 Study::Tail {
                     expansion: expansion.clone(),
                     solutions,
