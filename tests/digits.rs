@@ -32,14 +32,14 @@ fn per_coefficient_error_bars_bound_the_true_errors() {
         let plain = solve(d, state, order, alpha, Precision::Double);
         let reference = solve(d, state, order, alpha, Precision::Bits(256));
         assert!(
-            reference.digits.unwrap() > 15.0,
+            reference.digits().unwrap() > 15.0,
             "the reference is exact to f64"
         );
         let (x, y) = (
             plain.coefficients().unwrap(),
             reference.coefficients().unwrap(),
         );
-        let errors = plain.errors.as_ref().unwrap();
+        let errors = plain.errors().unwrap();
         let mut true_digits = f64::INFINITY;
         for k in 0..x.len() {
             let err = (x[k] - y[k]).abs();
@@ -53,7 +53,7 @@ fn per_coefficient_error_bars_bound_the_true_errors() {
                 true_digits = true_digits.min(-(err / y[k].abs()).log10());
             }
         }
-        let claimed = plain.digits.unwrap();
+        let claimed = plain.digits().unwrap();
         assert!(
             claimed <= true_digits + 0.5,
             "d = {d} {state:?} N = {order} alpha = {alpha}: claims {claimed:.1} digits, has {true_digits:.1}"
@@ -70,11 +70,11 @@ fn the_default_prints_twelve_digits_in_every_coefficient() {
         (3, State::Cooling, 20, "0.8"),
     ] {
         let s = solve(d, state, order, alpha, Precision::Adaptive);
-        assert!(s.digits.unwrap() >= 12.0, "{:?}", s.digits);
-        assert_eq!(s.bits, Some(106), "refined");
+        assert!(s.digits().unwrap() >= 12.0, "{:?}", s.digits());
+        assert_eq!(s.bits(), Some(106), "refined");
         let easy = solve(d, state, 4, alpha, Precision::Adaptive);
-        assert_eq!(easy.bits, Some(53), "an f64 row with 12 digits is kept");
-        assert!(easy.digits.unwrap() >= 12.0);
+        assert_eq!(easy.bits(), Some(53), "an f64 row with 12 digits is kept");
+        assert!(easy.digits().unwrap() >= 12.0);
     }
 }
 
@@ -112,29 +112,29 @@ fn the_zero_crossing_prints_a_value_at_every_order() {
 fn the_default_widens_beyond_double_double_where_the_condition_asks() {
     let (d, state, order, alpha) = (3, State::Heated, 30, "0.8");
     let reference = solve(d, state, order, alpha, Precision::Bits(1024));
-    assert_eq!(reference.bits, Some(1024));
+    assert_eq!(reference.bits(), Some(1024));
     let y = reference.coefficients().unwrap();
     let double_double = solve(d, state, order, alpha, Precision::DoubleDouble);
     assert!(
-        double_double.digits.unwrap() < 12.0,
+        double_double.digits().unwrap() < 12.0,
         "{:?}",
-        double_double.digits
+        double_double.digits()
     );
     let default = solve(d, state, order, alpha, Precision::Adaptive);
-    assert!(default.bits.unwrap() > 106, "{:?}", default.bits);
-    assert!(default.digits.unwrap() >= 12.0, "{:?}", default.digits);
+    assert!(default.bits().unwrap() > 106, "{:?}", default.bits());
+    assert!(default.digits().unwrap() >= 12.0, "{:?}", default.digits());
     for row in [&double_double, &default] {
-        let (x, errors) = (row.coefficients().unwrap(), row.errors.as_ref().unwrap());
+        let (x, errors) = (row.coefficients().unwrap(), row.errors().unwrap());
         for k in 0..x.len() {
             let err = (x[k] - y[k]).abs();
             assert!(
                 err <= errors[k],
                 "{:?} bits: a{} off by {err:e}, claimed {:e}",
-                row.bits,
+                row.bits(),
                 k + 2,
                 errors[k]
             );
-            if row.bits == default.bits {
+            if row.bits() == default.bits() {
                 assert!(
                     err <= 1e-12 * y[k].abs(),
                     "a{}: {err:e} of {:e}",
@@ -165,7 +165,7 @@ fn widths_parse_and_are_bounded() {
 fn an_f64_row_is_taken_to_the_floor_of_f64() {
     let plain = solve(2, State::Cooling, 3, "0.99", Precision::Double);
     let refined = solve(2, State::Cooling, 3, "0.99", Precision::DoubleDouble);
-    assert!(plain.digits.unwrap() >= 13.0, "{:?}", plain.digits);
+    assert!(plain.digits().unwrap() >= 13.0, "{:?}", plain.digits());
     let (x, y) = (
         plain.coefficients().unwrap(),
         refined.coefficients().unwrap(),

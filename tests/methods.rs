@@ -307,11 +307,7 @@ fn monte_carlo_error_bars_are_honest_across_seeds() {
         let a: Vec<f64> = rows.iter().map(|r| r.coefficients().unwrap()[0]).collect();
         let mean = a.iter().sum::<f64>() / 20.0;
         let spread = (a.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 19.0).sqrt();
-        let reported = rows
-            .iter()
-            .map(|r| r.errors.as_ref().unwrap()[0])
-            .sum::<f64>()
-            / 20.0;
+        let reported = rows.iter().map(|r| r.errors().unwrap()[0]).sum::<f64>() / 20.0;
         let ratio = spread / reported;
         assert!(
             (1.0 / 1.6..1.6).contains(&ratio),

@@ -374,8 +374,8 @@ fn a_row_is_the_same_whichever_alphas_are_solved_with_it() {
         assert_eq!(row.alpha(), alone.alpha());
         assert!(alone.converged() && row.converged());
         assert_eq!(row.coefficients(), alone.coefficients());
-        assert_eq!(row.errors, alone.errors);
-        assert_eq!(row.digits, alone.digits);
+        assert_eq!(row.errors(), alone.errors());
+        assert_eq!(row.digits(), alone.digits());
         // the cooling branch at N = 8 ends in its fold at 0.286: the row at 0.2 says so
         if state == State::Cooling {
             assert!(

@@ -118,9 +118,9 @@ fn perfectly_inelastic() {
         .unwrap();
         assert!(s[0].converged());
         assert!(
-            s[0].digits.unwrap() > 10.0,
+            s[0].digits().unwrap() > 10.0,
             "N={order}: digits {:?}",
-            s[0].digits
+            s[0].digits()
         );
         // a_2 stays close to the paper's 16/241 = 0.0664 at every order
         assert!((s[0].coefficients().unwrap()[0] - 0.0664).abs() < 0.002);
@@ -189,10 +189,10 @@ fn large_dimension() {
         for row in &s {
             // digits of the worst coefficient (the smallest, a_6, here)
             assert!(
-                row.converged() && row.digits.unwrap() > 8.0,
+                row.converged() && row.digits().unwrap() > 8.0,
                 "{:?} {:?}",
                 row.status(),
-                row.digits
+                row.digits()
             );
         }
         let a2_20 = s[1].coefficients().unwrap()[0];
@@ -237,7 +237,7 @@ fn high_order_f64_against_double_double() {
                 .map(|(a, b)| (a - b).powi(2))
                 .sum::<f64>()
                 .sqrt();
-            let claimed = p.digits.unwrap();
+            let claimed = p.digits().unwrap();
             assert!(
                 diff / norm <= 10f64.powf(-claimed),
                 "{state} N={order} alpha={}: difference {:e}, claimed {claimed} digits",
@@ -249,9 +249,9 @@ fn high_order_f64_against_double_double() {
                 "{state} N={order}: only {claimed} digits in f64"
             );
             assert!(
-                r.digits.unwrap() > F64_DIGITS - 0.01,
+                r.digits().unwrap() > F64_DIGITS - 0.01,
                 "double-double row: {:?} digits",
-                r.digits
+                r.digits()
             );
         }
     }

@@ -299,7 +299,7 @@ fn stability_table_is_current_and_its_digits_are_honest() {
         None,
     );
     for r in &rows {
-        if let (Some(d), Some(diff)) = (r.double.digits, r.difference) {
+        if let (Some(d), Some(diff)) = (r.double.digits(), r.difference) {
             assert!(
                 diff <= 10f64.powf(-d),
                 "{}: f64 claims {d} digits, differs from double-double by {diff:e}",
@@ -308,7 +308,7 @@ fn stability_table_is_current_and_its_digits_are_honest() {
         }
         // every converged case resolves to a full f64 in double-double
         if r.double.converged() {
-            assert!(r.double_double.digits.unwrap() > 15.9, "{}", r.case.name);
+            assert!(r.double_double.digits().unwrap() > 15.9, "{}", r.case.name);
         }
     }
     assert!(

@@ -65,13 +65,13 @@ pub struct Solution {
     /// Newton correction on the exact equations in the checking arithmetic (double-double, or
     /// the row's own width), plus the residual's rounding carried through `|J^{-1}|`, plus the
     /// rounding to `f64`; Monte Carlo, the delete-one-group jackknife standard errors.
-    pub errors: Option<Vec<f64>>,
+    pub(crate) errors: Option<Vec<f64>>,
     /// The fewest correct significant digits over the printed coefficients,
     /// `min_k -log10(errors_k / |a_k|)` in `[0, F64_DIGITS]`.
-    pub digits: Option<f64>,
+    pub(crate) digits: Option<f64>,
     /// Bits of the arithmetic that produced the coefficients (53 for `f64`, 106 for
     /// double-double, or the width of [`Precision::Bits`](super::Precision::Bits); `None` for exact rationals).
-    pub bits: Option<usize>,
+    pub(crate) bits: Option<usize>,
 }
 
 /// Significant decimal digits of a correctly rounded `f64`: `53 log10(2)`.
