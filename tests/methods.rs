@@ -372,3 +372,74 @@ fn approximate_methods_follow_the_exact_branch() {
     );
     assert!((x[0] - y[0]).abs() < 1e-12, "{} vs {}", x[0], y[0]);
 }
+
+/// The standardized errors `z = (a_2 - exact) / a_2_err` of Monte Carlo rows over `seeds`
+/// seeds (2^18 samples; d = 3, HCS, alpha = 0.2), for each (order, scheme): the fractions
+/// within one, two and three errors must be the normal's 68.3 %, 95.4 % and 99.7 %, each
+/// within 2 %, and the mean (the bias, in errors) within `3 / sqrt(seeds)`.
+fn assert_coverage(configurations: &[(usize, Scheme)], seeds: u64) {
+    let dim = Dimension::integer(3).unwrap();
+    let alpha = Restitution::parse_list("0.2").unwrap();
+    for &(order, scheme) in configurations {
+        let expansion = Expansion::new(dim.clone(), State::Cooling, order)
+            .unwrap()
+            .with_scheme(scheme)
+            .with_precision(Precision::Double)
+            .unwrap();
+        let exact = expansion.solve(&alpha).unwrap()[0].coefficients().unwrap()[0];
+        let z: Vec<f64> = (1..=seeds)
+            .map(|seed| {
+                let row = expansion
+                    .clone()
+                    .with_method(Method::MonteCarlo {
+                        samples: 1 << 18,
+                        seed,
+                    })
+                    .solve(&alpha)
+                    .unwrap()
+                    .remove(0);
+                let (Some(a), Some(e)) = (row.coefficients(), row.errors()) else {
+                    panic!("seed {seed}: {:?}", row.status())
+                };
+                (a[0] - exact) / e[0]
+            })
+            .collect();
+        let within = |k: f64| z.iter().filter(|v| v.abs() < k).count() as f64 / seeds as f64;
+        let bias = z.iter().sum::<f64>() / seeds as f64;
+        let (one, two, three) = (within(1.0), within(2.0), within(3.0));
+        eprintln!("N = {order} {scheme:?}: {one:.3} {two:.3} {three:.4} bias {bias:+.3}");
+        assert!((one - 0.6827).abs() < 0.02, "N = {order} {scheme:?}: {one}");
+        assert!((two - 0.9545).abs() < 0.02, "N = {order} {scheme:?}: {two}");
+        assert!(
+            (three - 0.9973).abs() < 0.02,
+            "N = {order} {scheme:?}: {three}"
+        );
+        let limit = 3.0 / (seeds as f64).sqrt();
+        assert!(bias.abs() < limit, "N = {order} {scheme:?}: bias {bias}");
+    }
+}
+
+/// Monte Carlo error bars cover at the normal's rates, and the bias-corrected coefficients
+/// carry no bias (the bars were 4-24 % too small, and `a_2` biased by +0.2 to +0.34 errors):
+/// 400 seeds, N = 2 linear and N = 3 nonlinear.
+#[test]
+fn monte_carlo_error_bars_cover_at_nominal_rates() {
+    assert_coverage(&[(2, Scheme::Linear), (3, Scheme::Nonlinear)], 400);
+}
+
+/// [`monte_carlo_error_bars_cover_at_nominal_rates`] over 1000 seeds in all four (order,
+/// scheme) pairs: about 8 minutes on two cores, so not in the default run (`cargo test
+/// --release --test methods -- --ignored`).
+#[test]
+#[ignore]
+fn monte_carlo_error_bars_cover_at_nominal_rates_in_depth() {
+    assert_coverage(
+        &[
+            (2, Scheme::Linear),
+            (3, Scheme::Linear),
+            (2, Scheme::Nonlinear),
+            (3, Scheme::Nonlinear),
+        ],
+        1000,
+    );
+}

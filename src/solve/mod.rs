@@ -19,6 +19,7 @@
 
 use crate::error::{Result, SolveError, SonineError};
 use crate::expansion::collision::CollisionTensor;
+use crate::expansion::derived::Derived;
 use crate::expansion::equations::{MomentEquations, Scheme, State};
 use crate::method::{BuiltMoments, Method};
 use crate::params::{Dimension, Restitution, Truncation};
@@ -39,7 +40,7 @@ pub use assessment::relative_difference;
 use assessment::{assess, fewest_digits, unresolved};
 pub use continuation::Continuation;
 pub use moments::{exact_alpha_bits, solve_linear, solve_moments};
-use moments::{jackknife_errors, solve_moments_from};
+use moments::{jackknife, solve_moments_from};
 pub use newton::SquareSystem;
 pub(crate) use newton::{newton, newton_to_floor};
 pub use solution::{F64_DIGITS, Solution, Status};
@@ -229,16 +230,34 @@ impl Expansion {
                         return Ok(solution);
                     };
                     if let BuiltMoments::MonteCarlo(mc) = &built {
-                        solution.errors = jackknife_errors(
+                        let jackknifed = jackknife(
                             &mc.jackknife,
+                            &x,
                             &self.dim,
                             self.state,
                             self.scheme,
                             a,
                             start,
                         )?;
-                        // statistical digits: the fewest over the coefficients
-                        solution.digits = solution.errors.as_ref().map(|e| fewest_digits(e, &x));
+                        solution.errors = None;
+                        solution.digits = None;
+                        if let Some(jk) = jackknifed {
+                            // the bias-corrected coefficients, and what derives from them
+                            let equations = MomentEquations::new(
+                                built.mean(),
+                                &self.dim,
+                                self.state,
+                                self.scheme,
+                            )?;
+                            solution.derived =
+                                Some(Derived::of(&equations, &jk.corrected, &self.dim, a));
+                            solution.residual =
+                                Some(newton::max_norm(&equations.residual(&jk.corrected)));
+                            // statistical digits: the fewest over the coefficients
+                            solution.digits = Some(fewest_digits(&jk.errors, &jk.corrected));
+                            solution.errors = Some(jk.errors);
+                            solution.coefficients = Some(jk.corrected);
+                        }
                     } else if let Some(exact) = &exact {
                         let checked = MomentEquations::<fx128>::from_tensor(
                             exact,

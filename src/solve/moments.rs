@@ -83,16 +83,35 @@ pub(super) fn solve_moments_from(
     })
 }
 
-/// Delete-one-group jackknife standard errors of `a_2 .. a_N`:
-/// `sqrt((G-1)/G sum_g (a_(g) - mean)^2)`; `None` if a replica has no solution.
-pub(super) fn jackknife_errors(
+/// The widening of a jackknife error over [`GROUPS`] groups: its `GROUPS - 1` degrees of
+/// freedom make `value / error` a Student t rather than a normal variable (15 of them: 66.7 %
+/// within one error, 93.6 % within two, against 68.3 % and 95.4 %); widened by 1.06, the
+/// intervals hold 69.4 %, 94.9 % and 99.4 % within one, two and three errors, each within
+/// 1.5 % of the normal's.
+///
+/// [`GROUPS`]: crate::method::montecarlo::GROUPS
+pub(crate) const JACKKNIFE_WIDENING: f64 = 1.06;
+
+/// A Monte Carlo solution with the delete-one-group jackknife: the bias-corrected
+/// coefficients `g a - (g - 1) mean_i a_(-i)` (the solve is nonlinear in the noisy moments,
+/// biased at `O(1 / samples)`: +0.2 to +0.34 standard errors in `a_2` without it) and their
+/// errors, `sqrt((g - 1)/g sum_i (a_(-i) - mean)^2)` widened by [`JACKKNIFE_WIDENING`].
+pub(super) struct Jackknife {
+    pub(super) corrected: Vec<f64>,
+    pub(super) errors: Vec<f64>,
+}
+
+/// The jackknife of the solution `full` from the delete-one-group moments `replicas`; `None`
+/// where a group's solve fails or there are fewer than two.
+pub(super) fn jackknife(
     replicas: &[CollisionMoments<f64>],
+    full: &[f64],
     dim: &Dimension,
     state: State,
     scheme: Scheme,
     alpha: &Restitution,
     start: Option<&[f64]>,
-) -> Result<Option<Vec<f64>>> {
+) -> Result<Option<Jackknife>> {
     let mut values = Vec::with_capacity(replicas.len());
     for m in replicas {
         match solve_moments_from(m, dim, state, scheme, alpha, start)?.coefficients {
@@ -104,15 +123,20 @@ pub(super) fn jackknife_errors(
         return Ok(None);
     }
     let g = values.len() as f64;
-    let unknowns = values[0].len();
-    Ok(Some(
-        (0..unknowns)
+    let mean = |p: usize| values.iter().map(|a| a[p]).sum::<f64>() / g;
+    Ok(Some(Jackknife {
+        corrected: (0..full.len())
+            .map(|p| g * full[p] - (g - 1.0) * mean(p))
+            .collect(),
+        errors: (0..full.len())
             .map(|p| {
-                let mean = values.iter().map(|a| a[p]).sum::<f64>() / g;
-                ((g - 1.0) / g * values.iter().map(|a| (a[p] - mean).powi(2)).sum::<f64>()).sqrt()
+                let m = mean(p);
+                let variance =
+                    (g - 1.0) / g * values.iter().map(|a| (a[p] - m).powi(2)).sum::<f64>();
+                JACKKNIFE_WIDENING * variance.sqrt()
             })
             .collect(),
-    ))
+    }))
 }
 
 /// The longest alpha, in bits of its numerator and denominator together, that the linear
