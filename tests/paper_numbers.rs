@@ -48,7 +48,7 @@ fn order_two_linear_is_the_paper_exactly() {
                 let exact = s.rational().expect("linear solutions are exact");
                 assert_eq!(
                     exact[0],
-                    closed_forms::a2(state, dim, &s.alpha()),
+                    closed_forms::a2(state, dim, s.alpha()),
                     "d={dim} {state} alpha={}",
                     s.alpha()
                 );

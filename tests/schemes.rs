@@ -48,7 +48,7 @@ fn nonlinear_residuals_are_below_1e_12_exactly() {
                         &tensor,
                         state,
                         Scheme::Nonlinear,
-                        &s.alpha(),
+                        s.alpha(),
                     )
                     .unwrap();
                     let x_exact: Vec<RBig> =
@@ -263,7 +263,7 @@ fn cooling_branch_loss_is_reported_and_is_a_fold() {
         let eq =
             MomentEquations::<f64>::from_tensor(&tensor, State::Cooling, Scheme::Nonlinear, &a)
                 .unwrap();
-        let j = eq.jacobian(&x);
+        let j = eq.jacobian(x);
         let n = j.len();
         let m = Mat::from_fn(n, n, |i, k| j[i][k]);
         m.singular_values()

@@ -153,7 +153,7 @@ fn hard_rods() {
             &tensor,
             State::Cooling,
             Scheme::Nonlinear,
-            &s.alpha(),
+            s.alpha(),
         )
         .unwrap();
         let x: Vec<RBig> = s

@@ -1,8 +1,8 @@
 //! The numbers under everything, with no physics in them, one folder or file per idea:
 //!
-//! - [`float`](self::float): the floating-point types (`f64`, double-double, triple-double, any
+//! - `float`: the floating-point types (`f64`, double-double, triple-double, any
 //!   binary width) and how a computed number is printed;
-//! - [`exact`](self::exact): the exact build's arithmetic (`Z[1/(2m)]` modulo word primes and
+//! - `exact`: the exact build's arithmetic (`Z[1/(2m)]` modulo word primes and
 //!   back, majorants with their denominators, rising factorials);
 //! - `scalar`: the [`Scalar`](poly::Scalar) interface every equation is generic over, and the
 //!   rounding of an exact fraction to each type;

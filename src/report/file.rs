@@ -359,25 +359,40 @@ mod tests {
         std::fs::write(&a, "old a").unwrap();
         std::fs::write(&b, "old b").unwrap();
         let mut set = OutputSet::default();
-        set.write(&a, |f| Ok(f.write_all(b"new a").unwrap()))
-            .unwrap();
+        set.write(&a, |f| {
+            f.write_all(b"new a").unwrap();
+            Ok(())
+        })
+        .unwrap();
         assert_eq!(std::fs::read_to_string(&a).unwrap(), "old a");
         drop(set);
         assert_eq!(names(&dir), ["a.csv", "b.csv"]);
         assert_eq!(std::fs::read_to_string(&a).unwrap(), "old a");
         let mut set = OutputSet::default();
-        set.write(&a, |f| Ok(f.write_all(b"new a").unwrap()))
-            .unwrap();
-        set.write(&b, |f| Ok(f.write_all(b"new b").unwrap()))
-            .unwrap();
+        set.write(&a, |f| {
+            f.write_all(b"new a").unwrap();
+            Ok(())
+        })
+        .unwrap();
+        set.write(&b, |f| {
+            f.write_all(b"new b").unwrap();
+            Ok(())
+        })
+        .unwrap();
         remove_temporaries();
         assert_eq!(names(&dir), ["a.csv", "b.csv"], "the signal's cleanup");
         drop(set);
         let mut set = OutputSet::default();
-        set.write(&a, |f| Ok(f.write_all(b"new a").unwrap()))
-            .unwrap();
-        set.write(&b, |f| Ok(f.write_all(b"new b").unwrap()))
-            .unwrap();
+        set.write(&a, |f| {
+            f.write_all(b"new a").unwrap();
+            Ok(())
+        })
+        .unwrap();
+        set.write(&b, |f| {
+            f.write_all(b"new b").unwrap();
+            Ok(())
+        })
+        .unwrap();
         assert_eq!(set.commit().unwrap(), [a.clone(), b.clone()]);
         assert_eq!(std::fs::read_to_string(&a).unwrap(), "new a");
         assert_eq!(std::fs::read_to_string(&b).unwrap(), "new b");

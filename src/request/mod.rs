@@ -1,5 +1,5 @@
 //! Work requested in text, as the command line and the Python module take it, in two steps:
-//! **parse** every setting into the library's typed, validated values (an [`Expansion`] with
+//! **parse** every setting into the library's typed, validated values (an [`Expansion`](crate::solve::Expansion) with
 //! its scheme, method and precision, or a [`TailExpansion`]; an alpha grid; a [`DsmcSize`]),
 //! with the same messages (naming the setting and its range), before any work; then **run**,
 //! which only consumes them. The rows are written by the same CSV writers, so a notebook and
