@@ -66,3 +66,50 @@ fn no_tail_at_alpha_one() {
         "a = 0 at alpha = 1"
     );
 }
+
+/// The tail basis's profile says where it is resolved: each speed carries `|f_K - f_{K-2}|`,
+/// and from the first speed where that exceeds a hundredth of `|f|` on, the rows are marked
+/// unresolved. At K = 40 (d = 3, heated, alpha = 0.5) `f` turns negative near c = 6.9, inside
+/// the range the DSMC samples, and was printed as if resolved there: the unresolved range
+/// starts before it. At alpha = 0 in the cooling state, K = 40 is resolved on the whole grid.
+#[test]
+fn the_tail_profile_marks_where_it_is_not_resolved() {
+    use sonine::analysis::distribution::{RESOLVED_FRACTION, SpeedGrid};
+    use sonine::tail::TailExpansion;
+    let dim = Dimension::integer(3).unwrap();
+    let grid = SpeedGrid::new(12.0, 0.05).unwrap();
+    let tail_profile = |state, alpha: &str| {
+        let tail = TailExpansion::new(&dim, state, 40).unwrap();
+        let solution = tail.solve_at(&Restitution::parse(alpha).unwrap()).unwrap();
+        Profile::tail(&tail, &solution, &grid).unwrap()
+    };
+    let wiggly = tail_profile(State::Heated, "0.5");
+    let negative = wiggly.first_negative.expect("f turns negative at K = 40");
+    assert!((6.0..8.0).contains(&negative), "{negative}");
+    let from = wiggly.unresolved_from.expect("an unresolved range");
+    assert!(
+        from < negative,
+        "unresolved from {from}, negative at {negative}"
+    );
+    let errors = wiggly.f_error.as_ref().unwrap();
+    for ((c, f), e) in wiggly.c.iter().zip(&wiggly.f).zip(errors) {
+        if *c < from {
+            assert!(*e <= RESOLVED_FRACTION * f.abs(), "c = {c}");
+        }
+    }
+    // the bulk is resolved, to a part in 10^3 (K = 38 and 40 differ by 5e-4 of f at c = 0)
+    assert!(
+        from > 3.0 && errors[0] < 1e-3 * wiggly.f[0],
+        "{from} {}",
+        errors[0]
+    );
+    let smooth = tail_profile(State::Cooling, "0");
+    assert_eq!(smooth.unresolved_from, None);
+    assert!(smooth.first_negative.is_none());
+    // a Sonine profile has no estimate of its own
+    assert!(
+        profile(State::Cooling, Scheme::Linear, 4, "0.5")
+            .f_error
+            .is_none()
+    );
+}

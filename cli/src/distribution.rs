@@ -79,6 +79,11 @@ pub(crate) fn run(
         svg.draw(|p| profile.plot(p, Some(&dsmc)))?;
         svg.commit()?;
     }
+    if let Some(c) = profile.unresolved_from {
+        say!(
+            "sonine: f is resolved (its change from degree K - 2 within 1 % of f) only for c < {c:.4}: the rows from there on are marked resolved=false"
+        );
+    }
     if let Some(c) = profile.first_negative {
         say!(
             "sonine: f turns negative at c = {c:.6} (a truncated series is not a distribution there)"

@@ -33,6 +33,13 @@ pub struct Profile {
     /// The smallest `c` at which `f` is not positive (0 if it is not positive at `c = 0`),
     /// located by bisection.
     pub first_negative: Option<f64>,
+    /// An estimate of the error of `f` at each speed, where the profile has one: for the tail
+    /// basis, `|f_K - f_{K-2}|`, the change from the previous degree of the same parity.
+    pub f_error: Option<Vec<f64>>,
+    /// The first speed of the grid at which `f` is not resolved (its error estimate above
+    /// [`RESOLVED_FRACTION`] of `|f|`): `f` is resolved below it; `None` where it is
+    /// resolved on the whole grid or has no estimate.
+    pub unresolved_from: Option<f64>,
     /// What it is the profile of (the figure's title).
     pub title: String,
 }
@@ -43,6 +50,10 @@ fn no_solution(alpha: &Restitution, status: String) -> SonineError {
         format!("no solution at alpha = {alpha} ({status})"),
     )
 }
+
+/// The largest error estimate, as a fraction of `|f|`, at which a point of a profile counts as
+/// resolved.
+pub const RESOLVED_FRACTION: f64 = 0.01;
 
 /// The speeds a profile is sampled at: `c = 0, step, .., c_max`, checked when made.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -134,11 +145,15 @@ impl Profile {
             .ok_or_else(|| no_solution(&solution.alpha, solution.status.label()))?;
         let basis = expansion.basis_at(&solution.alpha);
         let d = expansion.dim().to_f64();
-        let at = |c: f64| -> (f64, f64) {
-            let (sum, ln_w) = basis.expansion_parts(&last.b, c);
+        let at_degree = |b: &[f64], c: f64| -> (f64, f64) {
+            let (sum, ln_w) = basis.expansion_parts(b, c);
             let ratio = sum * (ln_w + c * c + d / 2.0 * std::f64::consts::PI.ln()).exp();
             (ratio, sum * ln_w.exp())
         };
+        let at = |c: f64| at_degree(&last.b, c);
+        // the previous degree of the same parity: the orthonormal polynomials of a lower
+        // degree are the first ones of the same basis
+        let previous = solution.orders.iter().find(|o| o.order + 2 == last.order);
         let title = format!(
             "d = {}, {}, alpha = {}: tail basis K = {}, k = {}, f / phi",
             expansion.dim(),
@@ -150,14 +165,31 @@ impl Profile {
                 .map(|k| format!("{k:.4}"))
                 .unwrap_or_else(|| "none (Gaussian)".into())
         );
-        Ok(Self::sample(
+        let mut profile = Self::sample(
             expansion.state(),
             expansion.dim(),
             expansion.tail_coefficient(solution),
             at,
             grid,
             title,
-        ))
+        );
+        if let Some(previous) = previous {
+            let errors: Vec<f64> = profile
+                .c
+                .iter()
+                .zip(&profile.f)
+                .map(|(&c, f)| (f - at_degree(&previous.b, c).1).abs())
+                .collect();
+            profile.unresolved_from = profile
+                .c
+                .iter()
+                .zip(&profile.f)
+                .zip(&errors)
+                .find(|((_, f), e)| !(**e <= RESOLVED_FRACTION * f.abs()))
+                .map(|((c, _), _)| *c);
+            profile.f_error = Some(errors);
+        }
+        Ok(profile)
     }
 
     /// Sample `at(c) = (f / phi, f)` on the grid.
@@ -199,6 +231,8 @@ impl Profile {
             phi,
             f,
             first_negative,
+            f_error: None,
+            unresolved_from: None,
             title,
         }
     }

@@ -10,11 +10,22 @@ use crate::report::plot_error;
 use std::io::Write;
 
 impl Profile {
-    /// CSV: `c, f_over_phi, phi, f, log_f, tail_log` (`log_f` empty where `f <= 0`, any cell
-    /// empty where its value is not a finite number).
+    /// CSV: `c, f_over_phi, phi, f, log_f, tail_log, f_err, resolved` (`log_f` empty where
+    /// `f <= 0`, any cell empty where its value is not a finite number; `f_err` and `resolved`
+    /// empty where the profile has no error estimate, `resolved` false from the first speed
+    /// whose estimate exceeds a hundredth of `|f|` on).
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
-        w.write_record(["c", "f_over_phi", "phi", "f", "log_f", "tail_log"])?;
+        w.write_record([
+            "c",
+            "f_over_phi",
+            "phi",
+            "f",
+            "log_f",
+            "tail_log",
+            "f_err",
+            "resolved",
+        ])?;
         let finite = |x: f64| {
             if x.is_finite() {
                 format_float(x)
@@ -22,7 +33,16 @@ impl Profile {
                 String::new()
             }
         };
-        for (((c, r), p), f) in self.c.iter().zip(&self.ratio).zip(&self.phi).zip(&self.f) {
+        for (i, (((c, r), p), f)) in self
+            .c
+            .iter()
+            .zip(&self.ratio)
+            .zip(&self.phi)
+            .zip(&self.f)
+            .enumerate()
+        {
+            let error = self.f_error.as_ref().map(|e| e[i]);
+            let resolved = error.map(|_| self.unresolved_from.is_none_or(|from| *c < from));
             w.write_record([
                 format!("{c}"),
                 finite(*r),
@@ -34,6 +54,8 @@ impl Profile {
                     String::new()
                 },
                 self.tail_log(*c).map(format_float).unwrap_or_default(),
+                error.map(format_float).unwrap_or_default(),
+                resolved.map(|r| r.to_string()).unwrap_or_default(),
             ])?;
         }
         flush(w, "<stdout>")
