@@ -242,3 +242,34 @@ fn a_comparison_refuses_its_dsmc_size_before_solving() {
     let setup = size(8, 1).setup(&d3, State::Cooling, &alphas[0]);
     assert!(setup.check().is_err() && setup.run().is_err());
 }
+
+/// A run's collisions and the estimate of its time that the command line prints before a long
+/// run: `(relaxation + measured) N / 2` collisions per replica; the estimate grows with them
+/// and is above a minute for a run of 10^10 collisions, below a second for the tests' runs.
+#[test]
+fn a_run_knows_its_size_and_about_its_time() {
+    use sonine::dsmc::DsmcSize;
+    let d3 = Dimension::integer(3).unwrap();
+    let alpha = Restitution::parse("0.5").unwrap();
+    let small = DsmcSize::new(1000, 40, 10, 2, 1)
+        .unwrap()
+        .setup(&d3, State::Cooling, &alpha);
+    assert_eq!(small.collisions(), 2.0 * 50.0 * 1000.0 / 2.0);
+    assert!(small.estimated_seconds() < 1.0);
+    let large =
+        DsmcSize::new(100_000, 100_000, 50, 2, 1)
+            .unwrap()
+            .setup(&d3, State::Cooling, &alpha);
+    assert!(large.collisions() > 1e10);
+    assert!(
+        large.estimated_seconds() > 60.0,
+        "{}",
+        large.estimated_seconds()
+    );
+    // heated: the kicks cost more per collision
+    let heated =
+        DsmcSize::new(100_000, 100_000, 50, 2, 1)
+            .unwrap()
+            .setup(&d3, State::Heated, &alpha);
+    assert!(heated.estimated_seconds() > 2.0 * large.estimated_seconds());
+}

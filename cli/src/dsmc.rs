@@ -42,6 +42,14 @@ pub(crate) fn run(
         size.size("10000", "200", &relaxation)?
             .setup(&dim, state, &Restitution::parse(&alpha)?);
     setup.check()?;
+    let estimate = setup.estimated_seconds();
+    if estimate > 60.0 {
+        say!(
+            "sonine: {:.1e} collisions: about {:.0} min here",
+            setup.collisions(),
+            estimate / 60.0
+        );
+    }
     let histogram_file = histogram.as_deref().map(OutputFile::prepare).transpose()?;
     let bar = crate::Progress::new(setup.replicas, "replicas");
     let result = setup.run_reporting(&|| bar.step())?;

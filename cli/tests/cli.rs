@@ -771,3 +771,52 @@ fn solve_streams_its_rows() {
     assert!(rest[6].contains(",0.8,true,ok,"));
     assert!(child.wait().unwrap().success());
 }
+
+/// A DSMC run of more than a minute says so before it starts (the estimate of its time), and a
+/// small one says nothing of the kind: the first line on stderr is read, and the run killed.
+#[test]
+fn a_long_dsmc_run_says_so_before_it_starts() {
+    use std::io::BufRead;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sonine"))
+        .args([
+            "dsmc",
+            "--dim",
+            "3",
+            "--state",
+            "hcs",
+            "--alpha",
+            "0.5",
+            "--particles",
+            "100000",
+            "--collisions-per-particle",
+            "100000",
+            "--replicas",
+            "2",
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut lines = std::io::BufReader::new(child.stderr.take().unwrap()).lines();
+    let first = lines.next().unwrap().unwrap();
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        first.starts_with("sonine: 1.0e10 collisions: about") && first.ends_with("min here"),
+        "{first}"
+    );
+    let quick = sonine(&[
+        "dsmc",
+        "--dim",
+        "3",
+        "--state",
+        "hcs",
+        "--alpha",
+        "0.5",
+        "--particles",
+        "1000",
+        "--collisions-per-particle",
+        "40",
+    ]);
+    assert!(!String::from_utf8_lossy(&quick.stderr).contains("min here"));
+}

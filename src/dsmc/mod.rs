@@ -179,6 +179,28 @@ impl DsmcSetup {
         Ok(d as usize)
     }
 
+    /// The collisions this run makes: `(relaxation + measured) N / 2` per replica (one
+    /// collision per particle is `N / 2` collisions), with the relaxation actually run.
+    pub fn collisions(&self) -> f64 {
+        let per_particle = (self.effective_relaxation() + self.collisions_per_particle) as f64;
+        self.replicas as f64 * per_particle * self.particles as f64 / 2.0
+    }
+
+    /// About how long this run takes on this machine's threads, for a warning before a long
+    /// run: 150 ns per collision cooling, and 20 ns more per white-noise kick of a sweep heated
+    /// (the costs measured at d = 3: 115-238 ns cooling, 433-507 ns heated at alpha = 0.5,
+    /// whose sweeps have 13 kicks), the replicas spread over the threads. An estimate, not a
+    /// bound: a loaded machine is slower.
+    pub fn estimated_seconds(&self) -> f64 {
+        let nanoseconds = match self.state {
+            State::Cooling => 150.0,
+            State::Heated => 150.0 + 20.0 * kicks_per_sweep(&self.alpha) as f64,
+        };
+        let threads = self.replicas.min(rayon::current_num_threads()).max(1) as f64;
+        let rounds = (self.replicas as f64 / threads).ceil();
+        self.collisions() / self.replicas as f64 * rounds * nanoseconds * 1e-9
+    }
+
     /// The size of this run (the counts and the seed).
     pub fn size(&self) -> DsmcSize {
         DsmcSize {
