@@ -358,41 +358,29 @@ mod tests {
         let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
         std::fs::write(&a, "old a").unwrap();
         std::fs::write(&b, "old b").unwrap();
-        let mut set = OutputSet::default();
-        set.write(&a, |f| {
-            f.write_all(b"new a").unwrap();
-            Ok(())
-        })
-        .unwrap();
+        // a set of the given files, each written "new" with its name
+        let staged = |paths: &[&PathBuf]| {
+            let mut set = OutputSet::default();
+            for path in paths {
+                let name = path.file_stem().unwrap().to_string_lossy().into_owned();
+                set.write(path, |f| {
+                    f.write_all(format!("new {name}").as_bytes()).unwrap();
+                    Ok(())
+                })
+                .unwrap();
+            }
+            set
+        };
+        let set = staged(&[&a]);
         assert_eq!(std::fs::read_to_string(&a).unwrap(), "old a");
         drop(set);
         assert_eq!(names(&dir), ["a.csv", "b.csv"]);
         assert_eq!(std::fs::read_to_string(&a).unwrap(), "old a");
-        let mut set = OutputSet::default();
-        set.write(&a, |f| {
-            f.write_all(b"new a").unwrap();
-            Ok(())
-        })
-        .unwrap();
-        set.write(&b, |f| {
-            f.write_all(b"new b").unwrap();
-            Ok(())
-        })
-        .unwrap();
+        let set = staged(&[&a, &b]);
         remove_temporaries();
         assert_eq!(names(&dir), ["a.csv", "b.csv"], "the signal's cleanup");
         drop(set);
-        let mut set = OutputSet::default();
-        set.write(&a, |f| {
-            f.write_all(b"new a").unwrap();
-            Ok(())
-        })
-        .unwrap();
-        set.write(&b, |f| {
-            f.write_all(b"new b").unwrap();
-            Ok(())
-        })
-        .unwrap();
+        let set = staged(&[&a, &b]);
         assert_eq!(set.commit().unwrap(), [a.clone(), b.clone()]);
         assert_eq!(std::fs::read_to_string(&a).unwrap(), "new a");
         assert_eq!(std::fs::read_to_string(&b).unwrap(), "new b");
