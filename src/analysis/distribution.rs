@@ -185,7 +185,12 @@ impl Profile {
                 .iter()
                 .zip(&profile.f)
                 .zip(&errors)
-                .find(|((_, f), e)| !(**e <= RESOLVED_FRACTION * f.abs()))
+                .find(|((_, f), e)| {
+                    // a NaN is not resolved either
+                    let resolved =
+                        e.is_finite() && f.is_finite() && **e <= RESOLVED_FRACTION * f.abs();
+                    !resolved
+                })
                 .map(|((c, _), _)| *c);
             profile.f_error = Some(errors);
         }
