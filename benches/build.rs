@@ -1,7 +1,7 @@
 //! How the builders of the collision moments (exact, quadrature, Monte Carlo), the solves and
 //! a full `sonine table` cost, against the order N (d = 3); and the tail-adapted basis.
 //!
-//! `cargo bench --bench build`; the README's table quotes these numbers.
+//! `cargo bench -p sonine-benches --bench build`; the README's table quotes these numbers.
 
 // `criterion_main!` writes an undocumented `main`
 #![allow(missing_docs)]
