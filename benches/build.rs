@@ -84,49 +84,44 @@ fn numerical_builds(c: &mut Criterion) {
     group.finish();
 }
 
+/// CPU time per collision of one thread: every run in a rayon pool of one thread, so that the
+/// throughput (collisions per second) is that of one core; cooling at alpha = 0.8 and heated
+/// at alpha = 0.5, d = 2 and 3, 10^5 particles (in the cache) and 10^6 (beyond it).
 fn dsmc(c: &mut Criterion) {
     let mut group = c.benchmark_group("dsmc");
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(10));
-    // 10^4 particles x 40 collisions per particle (two blocks, the least that has an error
-    // bar) plus 1 of relaxation: 41 sweeps of 5000 collisions
-    let setup = sonine::dsmc::DsmcSetup {
-        dim: Dimension::integer(3).unwrap(),
-        state: State::Cooling,
-        alpha: Restitution::parse("0.8").unwrap(),
-        particles: 10_000,
-        collisions_per_particle: 40,
-        relaxation: 1,
-        replicas: 1,
-        seed: 1,
-    };
-    group.throughput(criterion::Throughput::Elements(41 * 5000));
-    group.bench_function("d3_one_core_205k_collisions", |b| {
-        b.iter(|| setup.run().unwrap())
-    });
-    // the heated state pays for 1 + 16 eps white-noise kicks (N d normals each) per sweep,
-    // and relaxes 20 / eps = 27 collisions per particle at alpha = 0.5: 67 sweeps
-    let heated = sonine::dsmc::DsmcSetup {
-        state: State::Heated,
-        alpha: Restitution::parse("0.5").unwrap(),
-        ..setup.clone()
-    };
-    assert_eq!(heated.effective_relaxation(), 27);
-    group.throughput(criterion::Throughput::Elements(67 * 5000));
-    group.bench_function("d3_heated_alpha_0.5_one_core_335k_collisions", |b| {
-        b.iter(|| heated.run().unwrap())
-    });
-    // beyond the last-level cache (32 MB of records): 10^6 particles x 40 collisions per
-    // particle plus 1 of relaxation, 41 sweeps of 5 x 10^5 collisions
-    let large = sonine::dsmc::DsmcSetup {
-        particles: 1_000_000,
-        ..setup
-    };
-    group.throughput(criterion::Throughput::Elements(41 * 500_000));
-    group.bench_function("d3_one_core_1e6_particles_20.5M_collisions", |b| {
-        b.iter(|| large.run().unwrap())
-    });
+    let one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    for d in [2, 3] {
+        for (state, alpha, sizes) in [
+            (State::Cooling, "0.8", &[100_000, 1_000_000][..]),
+            (State::Heated, "0.5", &[100_000][..]),
+        ] {
+            for &particles in sizes {
+                // 2 replicas (the fewest with an error bar) x 4 measured collisions per
+                // particle after the relaxation (1, or 27 heated: 20 / eps)
+                let setup = sonine::dsmc::DsmcSetup {
+                    dim: Dimension::integer(d).unwrap(),
+                    state,
+                    alpha: Restitution::parse(alpha).unwrap(),
+                    particles,
+                    collisions_per_particle: 4,
+                    relaxation: 1,
+                    replicas: 2,
+                    seed: 1,
+                };
+                group.throughput(criterion::Throughput::Elements(setup.collisions() as u64));
+                let name = format!("d{d}_{}_alpha{alpha}_{particles}_particles", state.name());
+                group.bench_function(name, |b| {
+                    b.iter(|| one_thread.install(|| setup.run().unwrap()))
+                });
+            }
+        }
+    }
     group.finish();
 }
 

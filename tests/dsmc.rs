@@ -12,10 +12,10 @@ fn run(d: u32, state: State, alpha: &str, seed: u64) -> DsmcResult {
         dim: Dimension::integer(d).unwrap(),
         state,
         alpha: Restitution::parse(alpha).unwrap(),
-        particles: 10_000,
+        particles: 2_500,
         collisions_per_particle: 200,
         relaxation: 20,
-        replicas: 2,
+        replicas: 16,
         seed,
     }
     .run()
@@ -177,10 +177,10 @@ fn small_comparison() {
     use sonine::analysis::compare::Comparison;
     use sonine::dsmc::DsmcSize;
     let size = DsmcSize {
-        particles: 4000,
+        particles: 500,
         collisions_per_particle: 100,
         relaxation: 10,
-        replicas: 2,
+        replicas: 16,
         seed: 2,
     };
     let alphas = Restitution::parse_list("0.5,0.9").unwrap();
@@ -266,7 +266,7 @@ fn a_run_knows_its_size_and_about_its_time() {
         "{}",
         large.estimated_seconds()
     );
-    // heated: the kicks cost more per collision
+    // heated: the noise brought up to the present at every read costs more per collision
     let heated =
         DsmcSize::new(100_000, 100_000, 50, 2, 1)
             .unwrap()

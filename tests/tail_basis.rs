@@ -92,10 +92,10 @@ fn agrees_with_the_converged_sonine_series() {
 fn matches_dsmc_where_the_sonine_series_fails() {
     let (d, a) = (3, alpha("0.1"));
     let size = DsmcSize {
-        particles: 40_000,
+        particles: 5_000,
         collisions_per_particle: 300,
         relaxation: 50,
-        replicas: 2,
+        replicas: 16,
         seed: 7,
     };
     let dsmc = size.setup(&dim(d), State::Cooling, &a).run().unwrap();

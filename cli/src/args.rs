@@ -31,19 +31,19 @@ impl ProblemArgs {
 /// command (`dsmc` is a quick run, `compare` a longer one).
 #[derive(clap::Args)]
 pub(crate) struct DsmcSizeArgs {
-    /// DSMC particles per replica, 16..=50000000 [default: 10000 for dsmc, 20000 for compare].
+    /// DSMC particles per replica, 16..=50000000 [default: 5000 for dsmc, 10000 for compare].
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub(crate) particles: Option<String>,
-    /// DSMC collisions per particle measured after the relaxation, per replica, at most
-    /// 10000000 and at least two blocks of 20 over all replicas [default: 200 for dsmc, 1000
-    /// for compare].
+    /// DSMC collisions per particle measured after the relaxation, per replica, 1..=10000000
+    /// (one snapshot each) [default: 200 for dsmc, 250 for compare].
     #[arg(long, value_name = "C", allow_hyphen_values = true)]
     pub(crate) collisions_per_particle: Option<String>,
-    /// DSMC independent replicas, run in parallel, 1..=64.
+    /// DSMC independent replicas, run in parallel on every core, 2..=64; the error bars are
+    /// the standard errors of their means.
     #[arg(
         long,
         value_name = "R",
-        default_value = "2",
+        default_value = "16",
         allow_hyphen_values = true
     )]
     pub(crate) replicas: String,

@@ -41,7 +41,7 @@ pub(crate) fn run(
         order,
     }: CompareArgs,
 ) -> sonine::Result<ExitCode> {
-    let size = size.size("20000", "1000", "50")?;
+    let size = size.size("10000", "250", "50")?;
     let (dim, state) = problem.parse()?;
     let alphas = Restitution::parse_list(&alpha)?;
     if let Some(tail) = basis.tail(&dim, state, &order)? {

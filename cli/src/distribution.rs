@@ -31,7 +31,7 @@ pub(crate) struct DistributionArgs {
     #[command(flatten)]
     pub(crate) basis: BasisArgs,
     /// Also draw f/phi on a log scale into FILE.svg, with the speed histogram of a DSMC run
-    /// (2 replicas x 20 000 particles x 200 collisions per particle) on it.
+    /// (16 replicas x 2 500 particles x 200 collisions per particle) on it.
     #[arg(long, value_name = "FILE.svg")]
     pub(crate) plot: Option<PathBuf>,
 }

@@ -39,7 +39,7 @@ pub(crate) fn run(
 ) -> sonine::Result<ExitCode> {
     let (dim, state) = problem.parse()?;
     let setup =
-        size.size("10000", "200", &relaxation)?
+        size.size("5000", "200", &relaxation)?
             .setup(&dim, state, &Restitution::parse(&alpha)?);
     setup.check()?;
     let estimate = setup.estimated_seconds();

@@ -327,10 +327,10 @@ def dsmc(
     dim: int = 3,
     state: str = "hcs",
     alpha: Number = 0.5,
-    particles: int = 10_000,
+    particles: int = 5_000,
     collisions_per_particle: int = 200,
     relaxation: int = 50,
-    replicas: int = 2,
+    replicas: int = 16,
     seed: int = 1,
 ) -> DsmcResult:
     """Direct Simulation Monte Carlo of the same homogeneous equation (the ``dsmc`` command;

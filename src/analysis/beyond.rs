@@ -137,14 +137,14 @@ impl Beyond {
     }
 }
 
-/// The DSMC size of `tables/beyond_*.csv`: 2 replicas × 200 000 particles × 300 collisions per
-/// particle after 50 of relaxation (1.4e8 collisions per alpha).
+/// The DSMC size of `tables/beyond_*.csv`: 16 replicas × 20 000 particles × 250 collisions per
+/// particle after 50 of relaxation (4.8e7 collisions per alpha).
 pub fn table_size() -> DsmcSize {
     DsmcSize {
-        particles: 200_000,
-        collisions_per_particle: 300,
+        particles: 20_000,
+        collisions_per_particle: 250,
         relaxation: 50,
-        replicas: 2,
+        replicas: 16,
         seed: 1,
     }
 }

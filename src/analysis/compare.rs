@@ -57,14 +57,15 @@ pub fn table_alphas() -> Vec<Restitution> {
     Restitution::parse_list("0.1,0.3,0.5,0.7,0.9").expect("the list is valid")
 }
 
-/// The DSMC size of `tables/compare_*.csv`: 2 replicas × 20 000 particles × 1000 collisions
-/// per particle (4e7 collisions per alpha).
+/// The DSMC size of `tables/compare_*.csv` (the `compare` command's default): 16 replicas ×
+/// 10 000 particles × 250 collisions per particle after 50 of relaxation (2.4e7 collisions per
+/// alpha).
 pub fn table_size() -> DsmcSize {
     DsmcSize {
-        particles: 20_000,
-        collisions_per_particle: 1000,
+        particles: 10_000,
+        collisions_per_particle: 250,
         relaxation: 50,
-        replicas: 2,
+        replicas: 16,
         seed: 1,
     }
 }

@@ -256,10 +256,10 @@ impl Profile {
 /// particles × 200 collisions per particle after 50 of relaxation, seed 1.
 pub fn histogram_run(dim: &Dimension, state: State, alpha: &Restitution) -> Result<DsmcResult> {
     crate::dsmc::DsmcSize {
-        particles: 20_000,
+        particles: 2_500,
         collisions_per_particle: 200,
         relaxation: 50,
-        replicas: 2,
+        replicas: 16,
         seed: 1,
     }
     .setup(dim, state, alpha)

@@ -1,6 +1,6 @@
 //! The particles of one replica and what happens to them: the collision by majorant thinning
-//! (`eq:collr`), the cooling state's rescaling, the heated state's white-noise kicks
-//! (`eq:fp`), and the snapshot of the Sonine coefficients `a_2, a_3, a_4`.
+//! (`eq:collr`), the cooling state's rescaling, the heated state's white noise (`eq:fp`),
+//! realized exactly and lazily, and the snapshot of the Sonine coefficients `a_2, a_3, a_4`.
 
 use super::{HISTOGRAM_BINS, HISTOGRAM_MAX};
 use crate::error::Result;
@@ -49,16 +49,45 @@ pub(super) struct Gas<const D: usize> {
     pub(super) alpha: f64,
     /// `>= max_i |v_i|`: the bound of the speed-proportional draw.
     pub(super) max_speed: f64,
-    /// `sum_i |v_i|`, kept up to date by the collisions (it sets the trial rate).
-    pub(super) speed_sum: f64,
+    /// The time one proposal of the thinning advances, `1 / (beta_1 (N - 1) max_speed)`.
+    dt_proposal: f64,
     /// `beta_1 = ∫ (ĝ.s)_+ ds` (`eq:beta`).
     pub(super) beta_1: f64,
     pub(super) time: f64,
-    /// `sum_i v_i^2`, kept up to date by the collisions.
+    /// `sum_i v_i^2` of the velocities as realized, kept up to date by the collisions.
     pub(super) energy: f64,
     /// Calls of [`Gas::rescale`] so far.
     pub(super) rescales: usize,
+    /// The heated state's white noise (`None` cooling).
+    pub(super) noise: Option<Noise>,
 }
+
+/// The white noise of the heated state, realized lazily and exactly: each particle's velocity
+/// is brought up to the present, `v += sqrt(t - t_i) Z` (`Z` standard normal per component,
+/// `xi_0^2 = 1`), whenever it is read — as a candidate of the thinning, at a collision, at a
+/// snapshot — and `t_i` is the time it was last brought up. Between two reads a particle's
+/// velocity is a Brownian motion, so one Gaussian of the elapsed variance is its law exactly:
+/// there is no time step. The thinning needs a bound on the speeds of the particles not yet
+/// brought up; after each full realization (every sweep) the bound is the largest speed plus
+/// [`NOISE_MARGIN`] standard deviations of the noise a sweep accumulates. A particle found
+/// above it when brought up is a violation (the thinning was not exact for it for a moment):
+/// counted, and the bound raised.
+pub(super) struct Noise {
+    /// `t_i`, per particle.
+    clock: Vec<f64>,
+    /// `sum_i t_i`.
+    clock_sum: f64,
+    /// The duration of the last sweep (the margin's variance).
+    last_sweep: f64,
+    /// Particles found above the bound so far.
+    pub(super) violations: u64,
+}
+
+/// The margin above the largest speed after a full realization, in standard deviations of
+/// one component's noise over a sweep (`1.25` times the last sweep's duration): a particle at
+/// the largest speed `s` crosses it with probability about `Φ(-5) = 3e-7` per sweep (its
+/// speed moves by the noise's component along `v`, plus `(d - 1) σ^2 / 2s`).
+const NOISE_MARGIN: f64 = 5.0;
 
 /// One particle: its velocity and speed side by side, so that a collision partner's speed (the
 /// majorant's weight, read for every candidate) and velocity come in one cache line (32 bytes
@@ -73,6 +102,8 @@ pub(super) struct Particle<const D: usize> {
 
 /// `2^-32`: a 32-bit word as a uniform number in `[0, 1)`.
 const UNIT_32: f64 = 1.0 / 4_294_967_296.0;
+/// `2^-31`: a signed 32-bit word as a uniform number in `[-1, 1)`.
+const UNIT_31: f64 = 1.0 / 2_147_483_648.0;
 
 /// A standard normal draw, `rand_distr`'s ziggurat called as `Distribution::sample`, inlined:
 /// called through `Rng::sample` (which wraps it) it was not inlined into the white-noise
@@ -87,8 +118,15 @@ pub(super) fn dot<const D: usize>(x: &[f64; D], y: &[f64; D]) -> f64 {
 }
 
 impl<const D: usize> Gas<D> {
-    /// `N` particles from a Maxwellian, centred, at `<v^2> = d/2`.
-    pub(super) fn maxwellian<R: Rng>(n: usize, alpha: f64, beta_1: f64, rng: &mut R) -> Self {
+    /// `N` particles from a Maxwellian, centred, at `<v^2> = d/2`, with the heated state's
+    /// white noise if `heated`.
+    pub(super) fn maxwellian<R: Rng>(
+        n: usize,
+        alpha: f64,
+        beta_1: f64,
+        heated: bool,
+        rng: &mut R,
+    ) -> Self {
         let mut gas = Gas {
             particles: (0..n)
                 .map(|_| Particle {
@@ -98,11 +136,17 @@ impl<const D: usize> Gas<D> {
                 .collect(),
             alpha,
             max_speed: 0.0,
-            speed_sum: 0.0,
+            dt_proposal: 0.0,
             beta_1,
             time: 0.0,
             energy: 0.0,
             rescales: 0,
+            noise: heated.then(|| Noise {
+                clock: vec![0.0; n],
+                clock_sum: 0.0,
+                last_sweep: 0.0,
+                violations: 0,
+            }),
         };
         gas.recenter(Some(D as f64 / 2.0));
         gas
@@ -114,6 +158,70 @@ impl<const D: usize> Gas<D> {
 
     pub(super) fn mean_square(&self) -> f64 {
         self.energy / self.n() as f64
+    }
+
+    /// Set the bound of the speeds to `max`, and the time a proposal advances with it.
+    fn set_bound(&mut self, max: f64) {
+        self.max_speed = max;
+        self.dt_proposal = 1.0 / (self.beta_1 * (self.n() as f64 - 1.0) * max);
+    }
+
+    /// Heated: bring particle `i` up to the present (its noise since `t_i`), keeping the
+    /// energy and the bound; a speed found above the bound counts as a violation.
+    #[inline(always)]
+    fn realize<R: Rng>(&mut self, i: usize, rng: &mut R) {
+        let Some(noise) = self.noise.as_mut() else {
+            return;
+        };
+        let elapsed = self.time - noise.clock[i];
+        noise.clock[i] = self.time;
+        noise.clock_sum += elapsed;
+        let sd = elapsed.sqrt();
+        let p = &mut self.particles[i];
+        let old = p.speed * p.speed;
+        for x in p.v.iter_mut() {
+            *x += sd * normal(rng);
+        }
+        let s2 = dot(&p.v, &p.v);
+        p.speed = s2.sqrt();
+        self.energy += s2 - old;
+        if p.speed > self.max_speed {
+            noise.violations += 1;
+            let speed = p.speed;
+            self.set_bound(speed);
+        }
+    }
+
+    /// `sum_i v_i^2` expected at the present: the realized energy and, heated, the noise not
+    /// yet realized, `d sum_i (t - t_i)`.
+    fn present_energy(&self) -> f64 {
+        match &self.noise {
+            None => self.energy,
+            Some(noise) => {
+                self.energy + D as f64 * (self.n() as f64 * self.time - noise.clock_sum)
+            }
+        }
+    }
+
+    /// Heated: bring every particle up to the present, remove the total momentum (the
+    /// collisions and the noise depend on relative velocities and velocity differences only,
+    /// so a Galilean shift changes nothing of the dynamics), and set the bound of the next
+    /// sweep, of duration about `sweep`, with its margin for the noise.
+    pub(super) fn realize_all<R: Rng>(&mut self, rng: &mut R, sweep: f64) {
+        let time = self.time;
+        let Some(noise) = self.noise.as_mut() else {
+            return;
+        };
+        for (p, t) in self.particles.iter_mut().zip(noise.clock.iter_mut()) {
+            let sd = (time - *t).sqrt();
+            for x in p.v.iter_mut() {
+                *x += sd * normal(rng);
+            }
+            *t = time;
+        }
+        noise.clock_sum = time * self.particles.len() as f64;
+        noise.last_sweep = sweep;
+        self.recenter(None);
     }
 
     /// Remove the mean velocity and, with `target`, rescale to `<v^2> = target`; recompute the
@@ -131,7 +239,7 @@ impl<const D: usize> Gas<D> {
         mean.iter_mut().for_each(|m| *m /= nf);
         let centred = sum2 - nf * dot(&mean, &mean);
         let factor = target.map_or(1.0, |t| (t * nf / centred).sqrt());
-        let (mut energy, mut max, mut sum) = (0.0f64, 0.0f64, 0.0f64);
+        let (mut energy, mut max) = (0.0f64, 0.0f64);
         for p in self.particles.iter_mut() {
             for (x, m) in p.v.iter_mut().zip(&mean) {
                 *x = (*x - m) * factor;
@@ -140,14 +248,15 @@ impl<const D: usize> Gas<D> {
             energy += s2;
             p.speed = s2.sqrt();
             max = max.max(p.speed);
-            sum += p.speed;
         }
         self.energy = energy;
-        self.max_speed = max;
-        self.speed_sum = sum;
+        let margin = self.noise.as_ref().map_or(0.0, |noise| {
+            NOISE_MARGIN * (1.25 * noise.last_sweep).sqrt()
+        });
+        self.set_bound(max + margin);
     }
 
-    /// Rescale to `<v^2> = target`. The velocities, speeds and their bound and sum scale by
+    /// Rescale to `<v^2> = target`. The velocities, speeds and their bound scale by
     /// one factor (one vectorizable pass, no square roots); every [`RECENTER_EVERY`]-th call
     /// is a full [`Gas::recenter`] instead, which keeps the mean velocity — left by rounding,
     /// and amplified by each rescaling — at rounding level, and the running sums exact.
@@ -157,7 +266,7 @@ impl<const D: usize> Gas<D> {
             return self.recenter(Some(target));
         }
         let factor = (target * self.n() as f64 / self.energy).sqrt();
-        let (mut energy, mut max, mut sum) = (0.0f64, 0.0f64, 0.0f64);
+        let (mut energy, mut max) = (0.0f64, 0.0f64);
         for p in self.particles.iter_mut() {
             for x in p.v.iter_mut() {
                 *x *= factor;
@@ -165,31 +274,15 @@ impl<const D: usize> Gas<D> {
             }
             p.speed *= factor;
             max = max.max(p.speed);
-            sum += p.speed;
         }
         self.energy = energy;
-        self.max_speed = max;
-        self.speed_sum = sum;
-    }
-
-    /// Heated state: a white-noise kick of variance `xi_0^2 dt = dt` per component to every
-    /// velocity (`eq:fp`), then the total momentum removed. Kept out of the sweep (inlined
-    /// there, the heated run was measured 3 to 20 % slower), and apart from
-    /// [`Gas::recenter`] (fusing the kicks with its first pass was 15 % slower).
-    #[inline(never)]
-    pub(super) fn kick<R: Rng>(&mut self, rng: &mut R, dt: f64) {
-        let sd = dt.sqrt();
-        for p in self.particles.iter_mut() {
-            for x in p.v.iter_mut() {
-                *x += sd * normal(rng);
-            }
-        }
-        self.recenter(None);
+        self.set_bound(max);
     }
 
     /// One snapshot: the Sonine coefficients `a_2, a_3, a_4` of the velocities scaled to
-    /// `<c^2> = d/2` (from the moments `<c^2j>`, `j <= 4`), `<v^2>`, and the speeds `c` added
-    /// to `histogram`.
+    /// `<c^2> = d/2` (from the moments `<c^2j>`, `j <= 4`, corrected for the finite gas),
+    /// `<v^2>`, and the speeds `c` added to `histogram`. Heated, the velocities must have been
+    /// brought up to the present ([`Gas::realize_all`]).
     pub(super) fn snapshot(
         &self,
         sonine: &SonineMoments,
@@ -211,9 +304,14 @@ impl<const D: usize> Gas<D> {
                 histogram[bin] += 1.0;
             }
         }
+        // the finite gas's moments, corrected to the infinite one's (see the module of `dsmc`):
+        // times (M/2)_j / (M/2)^j, M = (N - 1) d
+        let half_m = (self.n() - 1) as f64 * D as f64 / 2.0;
         let mut moments = [1.0; 5];
+        let mut shell = 1.0;
         for j in 1..5 {
-            moments[j] = sums[j - 1] / self.n() as f64 * scale.powi(j as i32);
+            shell *= (half_m + (j - 1) as f64) / half_m;
+            moments[j] = sums[j - 1] / self.n() as f64 * scale.powi(j as i32) * shell;
         }
         (sonine.coefficients(&moments), v2)
     }
@@ -226,45 +324,42 @@ impl<const D: usize> Gas<D> {
     }
 
     /// One accepted collision, by majorant thinning with the exact bound
-    /// `|g_ab| <= |v_a| + |v_b|`:
+    /// `|g_ab| <= |v_a| + |v_b| <= 2 B`, `B >= max_i |v_i|`:
     ///
-    /// 1. a trial pair `{a, b}` is drawn with probability `(|v_a| + |v_b|) / ((N - 1) sum_i |v_i|)`
-    ///    — `a` with probability `|v_a| / sum_i |v_i|` (uniform `a`, kept with probability
-    ///    `|v_a| / max|v|`), `b` uniform among the others;
-    /// 2. it collides with probability `|g| / (|v_a| + |v_b|)`; every trial advances the time by
-    ///    `N / (beta_1 (N - 1) sum_i |v_i|)`, so that pair `{a, b}` collides at rate
-    ///    `beta_1 |g| / N = (1/N) ∫ (g.s)_+ ds` (`eq:boltz`);
-    /// 3. the direction is drawn from its law given the collision, density `∝ (ĝ.s)_+`:
-    ///    `x = ĝ.s` has `x^2 ~ Beta(1, (d-1)/2)`, i.e. `x^2 = 1 - U^(2/(d-1))` (`U` in 3D), and
-    ///    the part of `s` normal to `ĝ` is uniform on that sphere (a Gaussian vector with `ĝ`
-    ///    projected out; in 2D one of the two normals at random).
+    /// 1. a proposal is a uniform particle `a`, kept with probability `|v_a| / B`; every
+    ///    proposal advances the time by `1 / (beta_1 (N - 1) B)`;
+    /// 2. a kept `a` gets a partner `b` uniform among the others, and the pair collides with
+    ///    probability `|g| / (|v_a| + |v_b|)`: pair `{a, b}` (drawn as `(a, b)` or `(b, a)`)
+    ///    collides at rate `beta_1 |g| / N = (1/N) ∫ (g.s)_+ ds` (`eq:boltz`);
+    /// 3. the direction is drawn from its law given the collision, density `∝ (ĝ.s)_+`: in 3D
+    ///    through the isotropic scattering of hard spheres (below); otherwise `x = ĝ.s` has
+    ///    `x^2 ~ Beta(1, (d-1)/2)`, i.e. `x^2 = 1 - U^(2/(d-1))`, and the part of `s` normal to
+    ///    `ĝ` is uniform on that sphere (a Gaussian vector with `ĝ` projected out; in 2D one of
+    ///    the two normals at random).
+    ///
+    /// Heated, every particle read is first brought up to the present ([`Noise`]).
     ///
     /// Against the single bound `2 max|v|` with `s` drawn uniformly and kept with
     /// probability `|ĝ.s|` this needs 1.4 pair trials per collision instead of 9 (d = 3), and
-    /// 3 speed-proportional candidates per trial.
+    /// 3 proposals per trial.
     ///
     /// The velocities change by `eq:collr`. Returns the energy removed, in units of `v_0^3`.
     pub(super) fn collide<R: Rng>(&mut self, rng: &mut R) -> f64 {
-        let nf = self.n() as f64;
         let n = self.n() as u64;
-        let dt_trial = nf / (self.beta_1 * (nf - 1.0) * self.speed_sum);
-        let bound = self.max_speed * UNIT_32;
-        let mut trials = 0u64;
         let (a, b, g, g2) = loop {
-            // a with probability |v_a| / sum |v|: index and acceptance from one 64-bit draw
-            let a = loop {
-                let r: u64 = rng.random();
-                let a = (((r >> 32) * n) >> 32) as usize;
-                if (r & 0xffff_ffff) as f64 * bound < self.particles[a].speed {
-                    break a;
-                }
-            };
-            trials += 1;
+            let r: u64 = rng.random();
+            let a = (((r >> 32) * n) >> 32) as usize;
+            self.time += self.dt_proposal;
+            self.realize(a, rng);
+            if (r & 0xffff_ffff) as f64 * UNIT_32 * self.max_speed >= self.particles[a].speed {
+                continue;
+            }
             let r: u64 = rng.random();
             let mut b = (((r >> 32) * (n - 1)) >> 32) as usize;
             if b >= a {
                 b += 1;
             }
+            self.realize(b, rng);
             let (pa, pb) = (&self.particles[a], &self.particles[b]);
             let g: [f64; D] = std::array::from_fn(|k| pa.v[k] - pb.v[k]);
             let g2 = dot(&g, &g);
@@ -273,41 +368,65 @@ impl<const D: usize> Gas<D> {
                 break (a, b, g, g2);
             }
         };
-        self.time += trials as f64 * dt_trial;
-        // s = x ĝ + sqrt(1 - x^2) t⊥/|t⊥|, t a Gaussian vector (in 2D: g turned by ±90°) and
-        // t⊥ = t - (t.ĝ) ĝ its part normal to ĝ; then
-        // (g.s) s = x^2 g + sqrt(x^2 (1 - x^2) / n) (g^2 t - (t.g) g), n = g^2 t^2 - (t.g)^2:
-        // one square root and one division, no normalization of g
-        let u: f64 = rng.random();
-        let x2 = match D {
-            1 => 1.0,
-            2 => 1.0 - u * u,
-            3 => u,
-            _ => 1.0 - u.powf(2.0 / (D as f64 - 1.0)),
-        };
-        let t: [f64; D] = match D {
-            1 => [0.0; D],
-            // in 2D the normal part is ±g rotated by 90 degrees (t.g = 0, no cancellation)
-            2 => {
-                let sign = if rng.random::<bool>() { 1.0 } else { -1.0 };
-                std::array::from_fn(|k| if k == 0 { -sign * g[1] } else { sign * g[0] })
-            }
-            // through `Rng::sample`, a call: inlined ([`normal`]), the collision was measured
-            // 5 % slower (criterion `dsmc/d3_one_core_205k_collisions`, 25.5 against 24.0 ms)
-            _ => std::array::from_fn(|_| rng.sample(StandardNormal)),
-        };
-        let tg = dot(&t, &g);
-        let normal = g2 * dot(&t, &t) - tg * tg;
-        let c = if normal > 0.0 {
-            (x2 * (1.0 - x2) / normal).sqrt()
-        } else {
-            0.0
-        };
-        // v_a -= (1 + alpha)/2 (g.s) s, v_b += the same (eq:collr)
         let half = 0.5 * (1.0 + self.alpha);
-        let delta: [f64; D] =
-            std::array::from_fn(|k| half * (x2 * g[k] + c * (g2 * t[k] - tg * g[k])));
-        let (old_a, old_b) = (self.particles[a].speed, self.particles[b].speed);
+        // Δv_a = -(1 + alpha)/2 (g.s) s and the energy removed, (1 - alpha^2)/2 (g.s)^2
+        let (delta, removed): ([f64; D], f64) = if D == 3 {
+            // hard spheres scatter isotropically in 3D: the elastic outgoing relative velocity
+            // g' = g - 2 (g.s) s is |g| n with n uniform on the sphere when s has density
+            // ∝ (ĝ.s)_+ (dΩ_n = 4 (ĝ.s) dΩ_s), so (g.s) s = (g - |g| n) / 2 and
+            // (g.s)^2 = (g^2 - |g| g.n) / 2; n by Marsaglia's method: (u, w) uniform in the
+            // unit disc, n = (2u sqrt(1 - r^2), 2w sqrt(1 - r^2), 1 - 2r^2), r^2 = u^2 + w^2
+            // (two 32-bit uniforms from one draw, 4/π draws on average)
+            let (u, w, r2) = loop {
+                let r: u64 = rng.random();
+                let u = (r as u32 as i32) as f64 * UNIT_31;
+                let w = ((r >> 32) as u32 as i32) as f64 * UNIT_31;
+                let r2 = u * u + w * w;
+                if r2 < 1.0 {
+                    break (u, w, r2);
+                }
+            };
+            let root = 2.0 * (1.0 - r2).sqrt();
+            let n = [u * root, w * root, 1.0 - 2.0 * r2];
+            let modulus = g2.sqrt();
+            let gn = dot(&g, &std::array::from_fn(|k| n[k % 3]));
+            (
+                std::array::from_fn(|k| 0.5 * half * (g[k] - modulus * n[k % 3])),
+                0.25 * (1.0 - self.alpha * self.alpha) * (g2 - modulus * gn),
+            )
+        } else {
+            // s = x ĝ + sqrt(1 - x^2) t⊥/|t⊥|, t a Gaussian vector (in 2D: g turned by ±90°)
+            // and t⊥ = t - (t.ĝ) ĝ its part normal to ĝ; then
+            // (g.s) s = x^2 g + sqrt(x^2 (1 - x^2) / n) (g^2 t - (t.g) g),
+            // n = g^2 t^2 - (t.g)^2: one square root and one division, no normalization of g
+            let u: f64 = rng.random();
+            let x2 = match D {
+                1 => 1.0,
+                2 => 1.0 - u * u,
+                _ => 1.0 - u.powf(2.0 / (D as f64 - 1.0)),
+            };
+            let t: [f64; D] = match D {
+                1 => [0.0; D],
+                // in 2D the normal part is ±g rotated by 90 degrees (t.g = 0, no cancellation)
+                2 => {
+                    let sign = if rng.random::<bool>() { 1.0 } else { -1.0 };
+                    std::array::from_fn(|k| if k == 0 { -sign * g[1] } else { sign * g[0] })
+                }
+                _ => std::array::from_fn(|_| rng.sample(StandardNormal)),
+            };
+            let tg = dot(&t, &g);
+            let normal = g2 * dot(&t, &t) - tg * tg;
+            let c = if normal > 0.0 {
+                (x2 * (1.0 - x2) / normal).sqrt()
+            } else {
+                0.0
+            };
+            (
+                std::array::from_fn(|k| half * (x2 * g[k] + c * (g2 * t[k] - tg * g[k]))),
+                // (g.s)^2 = g^2 x^2
+                0.5 * (1.0 - self.alpha * self.alpha) * g2 * x2,
+            )
+        };
         let pa = &mut self.particles[a];
         pa.v.iter_mut().zip(&delta).for_each(|(x, dx)| *x -= dx);
         let sa = dot(&pa.v, &pa.v).sqrt();
@@ -316,12 +435,11 @@ impl<const D: usize> Gas<D> {
         pb.v.iter_mut().zip(&delta).for_each(|(x, dx)| *x += dx);
         let sb = dot(&pb.v, &pb.v).sqrt();
         pb.speed = sb;
-        // (g.s)^2 = g^2 x^2
-        let removed = 0.5 * (1.0 - self.alpha * self.alpha) * g2 * x2;
         self.energy -= removed;
-        self.speed_sum += sa + sb - old_a - old_b;
-        self.max_speed = self.max_speed.max(sa).max(sb);
-        let v0_2 = 2.0 * self.energy / (self.n() * D) as f64;
+        if sa.max(sb) > self.max_speed {
+            self.set_bound(sa.max(sb));
+        }
+        let v0_2 = 2.0 * self.present_energy() / (self.n() * D) as f64;
         removed / (v0_2 * v0_2.sqrt())
     }
 }

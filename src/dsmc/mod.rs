@@ -6,30 +6,41 @@
 //! `E_{v2} ∫' (g.s) ds` as in `eq:boltz`. Majorant thinning with the exact bound
 //! `|g_ab| <= |v_a| + |v_b|` (no bias): trial pairs are drawn with probability
 //! `∝ |v_a| + |v_b|`, collide with probability `|g| / (|v_a| + |v_b|)`, and the direction is then
-//! drawn from its law `∝ (ĝ.s)_+` directly; each trial advances the time by
-//! `N / (beta_1 (N - 1) sum_i |v_i|)`, `beta_1 = ∫ (ĝ.s)_+ ds`. An accepted collision is
-//! `eq:collr`. The gas is generic over the dimension (a const parameter, 1 to 16),
-//! so every loop over components is unrolled.
+//! drawn from its law `∝ (ĝ.s)_+` directly (in 3D as the isotropic scattering of hard
+//! spheres); each proposal advances the time by `1 / (beta_1 (N - 1) B)`, `B >= max |v_i|`,
+//! `beta_1 = ∫ (ĝ.s)_+ ds`. An accepted collision is `eq:collr`. The gas is generic over the
+//! dimension (a const parameter, 1 to 16), so every loop over components is unrolled.
 //!
 //! - cooling state: velocities are rescaled to `<v^2> = d/2` every `N/2` collisions (and the
-//!   mean removed every 8 of them) — the scaled distribution is what is
-//!   measured;
-//! - heated state: [`kicks_per_sweep`] times per `N/2` collisions each velocity gets a Gaussian
-//!   kick of variance `xi_0^2 Δt` per component (`eq:fp`), then the total momentum is removed;
-//!   measurements average the values just before and just after the last kick of a sweep
-//!   (the time average of the sawtooth).
+//!   mean removed every 8 of them) — the scaled distribution is what is measured;
+//! - heated state: the white noise (`eq:fp`, `xi_0^2 = 1`) is exact in continuous time, with
+//!   no time step: each particle's velocity is brought up to the present by one Gaussian of
+//!   the variance elapsed since it was last read, whenever it is read (a candidate, a
+//!   collision, a snapshot); the bound `B` carries a margin for the noise not yet realized,
+//!   and a particle found above it is counted in [`DsmcResult::violations`] (the one way the
+//!   thinning can be inexact; none were seen in the runs of the tables). Every `N/2`
+//!   collisions every particle is brought up to the present and the total momentum removed
+//!   (a Galilean shift: the dynamics depends on velocity differences only).
 //!
 //! Measured after a relaxation stretch, on snapshots every `N/2` collisions (one collision per
 //! particle): `a_k = <S_k(c^2)> / N_k` for `k = 2, 3, 4` with `c` scaled to `<c^2> = d/2` (the
 //! definition of the Sonine coefficients: `S_k` expanded in powers, it is a sum of the moments
-//! `<c^{2j}>`, `j <= k`, i.e. of the 4th, 6th and 8th moments and below); the cooling
-//! rate `mu_2 = -(d<v^2>/dt)_coll / v_0^3` from the energy each collision removes, as
-//! `gamma_ratio = mu_2 / (K_d eps / 2)`; the histogram of `c`. Error bars: snapshots are averaged
-//! in blocks of [`BLOCK`] snapshots (long against the correlation time, about one collision per
-//! particle), and the standard error is that of the block means over all blocks of all
-//! replicas. Replicas run in parallel (rayon), each from its own Xoshiro256++ stream of the seed
-//! (`jump`), and are combined in order: the same seed gives the same numbers on any number of
-//! threads.
+//! `<c^{2j}>`, `j <= k`, i.e. of the 4th, 6th and 8th moments and below), each moment
+//! corrected for the finite gas (below); the cooling rate `mu_2 = -(d<v^2>/dt)_coll / v_0^3`
+//! from the energy each collision removes, as `gamma_ratio = mu_2 / (K_d eps / 2)`; the
+//! histogram of `c`.
+//!
+//! The finite gas: `N` velocities with zero total momentum, scaled to their own mean square,
+//! lie on a sphere in `M = (N - 1) d` dimensions, and for a Maxwellian their moments are then
+//! `<c^{2j}> = (d/2)_j (M/2)^j / (M/2)_j` instead of `(d/2)_j` (a_2 = -2/(M + 2), -6.7e-5 at
+//! 10^4 particles in 3D). Each measured moment is multiplied by `(M/2)_j / (M/2)^j`: exact for
+//! a Maxwellian, and leaving `O(a_k / N)`.
+//!
+//! Error bars: each replica's snapshots are averaged, and the standard error is that of the
+//! replica means (`R - 1` degrees of freedom; independent by construction, whatever the
+//! correlation time). Replicas run in parallel on every thread (rayon), each from its own
+//! Xoshiro256++ stream of the seed (`jump`), and are combined in order: the same seed gives
+//! the same numbers on any number of threads.
 
 mod gas;
 mod histogram;
@@ -46,10 +57,10 @@ use lookahead::Lookahead;
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
-pub use size::{DsmcSize, MAX_COLLISIONS_PER_PARTICLE, MAX_PARTICLES, MAX_REPLICAS, MIN_PARTICLES};
-
-/// Snapshots per block of the block average.
-pub const BLOCK: usize = 20;
+pub use size::{
+    DEFAULT_REPLICAS, DsmcSize, MAX_COLLISIONS_PER_PARTICLE, MAX_PARTICLES, MAX_REPLICAS, MIN_PARTICLES,
+    MIN_REPLICAS,
+};
 /// Histogram bins of `c` on `[0, HISTOGRAM_MAX)`.
 pub const HISTOGRAM_BINS: usize = 60;
 /// Collisions per particle, times `1 - alpha^2`, that the heated state relaxes at least
@@ -62,28 +73,13 @@ pub const HEATED_RELAXATION: f64 = 20.0;
 /// 0.67, 2 × 10^5 (6.4 MB) 1.04, 10^5 1.04.
 const PREFETCH_BYTES: usize = 8 << 20;
 
+/// The estimated cost of a cooling collision, nanoseconds ([`DsmcSetup::estimated_seconds`]).
+const COOLING_NS: f64 = 110.0;
+/// The estimated cost of a heated collision, nanoseconds.
+const HEATED_NS: f64 = 450.0;
+
 /// Upper end of the histogram of `c`.
 pub const HISTOGRAM_MAX: f64 = 6.0;
-
-/// White-noise kicks per sweep of `N/2` collisions in the heated state: `1 + 16 eps`, rounded
-/// (17 at alpha = 0, 1 at alpha = 1), so that the temperature changes by about 2% at most
-/// between kicks. Measured at alpha = 0.1, d = 3 (2 replicas × 20 000 particles × 1000
-/// collisions per particle, seed 1 unless stated; the converged Sonine value is 0.062113):
-///
-/// | kicks per sweep | `a_2`                                   | `<v^2>` |
-/// |-----------------|-----------------------------------------|---------|
-/// | 1               | 0.06360 ± 0.00019                       | 1.7085  |
-/// | 4               | 0.06220 ± 0.00020                       | 1.6905  |
-/// | 8               | 0.06209 ± 0.00020, 0.06191 (seeds 2, 3) | 1.6892  |
-/// | 16              | 0.06222, 0.06208, 0.06223 (seeds 1–3)   | 1.6883  |
-/// | 60              | 0.06175 ± 0.00021                       | 1.6889  |
-///
-/// One kick per sweep is biased by 8σ (the temperature sawtooth); from 4 kicks on the
-/// results agree with each other and with the Sonine value within their errors.
-pub fn kicks_per_sweep(alpha: &Restitution) -> usize {
-    let eps = 1.0 - alpha.to_f64().powi(2);
-    (1.0 + 16.0 * eps).round() as usize
-}
 
 /// What to simulate.
 #[derive(Clone, Debug)]
@@ -131,17 +127,21 @@ pub struct DsmcResult {
     pub histogram: Vec<f64>,
     /// Accepted collisions, all replicas.
     pub collisions: u64,
+    /// Heated: particles found above the thinning's bound when brought up to the present,
+    /// in the measured stretch of all replicas (0 cooling).
+    pub violations: u64,
     /// Wall time, seconds.
     pub seconds: f64,
 }
 
-/// Block means of one replica.
-struct ReplicaBlocks {
-    a: Vec<[f64; 3]>,
-    mu2: Vec<f64>,
-    v2: Vec<f64>,
+/// The means of one replica over its snapshots.
+struct ReplicaMeans {
+    a: [f64; 3],
+    mu2: f64,
+    v2: f64,
     histogram: Vec<f64>,
     collisions: u64,
+    violations: u64,
 }
 
 impl DsmcSetup {
@@ -187,14 +187,13 @@ impl DsmcSetup {
     }
 
     /// About how long this run takes on this machine's threads, for a warning before a long
-    /// run: 150 ns per collision cooling, and 20 ns more per white-noise kick of a sweep heated
-    /// (the costs measured at d = 3: 115-238 ns cooling, 433-507 ns heated at alpha = 0.5,
-    /// whose sweeps have 13 kicks), the replicas spread over the threads. An estimate, not a
-    /// bound: a loaded machine is slower.
+    /// run: [`COOLING_NS`] per collision cooling and [`HEATED_NS`] heated (d = 3, 10^5
+    /// particles), the replicas spread over the threads. An estimate, not a bound: a loaded
+    /// machine is slower.
     pub fn estimated_seconds(&self) -> f64 {
         let nanoseconds = match self.state {
-            State::Cooling => 150.0,
-            State::Heated => 150.0 + 20.0 * kicks_per_sweep(&self.alpha) as f64,
+            State::Cooling => COOLING_NS,
+            State::Heated => HEATED_NS,
         };
         let threads = self.replicas.min(rayon::current_num_threads()).max(1) as f64;
         let rounds = (self.replicas as f64 / threads).ceil();
@@ -246,7 +245,7 @@ impl DsmcSetup {
         let start = std::time::Instant::now();
         let sonine = SonineMoments::new(&self.dim)?;
         let beta_1 = beta_1(&self.dim);
-        let blocks: Vec<ReplicaBlocks> = (0..self.replicas)
+        let means: Vec<ReplicaMeans> = (0..self.replicas)
             .into_par_iter()
             .map(|r| {
                 let out = self.replica_in(d, r as u64, beta_1, &sonine);
@@ -254,7 +253,8 @@ impl DsmcSetup {
                 out
             })
             .collect();
-        let combine = |values: Vec<f64>| -> Estimate {
+        let combine = |value: &dyn Fn(&ReplicaMeans) -> f64| -> Estimate {
+            let values: Vec<f64> = means.iter().map(value).collect();
             let n = values.len() as f64;
             let mean = values.iter().sum::<f64>() / n;
             let var = values.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
@@ -263,29 +263,22 @@ impl DsmcSetup {
                 error: (var / n).sqrt(),
             }
         };
-        let a = [0, 1, 2].map(|k| {
-            combine(
-                blocks
-                    .iter()
-                    .flat_map(|b| b.a.iter().map(|x| x[k]))
-                    .collect(),
-            )
-        });
+        let a = [0, 1, 2].map(|k| combine(&|m| m.a[k]));
         let eps = 1.0 - self.alpha.to_f64().powi(2);
         let gamma_ratio = (eps > 0.0).then(|| {
             let maxwell = collision_prefactor(&self.dim) * eps / 2.0;
-            let e = combine(blocks.iter().flat_map(|b| b.mu2.iter().copied()).collect());
+            let e = combine(&|m| m.mu2);
             Estimate {
                 value: e.value / maxwell,
                 error: e.error / maxwell,
             }
         });
         // at alpha = 1 the heated gas has no stationary temperature: <v^2> grows without bound
-        let mean_square_speed = (self.state == State::Heated && eps > 0.0)
-            .then(|| combine(blocks.iter().flat_map(|b| b.v2.iter().copied()).collect()));
+        let mean_square_speed =
+            (self.state == State::Heated && eps > 0.0).then(|| combine(&|m| m.v2));
         let mut histogram = vec![0.0; HISTOGRAM_BINS];
-        for b in &blocks {
-            for (h, x) in histogram.iter_mut().zip(&b.histogram) {
+        for m in &means {
+            for (h, x) in histogram.iter_mut().zip(&m.histogram) {
                 *h += x / self.replicas as f64;
             }
         }
@@ -298,13 +291,14 @@ impl DsmcSetup {
             gamma_ratio,
             mean_square_speed,
             histogram,
-            collisions: blocks.iter().map(|b| b.collisions).sum(),
+            collisions: means.iter().map(|m| m.collisions).sum(),
+            violations: means.iter().map(|m| m.violations).sum(),
             seconds: start.elapsed().as_secs_f64(),
         })
     }
 
     /// [`DsmcSetup::replica`] in the (checked) dimension `d`.
-    fn replica_in(&self, d: usize, r: u64, beta_1: f64, sonine: &SonineMoments) -> ReplicaBlocks {
+    fn replica_in(&self, d: usize, r: u64, beta_1: f64, sonine: &SonineMoments) -> ReplicaMeans {
         macro_rules! in_dimension {
             ($($d:literal)*) => {
                 match d {
@@ -321,7 +315,7 @@ impl DsmcSetup {
         r: u64,
         beta_1: f64,
         sonine: &SonineMoments,
-    ) -> ReplicaBlocks {
+    ) -> ReplicaMeans {
         // replica r: the seed's stream advanced by r jumps of 2^128 draws
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.seed);
         for _ in 0..r {
@@ -329,93 +323,55 @@ impl DsmcSetup {
         }
         let n = self.particles;
         let half_d = D as f64 / 2.0;
-        let mut gas = Gas::<D>::maxwellian(n, self.alpha.to_f64(), beta_1, &mut rng);
         let heated = self.state == State::Heated;
+        let mut gas = Gas::<D>::maxwellian(n, self.alpha.to_f64(), beta_1, heated, &mut rng);
         let sweep = (n / 2).max(1);
-        let mut collisions = 0u64;
-        // heated: white-noise kicks for the elapsed time; cooling: back to <v^2> = d/2
-        let thermostat = |gas: &mut Gas<D>, rng: &mut Xoshiro256PlusPlus, dt: f64| {
+        let prefetch = n * std::mem::size_of::<gas::Particle<D>>() >= PREFETCH_BYTES;
+        // N/2 collisions (one per particle), then the thermostat: cooling back to
+        // <v^2> = d/2, heated every particle brought up to the present; returns
+        // mu_2 = -(d<v^2>/dt)_coll / v_0^3 (each collision's loss in units of its v_0^3)
+        let collide_sweep = |gas: &mut Gas<D>, rng: &mut Xoshiro256PlusPlus| {
+            let mut scaled_loss = 0.0;
+            let t0 = gas.time;
+            if prefetch {
+                let stream = &mut Lookahead::new(rng, &gas.particles);
+                gas.collide_many(sweep, stream, &mut scaled_loss);
+            } else {
+                gas.collide_many(sweep, rng, &mut scaled_loss);
+            }
+            let elapsed = gas.time - t0;
             if heated {
-                gas.kick(rng, dt);
+                gas.realize_all(rng, elapsed);
             } else {
                 gas.rescale(half_d);
             }
-        };
-        // heated: the kicks are applied `kicks` times per sweep (the last by the caller), so
-        // that the energy sawtooth between kicks stays small even at strong dissipation
-        let kicks = if heated {
-            kicks_per_sweep(&self.alpha)
-        } else {
-            1
-        };
-        // N/2 collisions (one per particle); returns mu_2 = -(d<v^2>/dt)_coll / v_0^3 (each
-        // collision's loss in units of its v_0^3) and the time since the last kick
-        let mut collide_sweep = |gas: &mut Gas<D>, rng: &mut Xoshiro256PlusPlus| {
-            let mut scaled_loss = 0.0;
-            let mut total = 0.0;
-            let mut since_kick = 0.0;
-            for step in 0..kicks {
-                let t0 = gas.time;
-                let count = sweep * (step + 1) / kicks - sweep * step / kicks;
-                if gas.n() * std::mem::size_of::<gas::Particle<D>>() >= PREFETCH_BYTES {
-                    let stream = &mut Lookahead::new(rng, &gas.particles);
-                    gas.collide_many(count, stream, &mut scaled_loss);
-                } else {
-                    gas.collide_many(count, rng, &mut scaled_loss);
-                }
-                collisions += count as u64;
-                since_kick = gas.time - t0;
-                total += since_kick;
-                if step + 1 < kicks {
-                    thermostat(gas, rng, since_kick);
-                }
-            }
-            (scaled_loss / n as f64 / total, since_kick)
+            scaled_loss / n as f64 / elapsed
         };
         for _ in 0..self.effective_relaxation().max(1) {
-            let (_, dt) = collide_sweep(&mut gas, &mut rng);
-            thermostat(&mut gas, &mut rng, dt);
+            collide_sweep(&mut gas, &mut rng);
         }
-        let (mut a_blocks, mut mu2_blocks, mut v2_blocks) = (Vec::new(), Vec::new(), Vec::new());
-        let (mut acc_a, mut acc_mu2, mut acc_v2, mut count) = ([0.0; 3], 0.0, 0.0, 0);
+        let violations_before = gas.noise.as_ref().map_or(0, |noise| noise.violations);
+        let (mut sum_a, mut sum_mu2, mut sum_v2) = ([0.0; 3], 0.0, 0.0);
         let mut histogram = vec![0.0; HISTOGRAM_BINS];
         for _ in 0..self.collisions_per_particle {
-            let (mu2, dt) = collide_sweep(&mut gas, &mut rng);
-            // heated: the kicks make a sawtooth in time; its time average is the mean of the
-            // values just before and just after them
-            let (a, v2) = if heated {
-                let (a_before, v2_before) = gas.snapshot(sonine, &mut histogram);
-                thermostat(&mut gas, &mut rng, dt);
-                let (a_after, v2_after) = gas.snapshot(sonine, &mut histogram);
-                (
-                    [0, 1, 2].map(|k| 0.5 * (a_before[k] + a_after[k])),
-                    0.5 * (v2_before + v2_after),
-                )
-            } else {
-                thermostat(&mut gas, &mut rng, dt);
-                gas.snapshot(sonine, &mut histogram)
-            };
+            sum_mu2 += collide_sweep(&mut gas, &mut rng);
+            let (a, v2) = gas.snapshot(sonine, &mut histogram);
             for k in 0..3 {
-                acc_a[k] += a[k];
+                sum_a[k] += a[k];
             }
-            acc_mu2 += mu2;
-            acc_v2 += v2;
-            count += 1;
-            if count == BLOCK {
-                a_blocks.push(acc_a.map(|x| x / BLOCK as f64));
-                mu2_blocks.push(acc_mu2 / BLOCK as f64);
-                v2_blocks.push(acc_v2 / BLOCK as f64);
-                (acc_a, acc_mu2, acc_v2, count) = ([0.0; 3], 0.0, 0.0, 0);
-            }
+            sum_v2 += v2;
         }
+        let snapshots = self.collisions_per_particle as f64;
         let total: f64 = histogram.iter().sum();
         let width = HISTOGRAM_MAX / HISTOGRAM_BINS as f64;
-        ReplicaBlocks {
-            a: a_blocks,
-            mu2: mu2_blocks,
-            v2: v2_blocks,
+        let sweeps = (self.effective_relaxation().max(1) + self.collisions_per_particle) as u64;
+        ReplicaMeans {
+            a: sum_a.map(|x| x / snapshots),
+            mu2: sum_mu2 / snapshots,
+            v2: sum_v2 / snapshots,
             histogram: histogram.iter().map(|h| h / total / width).collect(),
-            collisions,
+            collisions: sweeps * sweep as u64,
+            violations: gas.noise.as_ref().map_or(0, |noise| noise.violations) - violations_before,
         }
     }
 }

@@ -3,7 +3,7 @@
 //! [`DsmcSetup::check`](super::DsmcSetup::check) call, so every entry point refuses the same
 //! sizes with the same message.
 
-use super::{BLOCK, DsmcSetup};
+use super::DsmcSetup;
 use crate::error::{ParameterError, Result};
 use crate::expansion::equations::State;
 use crate::params::{Dimension, Restitution};
@@ -12,8 +12,13 @@ use crate::params::{Dimension, Restitution};
 pub const MIN_PARTICLES: usize = 16;
 /// Most particles per replica.
 pub const MAX_PARTICLES: usize = 50_000_000;
+/// Fewest replicas: the error bars are those of the replica means.
+pub const MIN_REPLICAS: usize = 2;
 /// Most replicas.
 pub const MAX_REPLICAS: usize = 64;
+/// The replicas of a run unless told otherwise: error bars with 15 degrees of freedom (with 7,
+/// the reported error itself scattered by a factor 2 from seed to seed).
+pub const DEFAULT_REPLICAS: usize = 16;
 /// Most collisions per particle (measured, and relaxation).
 pub const MAX_COLLISIONS_PER_PARTICLE: usize = 10_000_000;
 
@@ -22,13 +27,14 @@ pub const MAX_COLLISIONS_PER_PARTICLE: usize = 10_000_000;
 pub struct DsmcSize {
     /// Particles per replica, [`MIN_PARTICLES`]`..=`[`MAX_PARTICLES`].
     pub particles: usize,
-    /// Collisions per particle in the measured stretch (after relaxation), at least two blocks
-    /// of [`BLOCK`] over all replicas, at most [`MAX_COLLISIONS_PER_PARTICLE`].
+    /// Collisions per particle in the measured stretch (after relaxation), `1..=`
+    /// [`MAX_COLLISIONS_PER_PARTICLE`]: one snapshot each.
     pub collisions_per_particle: usize,
     /// Collisions per particle of relaxation before measuring, at most
     /// [`MAX_COLLISIONS_PER_PARTICLE`].
     pub relaxation: usize,
-    /// Independent replicas (run in parallel), `1..=`[`MAX_REPLICAS`].
+    /// Independent replicas (run in parallel), [`MIN_REPLICAS`]`..=`[`MAX_REPLICAS`]: the error
+    /// bars are the standard errors of their means.
     pub replicas: usize,
     /// Seed: the same seed gives the same numbers on any number of threads.
     pub seed: u64,
@@ -58,10 +64,10 @@ impl DsmcSize {
     }
 
     /// The rules of a size, one message each: the particles in
-    /// [`MIN_PARTICLES`]`..=`[`MAX_PARTICLES`], the replicas in `1..=`[`MAX_REPLICAS`], each
-    /// count of collisions at most [`MAX_COLLISIONS_PER_PARTICLE`], and at least two blocks of
-    /// [`BLOCK`] measured collisions per particle over all replicas (so that every value has
-    /// an error bar).
+    /// [`MIN_PARTICLES`]`..=`[`MAX_PARTICLES`], the replicas in
+    /// [`MIN_REPLICAS`]`..=`[`MAX_REPLICAS`] (so that every value has an error bar), each
+    /// count of collisions at most [`MAX_COLLISIONS_PER_PARTICLE`], and at least one measured
+    /// collision per particle.
     ///
     /// # Errors
     /// A [`ParameterError`] naming the first count out of range.
@@ -78,10 +84,13 @@ impl DsmcSize {
                 format!("at most {MAX_PARTICLES} particles per replica (about 1.6 GB in 3D)"),
             ));
         }
-        if !(1..=MAX_REPLICAS).contains(&self.replicas) {
+        if !(MIN_REPLICAS..=MAX_REPLICAS).contains(&self.replicas) {
             return Err(ParameterError::new(
                 "replicas",
-                format!("the replicas must number 1..={MAX_REPLICAS}"),
+                format!(
+                    "the replicas must number {MIN_REPLICAS}..={MAX_REPLICAS} (the error bars are the spread of their means), got {}",
+                    self.replicas
+                ),
             ));
         }
         for (parameter, what, count) in [
@@ -101,14 +110,10 @@ impl DsmcSize {
                 ));
             }
         }
-        if (self.collisions_per_particle / BLOCK) * self.replicas < 2 {
+        if self.collisions_per_particle == 0 {
             return Err(ParameterError::new(
                 "collisions-per-particle",
-                format!(
-                    "at least two blocks of {BLOCK} collisions per particle in all replicas ({} with {} replica(s)), so that every value has an error bar",
-                    2usize.div_ceil(self.replicas) * BLOCK,
-                    self.replicas
-                ),
+                "at least 1 measured collision per particle (one snapshot each)",
             ));
         }
         Ok(())

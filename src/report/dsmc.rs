@@ -30,7 +30,8 @@ impl DsmcResult {
     }
 
     /// CSV like `sonine solve`: one row with `a2, a2_err, a3, a3_err, a4, a4_err`,
-    /// `gamma_ratio, gamma_ratio_err`, the heated `<v^2>`, collisions and time.
+    /// `gamma_ratio, gamma_ratio_err`, the heated `<v^2>` and its noise's bound violations
+    /// ([`DsmcResult::violations`], empty cooling), collisions and time.
     pub fn write<W: Write>(&self, out: W) -> Result<()> {
         let mut w = csv::Writer::from_writer(out);
         w.write_record([
@@ -52,6 +53,7 @@ impl DsmcResult {
             "gamma_ratio_err",
             "mean_square_speed",
             "mean_square_speed_err",
+            "noise_violations",
             "collisions",
             "seconds",
         ])?;
@@ -75,6 +77,10 @@ impl DsmcResult {
         }
         record.extend(pair(self.gamma_ratio));
         record.extend(pair(self.mean_square_speed));
+        record.push(match s.state {
+            crate::expansion::equations::State::Heated => self.violations.to_string(),
+            crate::expansion::equations::State::Cooling => String::new(),
+        });
         record.push(self.collisions.to_string());
         record.push(format!("{:.3}", self.seconds));
         w.write_record(record)?;

@@ -20,7 +20,7 @@ impl<const D: usize> Gas<D> {
 /// every collision.
 fn directions<const D: usize>(va: [f64; D], vb: [f64; D], alpha: f64) -> Vec<[f64; D]> {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
-    let mut gas = Gas::<D>::maxwellian(2, alpha, 1.0, &mut rng);
+    let mut gas = Gas::<D>::maxwellian(2, alpha, 1.0, false, &mut rng);
     (0..200_000)
         .map(|_| {
             gas.set_velocities(vec![va, vb]);
@@ -112,7 +112,7 @@ fn one_dimensional_direction_is_along_g() {
 #[test]
 fn cooling_gas_keeps_zero_mean_velocity() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
-    let mut gas = Gas::<3>::maxwellian(200, 0.0, std::f64::consts::PI, &mut rng);
+    let mut gas = Gas::<3>::maxwellian(200, 0.0, std::f64::consts::PI, false, &mut rng);
     for _ in 0..150 {
         for _ in 0..100 {
             gas.collide(&mut rng);
@@ -129,7 +129,7 @@ fn cooling_gas_keeps_zero_mean_velocity() {
 /// far-from-Maxwellian gas (uniform velocity components), in 2D and 3D.
 fn check_snapshot<const D: usize>() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
-    let mut gas = Gas::<D>::maxwellian(5000, 0.5, 1.0, &mut rng);
+    let mut gas = Gas::<D>::maxwellian(5000, 0.5, 1.0, false, &mut rng);
     gas.set_velocities(
         (0..5000)
             .map(|_| std::array::from_fn(|_| rng.random::<f64>() - 0.5))
@@ -149,7 +149,13 @@ fn check_snapshot<const D: usize>() {
             .sum::<f64>()
             / 5000.0
     };
-    let maxwell = |k: i32| (0..k).map(|j| half_d + j as f64).product::<f64>();
+    // the finite gas's correction, (M/2)_k / (M/2)^k with M = (N - 1) d
+    let half_m = 4999.0 * half_d;
+    let maxwell = |k: i32| {
+        (0..k)
+            .map(|j| (half_d + j as f64) * half_m / (half_m + j as f64))
+            .product::<f64>()
+    };
     let a2 = moment(2) / maxwell(2) - 1.0;
     let a3 = 1.0 + 3.0 * a2 - moment(3) / maxwell(3);
     let a4 = moment(4) / maxwell(4) - 1.0 - 6.0 * a2 + 4.0 * a3;
@@ -163,4 +169,109 @@ fn check_snapshot<const D: usize>() {
 fn snapshot_coefficients_are_the_moment_formulas() {
     check_snapshot::<2>();
     check_snapshot::<3>();
+}
+
+/// Mean and standard error of independent values.
+fn mean_and_error(values: &[f64]) -> (f64, f64) {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let var = values.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, (var / n).sqrt())
+}
+
+/// The collision moments of a Maxwellian, `mu_p = -(d<v^p>/dt)_coll / v_0^(p+1)`, measured
+/// on fresh Maxwellian gases over 0.05 collisions per particle (the shape has no time to
+/// change), against the closed forms `mu_2 = K_d eps / 2` and
+/// `mu_4 = K_d eps (d + 3/2 + alpha^2) / 2` (van Noije & Ernst's appendix, checked exactly
+/// against the collision tensor in `tests/collision_tensor.rs`), d = 2, 3, 5; and the energy
+/// lost per collision, `(1 - alpha^2) <(g.s)^2>/2` in `sum v^2`, against `(1 - alpha^2) v_0^2`
+/// (for a Maxwellian the collision average of `(g.s)^2` is `2 v_0^2` in every dimension).
+fn check_maxwellian_collision_moments<const D: usize>() {
+    use crate::expansion::derived::{beta_1, collision_prefactor};
+    let dim = Dimension::integer(D as u32).unwrap();
+    let alpha = 0.6;
+    let eps = 1.0 - alpha * alpha;
+    let (n, per_batch, batches) = (4000, 100, 800);
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+    let (mut mu2, mut mu4, mut loss) = (Vec::new(), Vec::new(), Vec::new());
+    let power_sum = |gas: &Gas<D>, p: i32| {
+        gas.particles
+            .iter()
+            .map(|q| dot(&q.v, &q.v).powi(p / 2))
+            .sum::<f64>()
+    };
+    for _ in 0..batches {
+        let mut gas = Gas::<D>::maxwellian(n, alpha, beta_1(&dim), false, &mut rng);
+        let (s2, s4, t0) = (power_sum(&gas, 2), power_sum(&gas, 4), gas.time);
+        let mut lost = 0.0;
+        for _ in 0..per_batch {
+            // the loss in units of v_0^3, v_0 = 1 to 0.01 % over the batch
+            lost += gas.collide(&mut rng);
+        }
+        let dt = gas.time - t0;
+        mu2.push((s2 - power_sum(&gas, 2)) / n as f64 / dt);
+        mu4.push((s4 - power_sum(&gas, 4)) / n as f64 / dt);
+        loss.push(lost / per_batch as f64);
+    }
+    let k = collision_prefactor(&dim);
+    let d = D as f64;
+    for (name, values, expected) in [
+        ("mu_2", &mu2, k * eps / 2.0),
+        ("mu_4", &mu4, k * eps * (d + 1.5 + alpha * alpha) / 2.0),
+        ("loss per collision", &loss, eps),
+    ] {
+        let (mean, error) = mean_and_error(values);
+        assert!(
+            (mean - expected).abs() < 3.5 * error && error < 0.015 * expected,
+            "d = {D}, {name}: {mean} ± {error}, closed form {expected}"
+        );
+    }
+}
+
+#[test]
+fn maxwellian_collision_moments_are_the_closed_forms() {
+    check_maxwellian_collision_moments::<2>();
+    check_maxwellian_collision_moments::<3>();
+    check_maxwellian_collision_moments::<5>();
+}
+
+/// An elastic gas of 100 particles started far from equilibrium (uniform velocity components,
+/// `a_2 = -0.24` in 3D) relaxes to the Maxwellian: `a_2 = 0` within 3σ over 16 independent
+/// gases, once the moments are corrected for the finite gas; uncorrected they would give the
+/// sphere's `-2 / (M + 2) = -6.7e-3` (`M = 297`), which the test resolves by far more than 3σ.
+#[test]
+fn elastic_gas_relaxes_to_the_maxwellian() {
+    let dim = Dimension::integer(3).unwrap();
+    let sonine = SonineMoments::new(&dim).unwrap();
+    let n = 100;
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(9);
+    let means: Vec<f64> = (0..16)
+        .map(|_| {
+            let mut gas = Gas::<3>::maxwellian(n, 1.0, std::f64::consts::PI, false, &mut rng);
+            gas.set_velocities(
+                (0..n)
+                    .map(|_| std::array::from_fn(|_| rng.random::<f64>() - 0.5))
+                    .collect(),
+            );
+            gas.recenter(Some(1.5));
+            let mut histogram = vec![0.0; HISTOGRAM_BINS];
+            let (start, _) = gas.snapshot(&sonine, &mut histogram);
+            assert!(start[0] < -0.1, "far from equilibrium: {start:?}");
+            let mut sum = 0.0;
+            for sweep in 0..2020 {
+                for _ in 0..n / 2 {
+                    gas.collide(&mut rng);
+                }
+                gas.rescale(1.5);
+                if sweep >= 20 {
+                    sum += gas.snapshot(&sonine, &mut histogram).0[0];
+                }
+            }
+            sum / 2000.0
+        })
+        .collect();
+    let (mean, error) = mean_and_error(&means);
+    let sphere = -2.0 / (297.0 + 2.0);
+    assert!(mean.abs() < 3.0 * error, "a_2 = {mean} ± {error}");
+    assert!((mean - sphere).abs() > 5.0 * error, "a_2 = {mean} ± {error}");
 }
