@@ -130,9 +130,19 @@ fn table(c: &mut Criterion) {
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(60));
+    // the tables read their DSMC columns from the stored runs
     let dir = std::env::temp_dir().join("sonine-bench-tables");
+    let reference = dir.join(sonine::report::DSMC_REFERENCE_FILE);
+    std::fs::create_dir_all(reference.parent().unwrap()).unwrap();
+    std::fs::copy(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../tables")
+            .join(sonine::report::DSMC_REFERENCE_FILE),
+        &reference,
+    )
+    .unwrap();
     group.bench_function("sonine_table", |b| {
-        b.iter(|| sonine::report::write_tables(&dir, false).unwrap())
+        b.iter(|| sonine::report::write_tables(&dir, false, &|| {}).unwrap())
     });
     group.finish();
 }

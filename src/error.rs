@@ -135,6 +135,14 @@ pub enum OutputError {
     #[cfg(feature = "report")]
     #[error("CSV error: {0}")]
     Csv(#[from] csv::Error),
+    /// Stored reference data is missing a value or cannot be read.
+    #[error("reference data {path}: {message}")]
+    Reference {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
 }
 
 /// Everything that can go wrong in `sonine`: one layer's error.

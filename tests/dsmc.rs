@@ -70,6 +70,8 @@ fn agrees_with_the_converged_sonine_solution_at_alpha_0_9() {
     for d in [2, 3] {
         for state in [State::Cooling, State::Heated] {
             let r = run(d, state, "0.9", 5);
+            // the heated noise's bound held throughout
+            assert_eq!(r.violations, 0);
             let a = sonine(d, state, "0.9");
             for (k, e) in r.a[..2].iter().enumerate() {
                 assert!(
@@ -272,4 +274,37 @@ fn a_run_knows_its_size_and_about_its_time() {
             .unwrap()
             .setup(&d3, State::Heated, &alpha);
     assert!(heated.estimated_seconds() > 2.0 * large.estimated_seconds());
+}
+
+/// Coverage of the error bars over 100 seeds (16 replicas × 500 particles × 40 collisions per
+/// particle, heated, alpha = 0.5, d = 3): the error bars are the replica means' standard
+/// errors, so `z = (a_2 - mean over seeds) / err` follows Student's t with 15 degrees of
+/// freedom — rms `sqrt(15/13) = 1.07`, 6.4 % beyond 2, 0.9 % beyond 3. The rms of z over the
+/// 100 seeds must lie in 0.85..1.25 and at most 14 seeds beyond 2 (the block errors of before
+/// gave an rms of 1.35). About 15 s on two cores.
+#[test]
+fn error_bars_cover_over_100_seeds() {
+    let values: Vec<(f64, f64)> = (1..=100)
+        .map(|seed| {
+            let r = DsmcSetup {
+                dim: Dimension::integer(3).unwrap(),
+                state: State::Heated,
+                alpha: Restitution::parse("0.5").unwrap(),
+                particles: 500,
+                collisions_per_particle: 40,
+                relaxation: 30,
+                replicas: 16,
+                seed,
+            }
+            .run()
+            .unwrap();
+            (r.a[0].value, r.a[0].error)
+        })
+        .collect();
+    let mean = values.iter().map(|v| v.0).sum::<f64>() / 100.0;
+    let z: Vec<f64> = values.iter().map(|(v, e)| (v - mean) / e).collect();
+    let rms = (z.iter().map(|z| z * z).sum::<f64>() / 100.0).sqrt();
+    let beyond_2 = z.iter().filter(|z| z.abs() > 2.0).count();
+    assert!((0.85..1.25).contains(&rms), "rms z = {rms}");
+    assert!(beyond_2 <= 14, "{beyond_2} of 100 seeds beyond 2 sigma");
 }

@@ -9,16 +9,20 @@
 use sonine::analysis::beyond::Beyond;
 use sonine::analysis::convergence::{MethodStudy, OrderStudy, default_settings};
 use sonine::analysis::cumulants::CumulantTable;
+use sonine::dsmc::DsmcResult;
+use sonine::report::read_dsmc_reference;
 use sonine::report::{
     CONVERGENCE_STEM, STABILITY_FILE, beyond_tail, convergence_case, order_stem, table_cases,
     table_studies,
 };
 use std::path::Path;
 
+fn tables_dir() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tables")
+}
+
 fn checked_in(name: &str) -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tables")
-        .join(name);
+    let path = tables_dir().join(name);
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
@@ -184,18 +188,23 @@ fn truncation_order_table_is_current(study: &OrderStudy) {
 /// with the DSMC (`max(0.5 %, 3 sigma)` on `a_2`, `max(1 %, 3 sigma)` on `a_3`).
 fn beyond_table_is_current(study: &OrderStudy) {
     let (dim, state) = (&study.dim, study.state);
-    let beyond = Beyond::theory(study, beyond_tail(dim, state).unwrap()).unwrap();
+    // the DSMC columns from the stored reference runs of this case
+    let runs: Vec<DsmcResult> = read_dsmc_reference(&tables_dir())
+        .unwrap()
+        .into_iter()
+        .filter(|r| {
+            r.setup.dim == *dim
+                && r.setup.state == state
+                && r.setup.particles == sonine::analysis::beyond::table_size().particles
+        })
+        .collect();
+    let beyond = Beyond::theory(study, beyond_tail(dim, state).unwrap())
+        .unwrap()
+        .with_dsmc_runs(runs);
     let name = format!("{}.csv", Beyond::stem(dim, state));
     let fresh = render(|out| beyond.write(out).unwrap());
     let old = checked_in(&name);
-    let dsmc = [
-        "dsmc_a2",
-        "dsmc_a2_err",
-        "dsmc_a3",
-        "dsmc_a3_err",
-        "tail_agrees_with_dsmc",
-    ];
-    assert_same_csv_within(&name, &old, &fresh, &dsmc, None, 1e-9);
+    assert_same_csv_within(&name, &old, &fresh, &[], None, 1e-9);
     let header: Vec<&str> = old.lines().next().unwrap().split(',').collect();
     let column =
         |row: &[&str], name: &str| row[header.iter().position(|h| *h == name).unwrap()].to_string();
@@ -314,5 +323,56 @@ fn stability_table_is_current_and_its_digits_are_honest() {
     assert!(
         rows.iter().any(|r| !r.double.converged()),
         "the lost-branch case is reported"
+    );
+}
+
+/// The stored DSMC runs of the tables (`tables/reference/dsmc.csv`, `sonine table --dsmc`)
+/// against the previous generation's (`tables/reference/dsmc_previous.csv`: the DSMC columns
+/// of `beyond_*` and `compare_*` as they were before the sampler changed — other sizes, block
+/// error bars, no finite-gas correction): for each of the 64 runs and each of `a_2`, `a_3`,
+/// `z = (new - old) / sqrt(err_new^2 + err_old^2)` within 4, and the 128 values of `z`
+/// consistent with N(0, 1) (chi-square, p > 1e-3).
+#[test]
+fn stored_dsmc_runs_agree_with_the_previous_generation() {
+    use statrs::distribution::{ChiSquared, ContinuousCDF};
+    let runs = read_dsmc_reference(&tables_dir()).unwrap();
+    let beyond = sonine::analysis::beyond::table_size().particles;
+    let previous = checked_in("reference/dsmc_previous.csv");
+    let mut z = Vec::new();
+    for line in previous.lines().skip(1) {
+        let cells: Vec<&str> = line.split(',').collect();
+        let (table, dim, state, alpha) = (cells[0], cells[1], cells[2], cells[3]);
+        let run = runs
+            .iter()
+            .find(|r| {
+                r.setup.dim.to_string() == dim
+                    && r.setup.state.to_string() == state
+                    && r.setup.alpha.to_string() == alpha
+                    && (r.setup.particles == beyond) == (table == "beyond")
+            })
+            .unwrap_or_else(|| panic!("no stored run for {line}"));
+        for (k, (value, error)) in [(cells[4], cells[5]), (cells[6], cells[7])]
+            .iter()
+            .enumerate()
+        {
+            let (old, old_err): (f64, f64) = (value.parse().unwrap(), error.parse().unwrap());
+            let new = run.a[k];
+            let zk = (new.value - old) / (new.error.powi(2) + old_err.powi(2)).sqrt();
+            assert!(
+                zk.abs() <= 4.0,
+                "{table} d={dim} {state} alpha={alpha} a_{}: new {:?}, old {old} ± {old_err}: z = {zk}",
+                k + 2,
+                new
+            );
+            z.push(zk);
+        }
+    }
+    assert_eq!(z.len(), 128);
+    let chi2: f64 = z.iter().map(|z| z * z).sum();
+    let p = ChiSquared::new(z.len() as f64).unwrap().sf(chi2);
+    assert!(
+        p > 1e-3,
+        "chi-square {chi2} over {} values: p = {p}",
+        z.len()
     );
 }

@@ -70,10 +70,33 @@ pub(crate) struct TableArgs {
     /// both schemes) into DIR/figures/.
     #[arg(long)]
     pub(crate) plots: bool,
+    /// Instead of the tables, rerun every DSMC run they show (64 runs, 1.9e9 collisions, about
+    /// 3.5 minutes on two cores) into DIR/reference/dsmc.csv, the reference data the tables
+    /// read their DSMC columns from.
+    #[arg(long)]
+    pub(crate) dsmc: bool,
 }
 
-pub(crate) fn table(TableArgs { out, plots }: TableArgs) -> sonine::Result<ExitCode> {
-    for path in report::write_tables(&out, plots)? {
+pub(crate) fn table(TableArgs { out, plots, dsmc }: TableArgs) -> sonine::Result<ExitCode> {
+    if dsmc {
+        let setups = report::dsmc_reference_setups();
+        let seconds: f64 = setups.iter().map(|s| s.estimated_seconds()).sum();
+        say!(
+            "sonine: {} DSMC runs, {:.1e} collisions, estimated {:.0} s",
+            setups.len(),
+            setups.iter().map(|s| s.collisions()).sum::<f64>(),
+            seconds
+        );
+        let bar = crate::Progress::new(setups.len(), "runs");
+        let path = report::write_dsmc_reference(&out, &|| bar.step())?;
+        bar.finish();
+        say!("wrote {path}");
+        return Ok(ExitCode::SUCCESS);
+    }
+    let bar = crate::Progress::new(report::TABLE_STAGES, "stages");
+    let paths = report::write_tables(&out, plots, &|| bar.step())?;
+    bar.finish();
+    for path in paths {
         say!("wrote {path}");
     }
     Ok(ExitCode::SUCCESS)

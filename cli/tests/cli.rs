@@ -561,7 +561,7 @@ fn outputs_are_checked_before_the_work_and_written_atomically() {
 }
 
 #[test]
-fn no_solution_is_exit_3_and_one_block_is_refused() {
+fn no_solution_is_exit_3_and_one_replica_is_refused() {
     let out = sonine(&[
         "distribution",
         "--dim",
@@ -604,8 +604,9 @@ fn no_solution_is_exit_3_and_one_block_is_refused() {
         "--replicas",
         "1",
     ]);
+    // one replica has no error bar (the spread of the replica means)
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).starts_with("sonine: --collisions-per-particle:"));
+    assert!(String::from_utf8_lossy(&out.stderr).starts_with("sonine: --replicas:"));
 }
 
 #[test]

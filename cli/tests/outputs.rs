@@ -166,7 +166,7 @@ fn an_interrupted_run_leaves_no_temporary_file() {
                 "--collisions-per-particle",
                 "100000",
                 "--replicas",
-                "1",
+                "2",
                 "--histogram",
                 histogram.to_str().unwrap(),
             ])

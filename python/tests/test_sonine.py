@@ -197,6 +197,6 @@ def test_a_long_call_is_interrupted_by_ctrl_c():
     timer.start()
     with pytest.raises(KeyboardInterrupt):
         sonine.dsmc(dim=3, state="hcs", alpha=0.5, particles=100_000,
-                    collisions_per_particle=20_000, replicas=1)
+                    collisions_per_particle=20_000, replicas=2)
     # a minute of work: interrupted long before it would have ended
     assert time.monotonic() - start < 15

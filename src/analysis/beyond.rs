@@ -94,13 +94,19 @@ impl Beyond {
     }
 
     /// Add DSMC runs of `size` at every alpha.
-    pub fn with_dsmc(mut self, size: &DsmcSize) -> Result<Self> {
-        self.dsmc = self
+    pub fn with_dsmc(self, size: &DsmcSize) -> Result<Self> {
+        let runs = self
             .rows
             .iter()
             .map(|row| size.setup(&self.dim, self.state, &row.alpha).run())
             .collect::<Result<Vec<_>>>()?;
-        Ok(self)
+        Ok(self.with_dsmc_runs(runs))
+    }
+
+    /// Add DSMC runs made before, one per alpha in order (stored reference data).
+    pub fn with_dsmc_runs(mut self, runs: Vec<DsmcResult>) -> Self {
+        self.dsmc = runs;
+        self
     }
 
     /// Column names.
@@ -137,13 +143,16 @@ impl Beyond {
     }
 }
 
-/// The DSMC size of `tables/beyond_*.csv`: 16 replicas × 20 000 particles × 250 collisions per
-/// particle after 50 of relaxation (4.8e7 collisions per alpha).
+/// The DSMC size of `tables/beyond_*.csv`: 16 replicas × 12 000 particles × 150 collisions per
+/// particle after 150 of relaxation (2.9e7 collisions per alpha). The relaxation is long for
+/// the strongly inelastic cooling state, whose tail forms slowly: at alpha = 0, d = 2, 50
+/// collisions per particle of relaxation left `a_3` 2.9σ short of its converged value (seed
+/// 1), 200 within 0.4σ.
 pub fn table_size() -> DsmcSize {
     DsmcSize {
-        particles: 20_000,
-        collisions_per_particle: 250,
-        relaxation: 50,
+        particles: 12_000,
+        collisions_per_particle: 150,
+        relaxation: 150,
         replicas: 16,
         seed: 1,
     }

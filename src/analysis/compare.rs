@@ -41,13 +41,22 @@ impl Comparison {
     /// # Errors
     /// A study solved to less than [`VERDICT_ORDER`]; a DSMC error.
     pub fn from_study(study: OrderStudy, size: &DsmcSize) -> Result<Self> {
-        let study = study.restricted(&study.alphas, VERDICT_ORDER)?;
-        let table = CumulantTable::from_study(&study)?;
         let dsmc = study
             .alphas
             .iter()
             .map(|alpha| size.setup(&study.dim, study.state, alpha).run())
             .collect::<Result<Vec<_>>>()?;
+        Self::from_study_and_runs(study, dsmc)
+    }
+
+    /// [`Comparison::from_study`] with DSMC runs made before, one per alpha in order (stored
+    /// reference data).
+    ///
+    /// # Errors
+    /// A study solved to less than [`VERDICT_ORDER`].
+    pub fn from_study_and_runs(study: OrderStudy, dsmc: Vec<DsmcResult>) -> Result<Self> {
+        let study = study.restricted(&study.alphas, VERDICT_ORDER)?;
+        let table = CumulantTable::from_study(&study)?;
         Ok(Comparison { table, study, dsmc })
     }
 }
@@ -57,14 +66,14 @@ pub fn table_alphas() -> Vec<Restitution> {
     Restitution::parse_list("0.1,0.3,0.5,0.7,0.9").expect("the list is valid")
 }
 
-/// The DSMC size of `tables/compare_*.csv` (the `compare` command's default): 16 replicas ×
-/// 10 000 particles × 250 collisions per particle after 50 of relaxation (2.4e7 collisions per
-/// alpha).
+/// The DSMC size of `tables/compare_*.csv`: 16 replicas × 10 000 particles × 250 collisions
+/// per particle after 150 of relaxation (3.2e7 collisions per alpha; the relaxation as in
+/// [`crate::analysis::beyond::table_size`]).
 pub fn table_size() -> DsmcSize {
     DsmcSize {
         particles: 10_000,
         collisions_per_particle: 250,
-        relaxation: 50,
+        relaxation: 150,
         replicas: 16,
         seed: 1,
     }

@@ -79,15 +79,20 @@ pub(super) struct Noise {
     clock_sum: f64,
     /// The duration of the last sweep (the margin's variance).
     last_sweep: f64,
+    /// The margin kept above every speed that sets the bound (a full realization's largest,
+    /// a collision's outcome, a violation).
+    margin: f64,
     /// Particles found above the bound so far.
     pub(super) violations: u64,
 }
 
-/// The margin above the largest speed after a full realization, in standard deviations of
-/// one component's noise over a sweep (`1.25` times the last sweep's duration): a particle at
-/// the largest speed `s` crosses it with probability about `Φ(-5) = 3e-7` per sweep (its
-/// speed moves by the noise's component along `v`, plus `(d - 1) σ^2 / 2s`).
-const NOISE_MARGIN: f64 = 5.0;
+/// The reach of the noise, in standard deviations: a particle's speed `s` moves by more than
+/// `7 sqrt(t - t_i)` in its unrealized noise with probability below `P(|Z| > 7)`, `1.3e-10`
+/// in 3D (about `Φ(-7) = 1.3e-12` for a fast particle, whose speed moves by the component
+/// along `v`). The thinning's bound is the largest speed plus 7 standard deviations of a
+/// sweep's noise (`1.25` times the last sweep's duration), raised whenever a speed comes
+/// closer to it than that.
+const NOISE_MARGIN: f64 = 7.0;
 
 /// One particle: its velocity and speed side by side, so that a collision partner's speed (the
 /// majorant's weight, read for every candidate) and velocity come in one cache line (32 bytes
@@ -145,6 +150,7 @@ impl<const D: usize> Gas<D> {
                 clock: vec![0.0; n],
                 clock_sum: 0.0,
                 last_sweep: 0.0,
+                margin: 0.0,
                 violations: 0,
             }),
         };
@@ -167,9 +173,11 @@ impl<const D: usize> Gas<D> {
     }
 
     /// Heated: bring particle `i` up to the present (its noise since `t_i`), keeping the
-    /// energy and the bound; a speed found above the bound counts as a violation.
+    /// energy and the bound (every speed at least the margin below it).
+    /// A speed above `reach` (the bound the caller assumed for this particle) or above the
+    /// bound of the thinning is a violation.
     #[inline(always)]
-    fn realize<R: Rng>(&mut self, i: usize, rng: &mut R) {
+    fn realize<R: Rng>(&mut self, i: usize, rng: &mut R, reach: f64) {
         let Some(noise) = self.noise.as_mut() else {
             return;
         };
@@ -185,10 +193,13 @@ impl<const D: usize> Gas<D> {
         let s2 = dot(&p.v, &p.v);
         p.speed = s2.sqrt();
         self.energy += s2 - old;
-        if p.speed > self.max_speed {
+        if p.speed > reach.min(self.max_speed) {
             noise.violations += 1;
-            let speed = p.speed;
-            self.set_bound(speed);
+        }
+        // every speed keeps the margin below the bound
+        if p.speed + noise.margin > self.max_speed {
+            let bound = p.speed + noise.margin;
+            self.set_bound(bound);
         }
     }
 
@@ -197,9 +208,7 @@ impl<const D: usize> Gas<D> {
     fn present_energy(&self) -> f64 {
         match &self.noise {
             None => self.energy,
-            Some(noise) => {
-                self.energy + D as f64 * (self.n() as f64 * self.time - noise.clock_sum)
-            }
+            Some(noise) => self.energy + D as f64 * (self.n() as f64 * self.time - noise.clock_sum),
         }
     }
 
@@ -250,8 +259,9 @@ impl<const D: usize> Gas<D> {
             max = max.max(p.speed);
         }
         self.energy = energy;
-        let margin = self.noise.as_ref().map_or(0.0, |noise| {
-            NOISE_MARGIN * (1.25 * noise.last_sweep).sqrt()
+        let margin = self.noise.as_mut().map_or(0.0, |noise| {
+            noise.margin = NOISE_MARGIN * (1.25 * noise.last_sweep).sqrt();
+            noise.margin
         });
         self.set_bound(max + margin);
     }
@@ -350,8 +360,19 @@ impl<const D: usize> Gas<D> {
             let r: u64 = rng.random();
             let a = (((r >> 32) * n) >> 32) as usize;
             self.time += self.dt_proposal;
-            self.realize(a, rng);
-            if (r & 0xffff_ffff) as f64 * UNIT_32 * self.max_speed >= self.particles[a].speed {
+            let u = (r & 0xffff_ffff) as f64 * UNIT_32 * self.max_speed;
+            if let Some(noise) = &self.noise {
+                // heated: the noise since t_a moves the speed by less than
+                // NOISE_MARGIN sqrt(t - t_a) (else a violation), so a proposal above that
+                // reach is rejected without drawing the noise
+                let reach =
+                    self.particles[a].speed + NOISE_MARGIN * (self.time - noise.clock[a]).sqrt();
+                if u >= reach {
+                    continue;
+                }
+                self.realize(a, rng, reach);
+            }
+            if u >= self.particles[a].speed {
                 continue;
             }
             let r: u64 = rng.random();
@@ -359,7 +380,7 @@ impl<const D: usize> Gas<D> {
             if b >= a {
                 b += 1;
             }
-            self.realize(b, rng);
+            self.realize(b, rng, f64::INFINITY);
             let (pa, pb) = (&self.particles[a], &self.particles[b]);
             let g: [f64; D] = std::array::from_fn(|k| pa.v[k] - pb.v[k]);
             let g2 = dot(&g, &g);
@@ -436,8 +457,10 @@ impl<const D: usize> Gas<D> {
         let sb = dot(&pb.v, &pb.v).sqrt();
         pb.speed = sb;
         self.energy -= removed;
-        if sa.max(sb) > self.max_speed {
-            self.set_bound(sa.max(sb));
+        // heated, every speed keeps the margin for the noise to come below the bound
+        let margin = self.noise.as_ref().map_or(0.0, |noise| noise.margin);
+        if sa.max(sb) + margin > self.max_speed {
+            self.set_bound(sa.max(sb) + margin);
         }
         let v0_2 = 2.0 * self.present_energy() / (self.n() * D) as f64;
         removed / (v0_2 * v0_2.sqrt())

@@ -36,9 +36,13 @@
 //! 10^4 particles in 3D). Each measured moment is multiplied by `(M/2)_j / (M/2)^j`: exact for
 //! a Maxwellian, and leaving `O(a_k / N)`.
 //!
-//! Error bars: each replica's snapshots are averaged, and the standard error is that of the
-//! replica means (`R - 1` degrees of freedom; independent by construction, whatever the
-//! correlation time). Replicas run in parallel on every thread (rayon), each from its own
+//! Error bars: the larger of two standard errors, that of the replica means (`R - 1` degrees of
+//! freedom; independent by construction, whatever the correlation time) and that of the
+//! [`BATCHES`] batch means of consecutive snapshots of every replica (`10 R - 1`: a replica
+//! mean of a 6th or 8th moment is heavy-tailed at strong inelasticity, where a few fast
+//! particles carry it, and 16 of them alone under-reported its spread by up to 2.5 from seed
+//! to seed; the batches are long against the correlation time of about one collision per
+//! particle, and the replicas guard against that assumption). Replicas run in parallel on every thread (rayon), each from its own
 //! Xoshiro256++ stream of the seed (`jump`), and are combined in order: the same seed gives
 //! the same numbers on any number of threads.
 
@@ -58,8 +62,8 @@ use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
 pub use size::{
-    DEFAULT_REPLICAS, DsmcSize, MAX_COLLISIONS_PER_PARTICLE, MAX_PARTICLES, MAX_REPLICAS, MIN_PARTICLES,
-    MIN_REPLICAS,
+    DEFAULT_REPLICAS, DsmcSize, MAX_COLLISIONS_PER_PARTICLE, MAX_PARTICLES, MAX_REPLICAS,
+    MIN_PARTICLES, MIN_REPLICAS,
 };
 /// Histogram bins of `c` on `[0, HISTOGRAM_MAX)`.
 pub const HISTOGRAM_BINS: usize = 60;
@@ -134,11 +138,14 @@ pub struct DsmcResult {
     pub seconds: f64,
 }
 
-/// The means of one replica over its snapshots.
+/// Batches per replica of the batch-means error estimate.
+pub const BATCHES: usize = 10;
+
+/// The means of one replica over its snapshots, and over each of its [`BATCHES`] batches of
+/// consecutive snapshots: `[a_2, a_3, a_4, mu_2, <v^2>]`.
 struct ReplicaMeans {
-    a: [f64; 3],
-    mu2: f64,
-    v2: f64,
+    mean: [f64; 5],
+    batches: Vec<[f64; 5]>,
     histogram: Vec<f64>,
     collisions: u64,
     violations: u64,
@@ -253,29 +260,44 @@ impl DsmcSetup {
                 out
             })
             .collect();
-        let combine = |value: &dyn Fn(&ReplicaMeans) -> f64| -> Estimate {
-            let values: Vec<f64> = means.iter().map(value).collect();
+        // the standard error of a mean of independent values
+        let standard_error = |values: &[f64]| -> (f64, f64) {
             let n = values.len() as f64;
             let mean = values.iter().sum::<f64>() / n;
             let var = values.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+            (mean, (var / n).sqrt())
+        };
+        // the larger of two estimates: the replica means' (independent, R - 1 degrees of
+        // freedom) and the batch means' over all replicas (more degrees of freedom)
+        let combine = |k: usize| -> Estimate {
+            let replica: Vec<f64> = means.iter().map(|m| m.mean[k]).collect();
+            let batch: Vec<f64> = means
+                .iter()
+                .flat_map(|m| m.batches.iter().map(move |b| b[k]))
+                .collect();
+            let (value, replica_error) = standard_error(&replica);
+            let batch_error = if batch.len() > replica.len() {
+                standard_error(&batch).1
+            } else {
+                0.0
+            };
             Estimate {
-                value: mean,
-                error: (var / n).sqrt(),
+                value,
+                error: replica_error.max(batch_error),
             }
         };
-        let a = [0, 1, 2].map(|k| combine(&|m| m.a[k]));
+        let a = [0, 1, 2].map(combine);
         let eps = 1.0 - self.alpha.to_f64().powi(2);
         let gamma_ratio = (eps > 0.0).then(|| {
             let maxwell = collision_prefactor(&self.dim) * eps / 2.0;
-            let e = combine(&|m| m.mu2);
+            let e = combine(3);
             Estimate {
                 value: e.value / maxwell,
                 error: e.error / maxwell,
             }
         });
         // at alpha = 1 the heated gas has no stationary temperature: <v^2> grows without bound
-        let mean_square_speed =
-            (self.state == State::Heated && eps > 0.0).then(|| combine(&|m| m.v2));
+        let mean_square_speed = (self.state == State::Heated && eps > 0.0).then(|| combine(4));
         let mut histogram = vec![0.0; HISTOGRAM_BINS];
         for m in &means {
             for (h, x) in histogram.iter_mut().zip(&m.histogram) {
@@ -310,12 +332,7 @@ impl DsmcSetup {
         in_dimension!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
     }
 
-    fn replica<const D: usize>(
-        &self,
-        r: u64,
-        beta_1: f64,
-        sonine: &SonineMoments,
-    ) -> ReplicaMeans {
+    fn replica<const D: usize>(&self, r: u64, beta_1: f64, sonine: &SonineMoments) -> ReplicaMeans {
         // replica r: the seed's stream advanced by r jumps of 2^128 draws
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.seed);
         for _ in 0..r {
@@ -351,24 +368,30 @@ impl DsmcSetup {
             collide_sweep(&mut gas, &mut rng);
         }
         let violations_before = gas.noise.as_ref().map_or(0, |noise| noise.violations);
-        let (mut sum_a, mut sum_mu2, mut sum_v2) = ([0.0; 3], 0.0, 0.0);
+        // batches of `length` snapshots (the remainder, fewer than BATCHES, only in the mean)
+        let length = (self.collisions_per_particle / BATCHES).max(1);
+        let (mut sum, mut batch, mut batches) = ([0.0; 5], [0.0; 5], Vec::new());
         let mut histogram = vec![0.0; HISTOGRAM_BINS];
-        for _ in 0..self.collisions_per_particle {
-            sum_mu2 += collide_sweep(&mut gas, &mut rng);
+        for i in 0..self.collisions_per_particle {
+            let mu2 = collide_sweep(&mut gas, &mut rng);
             let (a, v2) = gas.snapshot(sonine, &mut histogram);
-            for k in 0..3 {
-                sum_a[k] += a[k];
+            let values = [a[0], a[1], a[2], mu2, v2];
+            for k in 0..5 {
+                sum[k] += values[k];
+                batch[k] += values[k];
             }
-            sum_v2 += v2;
+            if (i + 1) % length == 0 && batches.len() < BATCHES {
+                batches.push(batch.map(|x| x / length as f64));
+                batch = [0.0; 5];
+            }
         }
         let snapshots = self.collisions_per_particle as f64;
         let total: f64 = histogram.iter().sum();
         let width = HISTOGRAM_MAX / HISTOGRAM_BINS as f64;
         let sweeps = (self.effective_relaxation().max(1) + self.collisions_per_particle) as u64;
         ReplicaMeans {
-            a: sum_a.map(|x| x / snapshots),
-            mu2: sum_mu2 / snapshots,
-            v2: sum_v2 / snapshots,
+            mean: sum.map(|x| x / snapshots),
+            batches,
             histogram: histogram.iter().map(|h| h / total / width).collect(),
             collisions: sweeps * sweep as u64,
             violations: gas.noise.as_ref().map_or(0, |noise| noise.violations) - violations_before,

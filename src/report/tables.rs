@@ -3,7 +3,8 @@
 use crate::analysis::beyond::Beyond;
 use crate::analysis::convergence::{MethodStudy, OrderStudy, default_settings};
 use crate::analysis::cumulants::{CumulantTable, TABLE_ORDERS};
-use crate::error::{Result, SonineError};
+use crate::dsmc::{DsmcResult, DsmcSetup};
+use crate::error::{OutputError, Result, SonineError};
 use crate::expansion::equations::{Scheme, State};
 use crate::params::{Dimension, Restitution};
 use crate::report::OutputSet;
@@ -94,11 +95,116 @@ pub fn order_stem(dim: &Dimension, state: State) -> String {
     format!("convergence_d{dim}_{}", state.name())
 }
 
+/// The DSMC reference data of `tables/`, under the tables' directory: every DSMC run of the
+/// `beyond_*` and `compare_*` tables, one row each with its size and seed (the columns of
+/// `sonine dsmc`), written by [`write_dsmc_reference`] and read by [`write_tables`].
+pub const DSMC_REFERENCE_FILE: &str = "reference/dsmc.csv";
+
+/// The DSMC runs of the tables, in the order of [`DSMC_REFERENCE_FILE`]: per case of
+/// [`table_cases`], the `beyond_*` alphas ([`order_alphas`], at
+/// [`crate::analysis::beyond::table_size`]), then the `compare_*` alphas
+/// ([`crate::analysis::compare::table_alphas`], at [`crate::analysis::compare::table_size`]).
+pub fn dsmc_reference_setups() -> Vec<DsmcSetup> {
+    let (beyond, compare) = (
+        crate::analysis::beyond::table_size(),
+        crate::analysis::compare::table_size(),
+    );
+    let mut setups = Vec::new();
+    for (dim, state) in table_cases() {
+        for alpha in order_alphas() {
+            setups.push(beyond.setup(&dim, state, &alpha));
+        }
+        for alpha in crate::analysis::compare::table_alphas() {
+            setups.push(compare.setup(&dim, state, &alpha));
+        }
+    }
+    setups
+}
+
+/// Run every DSMC of the tables ([`dsmc_reference_setups`]) and write them to
+/// [`DSMC_REFERENCE_FILE`] under `dir` (atomically, after the work), calling `run_done`
+/// after each run; returns the path written.
+///
+/// # Errors
+/// The file cannot be written; a DSMC error.
+pub fn write_dsmc_reference(dir: &Path, run_done: &(dyn Fn() + Sync)) -> Result<String> {
+    let path = dir.join(DSMC_REFERENCE_FILE);
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent)
+            .map_err(|source| SonineError::io(parent.display().to_string(), source))?;
+    }
+    let mut set = OutputSet::default();
+    let runs = dsmc_reference_setups()
+        .iter()
+        .map(|setup| {
+            let run = setup.run();
+            run_done();
+            run
+        })
+        .collect::<Result<Vec<_>>>()?;
+    set.write(&path, |f| crate::report::dsmc::write_runs(&runs, f))?;
+    Ok(set.commit()?.remove(0).display().to_string())
+}
+
+/// The stored runs of [`DSMC_REFERENCE_FILE`] under `dir`, checked against
+/// [`dsmc_reference_setups`] (the same setups in the same order).
+///
+/// # Errors
+/// [`OutputError::Reference`] for a file missing, unreadable, or of other setups.
+pub fn read_dsmc_reference(dir: &Path) -> Result<Vec<DsmcResult>> {
+    let path = dir.join(DSMC_REFERENCE_FILE);
+    let name = path.display().to_string();
+    let missing = |message: String| -> SonineError {
+        OutputError::Reference {
+            path: name.clone(),
+            message,
+        }
+        .into()
+    };
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        missing(format!(
+            "{e}; the DSMC runs of the tables are stored there (write_dsmc_reference)"
+        ))
+    })?;
+    let runs = crate::report::dsmc::read_runs(&text, &name)?;
+    let setups = dsmc_reference_setups();
+    let same = |run: &DsmcResult, setup: &DsmcSetup| {
+        let s = &run.setup;
+        s.dim == setup.dim
+            && s.state == setup.state
+            && s.alpha == setup.alpha
+            && s.particles == setup.particles
+            && s.collisions_per_particle == setup.collisions_per_particle
+            && s.relaxation == setup.effective_relaxation()
+            && s.replicas == setup.replicas
+            && s.seed == setup.seed
+    };
+    if runs.len() != setups.len() || !runs.iter().zip(&setups).all(|(r, s)| same(r, s)) {
+        return Err(missing(format!(
+            "not the {} runs the tables need (sizes or alphas changed): regenerate it (write_dsmc_reference)",
+            setups.len()
+        )));
+    }
+    Ok(runs)
+}
+
+/// The stages of [`write_tables`].
+pub const TABLE_STAGES: usize = 9;
+
 /// Compute and write every table into `dir` (and, with `plots`, the figures into
-/// `dir/figures`); returns the paths written.
-pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
+/// `dir/figures`), the DSMC columns from the stored runs of [`DSMC_REFERENCE_FILE`] under
+/// `dir` ([`read_dsmc_reference`], read before any work); returns the paths written.
+/// `stage_done` is called after each of the [`TABLE_STAGES`] stages (each case of
+/// [`table_cases`], the method study, the comparisons, the tail figure, the folds, the
+/// stability report), for a progress display.
+pub fn write_tables(
+    dir: &Path,
+    plots: bool,
+    stage_done: &(dyn Fn() + Sync),
+) -> Result<Vec<String>> {
     std::fs::create_dir_all(dir)
         .map_err(|source| SonineError::io(dir.display().to_string(), source))?;
+    let mut reference = read_dsmc_reference(dir)?.into_iter();
     let mut set = OutputSet::default();
     let figures = dir.join("figures");
     std::fs::create_dir_all(&figures)
@@ -122,8 +228,12 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
         );
         set.write(&csv, |f| study.write(f))?;
         set.draw(&svg, |p| study.plot(p))?;
-        let beyond = Beyond::theory(&study, beyond_tail(&dim, state)?)?
-            .with_dsmc(&crate::analysis::beyond::table_size())?;
+        let runs = reference.by_ref().take(order_alphas().len()).collect();
+        let compare_runs: Vec<DsmcResult> = reference
+            .by_ref()
+            .take(crate::analysis::compare::table_alphas().len())
+            .collect();
+        let beyond = Beyond::theory(&study, beyond_tail(&dim, state)?)?.with_dsmc_runs(runs);
         let stem = Beyond::stem(&dim, state);
         let (csv, svg) = (
             dir.join(format!("{stem}.csv")),
@@ -135,7 +245,9 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
             dim,
             state,
             study.restricted(&crate::analysis::compare::table_alphas(), ORDER_MAX)?,
+            compare_runs,
         ));
+        stage_done();
     }
     let (expansion, alpha) = convergence_case();
     let settings = default_settings(expansion.truncation(), 1);
@@ -146,14 +258,13 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
     set.write(&csv, |f| study.write(f))?;
     set.write(&summary, |f| study.write_summary(f))?;
     set.draw(&svg, |p| study.plot(p))?;
-    for (dim, state, study) in comparisons {
-        let comparison = crate::analysis::compare::Comparison::from_study(
-            study,
-            &crate::analysis::compare::table_size(),
-        )?;
+    stage_done();
+    for (dim, state, study, runs) in comparisons {
+        let comparison = crate::analysis::compare::Comparison::from_study_and_runs(study, runs)?;
         let path = dir.join(format!("compare_d{dim}_{}.csv", state.name()));
         set.write(&path, |f| comparison.write(f))?;
     }
+    stage_done();
     // the tail basis's f / phi far out, with a DSMC histogram (d = 3, HCS, alpha = 0)
     let (dim, alpha) = (
         Dimension::integer(3).expect("3 is a valid dimension"),
@@ -168,12 +279,15 @@ pub fn write_tables(dir: &Path, plots: bool) -> Result<Vec<String>> {
     let svg = figures.join(TAIL_DISTRIBUTION_FIGURE);
     let dsmc = crate::analysis::distribution::histogram_run(&dim, State::Cooling, &alpha)?;
     set.draw(&svg, |p| profile.plot(p, Some(&dsmc)))?;
+    stage_done();
     let path = dir.join(FOLD_FILE);
     let folds = crate::analysis::folds::fold_table(&fold_dims(), FOLD_ORDERS)?;
     set.write(&path, |f| crate::report::folds::write_fold_table(&folds, f))?;
+    stage_done();
     let path = dir.join(STABILITY_FILE);
     let rows = crate::analysis::stability::run(&crate::analysis::stability::default_cases())?;
     set.write(&path, |f| crate::report::stability::write(&rows, f))?;
+    stage_done();
     // every file replaces its target only now: an interrupted run leaves the old set whole
     Ok(set
         .commit()?

@@ -273,5 +273,8 @@ fn elastic_gas_relaxes_to_the_maxwellian() {
     let (mean, error) = mean_and_error(&means);
     let sphere = -2.0 / (297.0 + 2.0);
     assert!(mean.abs() < 3.0 * error, "a_2 = {mean} ± {error}");
-    assert!((mean - sphere).abs() > 5.0 * error, "a_2 = {mean} ± {error}");
+    assert!(
+        (mean - sphere).abs() > 5.0 * error,
+        "a_2 = {mean} ± {error}"
+    );
 }
