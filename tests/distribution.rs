@@ -113,3 +113,37 @@ fn the_tail_profile_marks_where_it_is_not_resolved() {
             .is_none()
     );
 }
+
+/// At high dimension the Maxwellian's `c^(d-1)` leaves almost no mass near `c = 0`: the tail
+/// basis (d = 50, HCS, alpha = 0.9, K = 20) is not determined there (degrees 18 and 20 differ
+/// by most of `f`, and `f / phi(0)` comes out 54), and says so; in the bulk it is resolved and
+/// agrees with the converged Sonine profile (N = 8) to 1e-4 of `f / phi` on `3.5 <= c <= 6`
+/// (1.2e-4 at 6.5, where the two expansions part).
+#[test]
+fn high_dimension_tail_profile_is_resolved_in_the_bulk_only() {
+    use sonine::analysis::distribution::SpeedGrid;
+    use sonine::tail::TailExpansion;
+    let dim = Dimension::integer(50).unwrap();
+    let alpha = Restitution::parse("0.9").unwrap();
+    let grid = SpeedGrid::new(10.0, 0.5).unwrap();
+    let tail = TailExpansion::new(&dim, State::Cooling, 20).unwrap();
+    let t = Profile::tail(&tail, &tail.solve_at(&alpha).unwrap(), &grid).unwrap();
+    let e = Expansion::new(dim.clone(), State::Cooling, 8)
+        .unwrap()
+        .with_scheme(Scheme::Nonlinear)
+        .with_precision(Precision::Double)
+        .unwrap();
+    let s = e.solve(std::slice::from_ref(&alpha)).unwrap().remove(0);
+    let sonine = Profile::new(&s, e.dim(), State::Cooling, e.truncation(), &grid).unwrap();
+    assert_eq!(t.resolved_at(0.0), Some(false));
+    let (below, from) = (t.unresolved_below.unwrap(), t.unresolved_from.unwrap());
+    assert!(below < 3.0 && from > 7.0, "resolved on {below} < c < {from}");
+    for ((c, r), r_sonine) in t.c.iter().zip(&t.ratio).zip(&sonine.ratio) {
+        if *c > below && *c < from {
+            assert_eq!(t.resolved_at(*c), Some(true));
+            if (3.5..=6.0).contains(c) {
+                assert!((r - r_sonine).abs() < 1e-4, "c = {c}: {r} against {r_sonine}");
+            }
+        }
+    }
+}

@@ -79,10 +79,15 @@ pub(crate) fn run(
         svg.draw(|p| profile.plot(p, Some(&dsmc)))?;
         svg.commit()?;
     }
-    if let Some(c) = profile.unresolved_from {
-        say!(
-            "sonine: f is resolved (its change from degree K - 2 within 1 % of f) only for c < {c:.4}: the rows from there on are marked resolved=false"
-        );
+    match (profile.unresolved_below, profile.unresolved_from) {
+        (None, None) => {}
+        (None, Some(from)) => say!(
+            "sonine: f is resolved (its change from degree K - 2 within 1 % of f) only for c < {from:.4}: the rows from there on are marked resolved=false"
+        ),
+        (Some(below), from) => say!(
+            "sonine: f is resolved (its change from degree K - 2 within 1 % of f) only for {below:.4} < c{}: the other rows are marked resolved=false",
+            from.map(|c| format!(" < {c:.4}")).unwrap_or_default()
+        ),
     }
     if let Some(c) = profile.first_negative {
         say!(

@@ -36,10 +36,18 @@ pub struct Profile {
     /// An estimate of the error of `f` at each speed, where the profile has one: for the tail
     /// basis, `|f_K - f_{K-2}|`, the change from the previous degree of the same parity.
     pub f_error: Option<Vec<f64>>,
-    /// The first speed of the grid at which `f` is not resolved (its error estimate above
-    /// [`RESOLVED_FRACTION`] of `|f|`): `f` is resolved below it; `None` where it is
-    /// resolved on the whole grid or has no estimate.
+    /// The first speed of the grid above the bulk at which `f` is not resolved (its error
+    /// estimate above [`RESOLVED_FRACTION`] of `|f|`): `f` is resolved below it, down to
+    /// [`Profile::unresolved_below`]; `None` where it is resolved to the end of the grid or has
+    /// no estimate. The bulk is where `c^(d-1) f` peaks; where `f` is not resolved there, this
+    /// is the grid's first speed.
     pub unresolved_from: Option<f64>,
+    /// The last speed of the grid below the bulk at which `f` is not resolved: `None` where
+    /// it is resolved down to `c = 0`. At high `d` the Maxwellian's `c^(d-1)` leaves almost no
+    /// mass near `c = 0` and the expansion is not determined there (d = 50, HCS, alpha = 0.9,
+    /// K = 20: resolved on `2.5 < c < 8`, where it agrees with the Sonine profile to `4e-5`;
+    /// at `c = 0` the degrees K = 18 and 20 differ by all of `f`).
+    pub unresolved_below: Option<f64>,
     /// What it is the profile of (the figure's title).
     pub title: String,
 }
@@ -180,21 +188,44 @@ impl Profile {
                 .zip(&profile.f)
                 .map(|(&c, f)| (f - at_degree(&previous.b, c).1).abs())
                 .collect();
-            profile.unresolved_from = profile
+            // a NaN is not resolved either
+            let resolved: Vec<bool> = profile
+                .f
+                .iter()
+                .zip(&errors)
+                .map(|(f, e)| e.is_finite() && f.is_finite() && *e <= RESOLVED_FRACTION * f.abs())
+                .collect();
+            // the bulk: the peak of c^(d-1) |f| (in logs: at high d the power underflows)
+            let d = expansion.dim().to_f64();
+            let bulk = profile
                 .c
                 .iter()
                 .zip(&profile.f)
-                .zip(&errors)
-                .find(|((_, f), e)| {
-                    // a NaN is not resolved either
-                    let resolved =
-                        e.is_finite() && f.is_finite() && **e <= RESOLVED_FRACTION * f.abs();
-                    !resolved
-                })
-                .map(|((c, _), _)| *c);
+                .map(|(c, f)| (d - 1.0) * c.ln() + f.abs().ln())
+                .enumerate()
+                .filter(|(_, x)| x.is_finite())
+                .max_by(|x, y| x.1.total_cmp(&y.1))
+                .map_or(0, |(i, _)| i);
+            if resolved[bulk] {
+                profile.unresolved_from = (bulk..resolved.len())
+                    .find(|&i| !resolved[i])
+                    .map(|i| profile.c[i]);
+                profile.unresolved_below = (0..bulk).rev().find(|&i| !resolved[i]).map(|i| profile.c[i]);
+            } else {
+                profile.unresolved_from = Some(profile.c[0]);
+            }
             profile.f_error = Some(errors);
         }
         Ok(profile)
+    }
+
+    /// Whether `f` is resolved at `c` ([`Profile::unresolved_from`],
+    /// [`Profile::unresolved_below`]); `None` for a profile without an error estimate.
+    pub fn resolved_at(&self, c: f64) -> Option<bool> {
+        self.f_error.as_ref().map(|_| {
+            self.unresolved_from.is_none_or(|from| c < from)
+                && self.unresolved_below.is_none_or(|below| c > below)
+        })
     }
 
     /// Sample `at(c) = (f / phi, f)` on the grid.
@@ -238,6 +269,7 @@ impl Profile {
             first_negative,
             f_error: None,
             unresolved_from: None,
+            unresolved_below: None,
             title,
         }
     }

@@ -42,7 +42,7 @@ impl Profile {
             .enumerate()
         {
             let error = self.f_error.as_ref().map(|e| e[i]);
-            let resolved = error.map(|_| self.unresolved_from.is_none_or(|from| *c < from));
+            let resolved = self.resolved_at(*c);
             w.write_record([
                 format!("{c}"),
                 finite(*r),
