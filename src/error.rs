@@ -161,6 +161,9 @@ pub enum SonineError {
     /// Output could not be written.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// The caller cancelled the computation (an interrupt).
+    #[error("the computation was cancelled")]
+    Cancelled,
 }
 
 /// Shorthand for results of this crate.

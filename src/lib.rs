@@ -9,10 +9,10 @@
 //! 1. [`error`], [`params`] (dimension, restitution, truncation) and [`numeric`]: rationals in
 //!    `Z[1/(2m)]`, polynomials in alpha, dense elimination, Gauss rules, double-double and any
 //!    binary width;
-//! 2. [`expansion`]: the paper's objects — Sonine polynomials `S_p` (`eq:expansion`, `eq:mom`),
-//!    the exact collision-moment tensor `M_p[k][l]` (`eq:mu`, `eq:muapp`), the moment equations
-//!    of the cooling (`eq:mu2`) and heated (`eq:rec1`) states, derived quantities, the closed
-//!    forms (`eq:a2`, `eq:a2h`);
+//! 2. [`expansion`]: the paper's objects — Sonine polynomials `S_p` (`theory.md#eq-expansion`, `theory.md#eq-mom`),
+//!    the exact collision-moment tensor `M_p[k][l]` (`theory.md#eq-mu`, `theory.md#eq-muapp`), the moment equations
+//!    of the cooling (`theory.md#eq-mu2`) and heated (`theory.md#eq-rec1`) states, derived quantities, the closed
+//!    forms (`theory.md#eq-a2`, `theory.md#eq-a2h`);
 //! 3. [`method`]: the collision moments at one alpha, exactly, by Gauss quadrature or by Monte
 //!    Carlo; [`dsmc`]: Direct Simulation Monte Carlo of the same equation (ground truth);
 //! 4. [`solve`]: the linear scheme (exact) and the nonlinear scheme (Newton + continuation in
@@ -65,7 +65,7 @@
 //!     .with_method(Method::Exact)
 //!     .with_precision(Precision::Double)?;
 //! let rows = expansion.solve(&Restitution::parse_list("0,0.5")?)?;
-//! // eq:a2 exactly: a_2(alpha = 0) = 16/81 in three dimensions
+//! // theory.md#eq-a2 exactly: a_2(alpha = 0) = 16/81 in three dimensions
 //! let a2 = &rows[0].rational().unwrap()[0];
 //! assert_eq!(*a2, sonine::expansion::closed_forms::a2(State::Cooling, expansion.dim(), rows[0].alpha()));
 //! assert_eq!(a2.to_string(), "16/81");
@@ -115,3 +115,8 @@ pub use params::{Dimension, Restitution, Truncation};
 pub use dashu;
 /// The double-double type of the API ([`faer::fx128`]: [`expansion::collision::CollisionTensor::at_double_double`]).
 pub use faer;
+
+/// The README's Rust examples, run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeExamples;

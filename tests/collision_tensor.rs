@@ -18,8 +18,8 @@ fn eval(tensor: &CollisionTensor, p: usize, k: usize, l: usize, alpha: &RBig) ->
         .eval(&AlphaPowers::new(alpha, tensor.max_degree()))
 }
 
-/// `mu_2 = (1/2) eps K_d (1 + 3 a_2 / 16)` and `mu_4 = 2 K_d (T1 + a_2 T2)` (eq:mu2app,
-/// eq:mu4app), exactly, as polynomials in alpha, for d = 1..5 and d = 5/2.
+/// `mu_2 = (1/2) eps K_d (1 + 3 a_2 / 16)` and `mu_4 = 2 K_d (T1 + a_2 T2)` (theory.md#eq-mu2app,
+/// theory.md#eq-mu4app), exactly, as polynomials in alpha, for d = 1..5 and d = 5/2.
 #[test]
 fn appendix_a_mu2_and_mu4_exactly() {
     let dims: Vec<RBig> = (1..=5).map(RBig::from).chain([r(5, 2)]).collect();
@@ -44,7 +44,7 @@ fn appendix_a_mu2_and_mu4_exactly() {
 }
 
 /// Energy is conserved in elastic collisions: every `M_2[k][l]` carries `1 - alpha^2`, and
-/// every `M_p[0][0]` (the Maxwellian) vanishes at `alpha = 1` (MATH.md, conservation).
+/// every `M_p[0][0]` (the Maxwellian) vanishes at `alpha = 1` (theory.md#eq-mu).
 #[test]
 fn elastic_maxwellian_is_stationary_and_energy_conserved() {
     for d in [1u32, 2, 3, 7] {

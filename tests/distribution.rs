@@ -137,12 +137,18 @@ fn high_dimension_tail_profile_is_resolved_in_the_bulk_only() {
     let sonine = Profile::new(&s, e.dim(), State::Cooling, e.truncation(), &grid).unwrap();
     assert_eq!(t.resolved_at(0.0), Some(false));
     let (below, from) = (t.unresolved_below.unwrap(), t.unresolved_from.unwrap());
-    assert!(below < 3.0 && from > 7.0, "resolved on {below} < c < {from}");
+    assert!(
+        below < 3.0 && from > 7.0,
+        "resolved on {below} < c < {from}"
+    );
     for ((c, r), r_sonine) in t.c.iter().zip(&t.ratio).zip(&sonine.ratio) {
         if *c > below && *c < from {
             assert_eq!(t.resolved_at(*c), Some(true));
             if (3.5..=6.0).contains(c) {
-                assert!((r - r_sonine).abs() < 1e-4, "c = {c}: {r} against {r_sonine}");
+                assert!(
+                    (r - r_sonine).abs() < 1e-4,
+                    "c = {c}: {r} against {r_sonine}"
+                );
             }
         }
     }

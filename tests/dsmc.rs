@@ -98,7 +98,7 @@ fn agrees_with_the_converged_sonine_solution_at_alpha_0_9() {
     }
 }
 
-/// Heated: `<v^2> = (d/2) v_0^2` with `v_0^3 = d xi_0^2 / mu_2` (`eq:stat`, `xi_0^2 = 1`) and
+/// Heated: `<v^2> = (d/2) v_0^2` with `v_0^3 = d xi_0^2 / mu_2` (`theory.md#eq-stat`, `xi_0^2 = 1`) and
 /// `mu_2 = K_d (eps/2) gamma_ratio` of the converged Sonine solution.
 #[test]
 fn heated_temperature_reaches_the_stationary_value() {

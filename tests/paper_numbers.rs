@@ -1,4 +1,4 @@
-//! The paper's closed forms and every number it states (MATH.md, "Numbers stated in the
+//! The paper's closed forms and every number it states (theory.md#eq-a2, "Numbers stated in the
 //! paper"), reproduced by the solver.
 
 use dashu::rational::RBig;
@@ -26,7 +26,7 @@ fn alphas(list: &str) -> Vec<Restitution> {
     Restitution::parse_list(list).unwrap()
 }
 
-/// `N = 2`, linear: exactly `eq:a2` (cooling) and `eq:a2h` (heated), as rationals.
+/// `N = 2`, linear: exactly `theory.md#eq-a2` (cooling) and `theory.md#eq-a2h` (heated), as rationals.
 #[test]
 fn order_two_linear_is_the_paper_exactly() {
     let dims: Vec<Dimension> = (1..=5)
@@ -40,7 +40,7 @@ fn order_two_linear_is_the_paper_exactly() {
             for s in &solutions {
                 let hard_rod_elastic = dim.to_f64() == 1.0 && *s.alpha() == Restitution::elastic();
                 if hard_rod_elastic {
-                    // d = 1, alpha = 1: eq:a2 and eq:a2h are 0/0 (elastic rods exchange
+                    // d = 1, alpha = 1: theory.md#eq-a2 and theory.md#eq-a2h are 0/0 (elastic rods exchange
                     // velocities; nothing relaxes) and the linear system is singular.
                     assert_eq!(s.status(), &Status::Singular);
                     continue;
@@ -52,10 +52,10 @@ fn order_two_linear_is_the_paper_exactly() {
                     "d={dim} {state} alpha={}",
                     s.alpha()
                 );
-                // omega_ratio = 1 - a_2 / 16 (eq:omega2), to the last bit.
+                // omega_ratio = 1 - a_2 / 16 (theory.md#eq-omega2), to the last bit.
                 let omega = RBig::ONE - &exact[0] / RBig::from(16);
                 assert_eq!(s.derived().unwrap().omega_ratio, to_f64(&omega));
-                // gamma_ratio = 1 + 3 a_2 / 16 (eq:gamma2), to the last bit.
+                // gamma_ratio = 1 + 3 a_2 / 16 (theory.md#eq-gamma2), to the last bit.
                 assert_eq!(
                     s.gamma_ratio().unwrap(),
                     to_f64(&closed_forms::gamma_ratio(&exact[0]))
@@ -193,7 +193,7 @@ fn peng_ohta_numbers() {
     assert!(system.temperature(&Restitution::elastic(), 1.0).is_err());
 }
 
-/// The high-energy tail coefficients of MATH.md at the paper's order, and the heated
+/// The high-energy tail coefficients of theory.md ("High-energy tails") at the paper's order, and the heated
 /// temperature ratio `gamma_ratio^(-2/3)`.
 #[test]
 fn tail_coefficients_and_temperature_ratio() {

@@ -51,7 +51,7 @@ fn near_elastic_coefficients_scale_smoothly() {
                 ((a2 - closed) / closed).abs() < 1e-10,
                 "d={d} {state}: {a2} vs {closed}"
             );
-            // leading order: a_2 = -(1 - alpha) / (2 (d - 1)) (HCS), derived from eq:a2
+            // leading order: a_2 = -(1 - alpha) / (2 (d - 1)) (HCS), derived from theory.md#eq-a2
             if state == State::Cooling {
                 let limit = -1.0 / (2.0 * (d.parse::<f64>().unwrap() - 1.0));
                 assert!(
@@ -129,7 +129,7 @@ fn perfectly_inelastic() {
 
 /// Hard rods, d = 1: the elastic limit is singular (elastic rods exchange velocities). The
 /// linear system at alpha = 1 is singular and said so; below it both schemes are defined, and
-/// the coefficients do not vanish as alpha -> 1: eq:a2 tends to -16/63.
+/// the coefficients do not vanish as alpha -> 1: theory.md#eq-a2 tends to -16/63.
 #[test]
 fn hard_rods() {
     let rods = Dimension::integer(1).unwrap();

@@ -72,6 +72,6 @@ pub(crate) fn run(
         without,
         alphas.len(),
         "have no Sonine estimate of a_2 at any order",
-        "The nonlinear branch is lost there at every order: use --basis tail (README, \"Beyond the Sonine series\").",
+        "The nonlinear branch is lost there at every order: use --basis tail (a weight that carries the tail, which converges there).",
     ))
 }

@@ -150,8 +150,8 @@ fn remove_temporaries_on_signals() {
 }
 
 /// mimalloc instead of the system's allocator: the continuation's rows allocate many small
-/// matrices, and glibc's `malloc` and `free` were a tenth of a 101-alpha sweep (README,
-/// Performance).
+/// matrices, and glibc's `malloc` and `free` were a tenth of a 101-alpha sweep (measured
+/// with criterion on the continuation benches).
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
@@ -258,7 +258,7 @@ pub(crate) fn tail_exit(solutions: &[sonine::tail::TailSolution]) -> ExitCode {
             .collect(),
         solutions.len(),
         "did not converge in the degree K",
-        "Raise --order, or set --tail-scale below 2A (README, \"Beyond the Sonine series\").",
+        "Raise --order, or set --tail-scale below 2A (the weight must not decay faster than f).",
     )
 }
 

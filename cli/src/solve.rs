@@ -88,7 +88,7 @@ pub(crate) fn run(
     let mut remedies: Vec<String> = Vec::new();
     let seen = |f: fn(&sonine::solve::Status) -> bool| failed.iter().any(|s| f(s.status()));
     if seen(|s| matches!(s, sonine::solve::Status::BranchLost { .. })) {
-        remedies.push("a lost branch is a property of the truncated equations: try a lower order, the linear scheme or --basis tail (README, \"The cooling state at strong inelasticity\")".into());
+        remedies.push("a lost branch is a property of the truncated equations: try a lower order, the linear scheme or --basis tail".into());
     }
     if seen(|s| matches!(s, sonine::solve::Status::Unresolved { .. })) {
         remedies.push(unresolved_remedy.into());

@@ -1,5 +1,5 @@
 """The paper's Fig. 1: a_2(alpha) of the homogeneous cooling state in d = 3, from the N = 2
-closed form (eq:a2, the linear scheme) beside the nonlinear N = 2 and the heated state (eq:a2h).
+closed form (theory.md#eq-a2, the linear scheme) beside the nonlinear N = 2 and the heated state (theory.md#eq-a2h).
 
     python examples/fig1.py            # prints the numbers; draws fig1.svg if matplotlib is there
 """
@@ -25,9 +25,9 @@ except ImportError:
     print("matplotlib is not installed: no figure")
 else:
     fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(alpha, linear.a[:, 0], label="HCS, eq:a2 (linear, N = 2)")
+    ax.plot(alpha, linear.a[:, 0], label="HCS, the paper's closed form (linear, N = 2)")
     ax.plot(alpha, nonlinear.a[:, 0], "--", label="HCS, nonlinear N = 2")
-    ax.plot(alpha, heated.a[:, 0], label="heated, eq:a2h (linear, N = 2)")
+    ax.plot(alpha, heated.a[:, 0], label="heated, the paper's closed form (linear, N = 2)")
     ax.axhline(0, color="grey", lw=0.5)
     ax.set_xlabel(r"$\alpha$")
     ax.set_ylabel(r"$a_2$")

@@ -2,14 +2,14 @@
 granular gases (inelastic hard spheres and disks; van Noije & Ernst, Granular Matter 1, 1998),
 to any order, in any dimension, with a DSMC of the same equation as ground truth.
 
-The scaled distribution is expanded as ``f = phi [1 + sum_p a_p S_p(c^2)]`` (eq:expansion); the
-moment equations of the homogeneous cooling state (eq:mu2) and of the white-noise heated state
-(eq:rec1) are built exactly and solved to first order in the ``a``'s (the paper's ``linear``
+The scaled distribution is expanded as ``f = phi [1 + sum_p a_p S_p(c^2)]`` (theory.md#eq-expansion); the
+moment equations of the homogeneous cooling state (theory.md#eq-mu2) and of the white-noise heated state
+(theory.md#eq-rec1) are built exactly and solved to first order in the ``a``'s (the paper's ``linear``
 scheme) or with every term (``nonlinear``, Newton with continuation from alpha = 1).
 
     >>> import sonine
     >>> r = sonine.solve(dim=3, state="hcs", scheme="linear", order=2, alpha=[0])
-    >>> r.a                      # eq:a2 at alpha = 0: 16/81
+    >>> r.a                      # theory.md#eq-a2 at alpha = 0: 16/81
     array([[0.19753086]])
 
 Every function takes its settings like the command line (same names, same ranges, same
@@ -24,15 +24,26 @@ import io as _io
 import itertools as _itertools
 from decimal import Decimal as _Decimal
 from fractions import Fraction as _Fraction
-from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
+from typing import Any as _Any
+from typing import Dict as _Dict
+from typing import Iterable as _Iterable
+from typing import List as _List
+from typing import Optional as _Optional
+from typing import Sequence as _Sequence
+from typing import Union as _Union
 
 import numpy as _np
 
 from . import _core
 
+__version__: str = _core.__version__
+
 __all__ = [
+    "__version__",
     "Table",
     "Solution",
+    "Roots",
+    "DsmcResult",
     "solve",
     "convergence",
     "roots",
@@ -41,7 +52,7 @@ __all__ = [
     "paper",
 ]
 
-Number = Union[int, float, str, _Fraction]
+Number = _Union[int, float, str, _Fraction]  # what an alpha or a dimension may be
 
 
 # the cap of an alpha list, the command line's (`sonine::params::MAX_ALPHAS`)
@@ -76,13 +87,13 @@ def _text(x: Number, keyword: str) -> str:
     raise TypeError(f"{keyword}=: {type(x).__name__} is not a number")
 
 
-def _is_scalar(x: Any) -> bool:
+def _is_scalar(x: _Any) -> bool:
     return isinstance(x, (int, float, str, _Fraction, _Decimal, _np.generic)) or (
         isinstance(x, _np.ndarray) and x.ndim == 0
     )
 
 
-def _alphas(alpha: Union[Number, Iterable[Number]]) -> str:
+def _alphas(alpha: _Union[Number, _Iterable[Number]]) -> str:
     if _is_scalar(alpha):
         return _text(alpha, "alpha")
     try:
@@ -101,7 +112,7 @@ def _alphas(alpha: Union[Number, Iterable[Number]]) -> str:
     return ",".join(values)
 
 
-def _cell(text: str) -> Any:
+def _cell(text: str) -> _Any:
     if text == "":
         return _np.nan
     if text in ("true", "false"):
@@ -118,9 +129,9 @@ class Table:
 
     def __init__(self, text: str):
         rows = list(_csv.reader(_io.StringIO(text)))
-        self.header: List[str] = rows[0] if rows else []
+        self.header: _List[str] = rows[0] if rows else []
         body = rows[1:]
-        self.columns: Dict[str, _np.ndarray] = {}
+        self.columns: _Dict[str, _np.ndarray] = {}
         for j, name in enumerate(self.header):
             cells = [_cell(r[j]) for r in body]
             if all(isinstance(c, float) for c in cells):
@@ -138,7 +149,7 @@ class Table:
     def __len__(self) -> int:
         return len(next(iter(self.columns.values()))) if self.columns else 0
 
-    def to_dict(self) -> Dict[str, list]:
+    def to_dict(self) -> _Dict[str, list]:
         """Plain lists per column."""
         return {k: v.tolist() for k, v in self.columns.items()}
 
@@ -170,13 +181,13 @@ class Solution(Table):
 
     Attributes: ``alpha``, ``a`` (rows × (a_2 .. a_N), NaN where no solution), ``a_err`` (the
     error bar of each coefficient), ``converged``, ``status``, ``digits`` (the fewest correct
-    digits over a row's coefficients), ``precision``, ``gamma_ratio`` (eq:gamma2),
-    ``omega_ratio`` (eq:omega2), ``temperature_ratio``, ``tail_A``, and ``exact`` (the exact
+    digits over a row's coefficients), ``precision``, ``gamma_ratio`` (theory.md#eq-gamma2),
+    ``omega_ratio`` (theory.md#eq-omega2), ``temperature_ratio``, ``tail_A``, and ``exact`` (the exact
     rational coefficients as ``fractions.Fraction`` for the exact linear scheme, else ``None``
     per row).
     """
 
-    def __init__(self, text: str, exact: Sequence[Optional[Sequence[tuple]]]):
+    def __init__(self, text: str, exact: _Sequence[_Optional[_Sequence[tuple]]]):
         super().__init__(text)
         self.alpha = self.columns["alpha"].astype(float)
         self.a = _stack(self, "a")
@@ -199,19 +210,19 @@ def solve(
     state: str = "hcs",
     scheme: str = "linear",
     order: int = 2,
-    alpha: Union[Number, Iterable[Number]] = 0.5,
+    alpha: _Union[Number, _Iterable[Number]] = 0.5,
     method: str = "exact",
-    precision: Optional[Union[int, str]] = None,
-    basis: Optional[str] = None,
-    nodes: Optional[int] = None,
-    samples: Optional[int] = None,
-    seed: Optional[int] = None,
-    tail_scale: Optional[float] = None,
+    precision: _Optional[_Union[int, str]] = None,
+    basis: _Optional[str] = None,
+    nodes: _Optional[int] = None,
+    samples: _Optional[int] = None,
+    seed: _Optional[int] = None,
+    tail_scale: _Optional[float] = None,
 ) -> Solution:
     """Solve the truncated moment equations at every alpha (the ``solve`` command).
 
-    ``dim`` any dimension (``3``, ``2``, ``"5/2"``); ``state`` ``"hcs"`` (eq:mu2) or
-    ``"heated"`` (eq:rec1); ``scheme`` ``"linear"`` (the paper's, exact rationals) or
+    ``dim`` any dimension (``3``, ``2``, ``"5/2"``); ``state`` ``"hcs"`` (theory.md#eq-mu2) or
+    ``"heated"`` (theory.md#eq-rec1); ``scheme`` ``"linear"`` (the paper's, exact rationals) or
     ``"nonlinear"``; ``order`` N (the degree K with ``basis="tail"``); ``alpha`` a number, a
     sequence or numpy array, or a CLI range ``"0:0.01:1"``; ``method`` ``"exact"``,
     ``"quadrature"`` (``nodes``) or ``"montecarlo"`` (``samples``, ``seed``); ``precision``
@@ -239,7 +250,7 @@ def convergence(
     dim: Number = 3,
     state: str = "hcs",
     order: int = 12,
-    alpha: Union[Number, Iterable[Number]] = 0.5,
+    alpha: _Union[Number, _Iterable[Number]] = 0.5,
 ) -> Table:
     """How ``a_p`` and ``gamma_ratio`` change with the truncation order 2..N in both schemes,
     with the verdict, the best order and the estimate per alpha (``convergence --over
@@ -256,7 +267,7 @@ class Roots(Table):
     branch's status at alpha (``"ok"``, or why no root can be marked physical, e.g.
     ``"newton-failed"``); the table may have no rows (no start converged)."""
 
-    def __init__(self, text: str, lost: Optional[float], status: str):
+    def __init__(self, text: str, lost: _Optional[float], status: str):
         super().__init__(text)
         self.branch_lost_below = lost
         self.branch_status = status
@@ -290,12 +301,12 @@ def distribution(
     scheme: str = "nonlinear",
     order: int = 4,
     alpha: Number = 0.5,
-    cmax: Optional[float] = None,
+    cmax: _Optional[float] = None,
     step: float = 0.05,
-    basis: Optional[str] = None,
-    tail_scale: Optional[float] = None,
+    basis: _Optional[str] = None,
+    tail_scale: _Optional[float] = None,
 ) -> Table:
-    """The truncated distribution ``f / phi`` along the speed ``c`` (eq:expansion; the
+    """The truncated distribution ``f / phi`` along the speed ``c`` (theory.md#eq-expansion; the
     ``distribution`` command). Raises ``ValueError`` when the row has no solution (its status
     says why)."""
     text, status = _core.distribution(

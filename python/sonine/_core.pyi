@@ -38,8 +38,9 @@ def paper() -> str:
 
 def roots(
     dim: str, state: str, order: str, alpha: str, starts: str, seed: str
-) -> Tuple[str, Optional[float]]:
-    """The `roots` table (CSV) and the fold below which the branch is lost, if it is."""
+) -> Tuple[str, Optional[float], str]:
+    """The `roots` table (CSV), the alpha below which the branch is lost (if it is), and the
+    branch's status label."""
 
 def distribution(
     dim: str,
@@ -53,3 +54,5 @@ def distribution(
     tail_scale: Optional[str] = None,
 ) -> Tuple[Optional[str], Optional[str]]:
     """The `distribution` table (CSV), or None and the status of a row without solution."""
+
+__version__: str

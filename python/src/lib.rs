@@ -8,6 +8,7 @@ use pyo3::exceptions::{PyIOError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use sonine::request::{SolveRequest, SolveRows};
 use sonine::{Dimension, Restitution, SonineError};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The command line's allocator, mimalloc (its rows allocate many small matrices; see
 /// `src/bin/sonine/main.rs`): Rust's allocations only, Python's objects are Python's.
@@ -27,18 +28,22 @@ fn to_py(error: SonineError) -> PyErr {
 
 /// Run `work` on a thread of its own while this one waits without the GIL, checking every
 /// 50 ms for a signal: Ctrl-C raises `KeyboardInterrupt` at once instead of after the work
-/// (a DSMC or a high-order sweep can take minutes). The library has no cancellation point, so
-/// an interrupted computation runs on to its end in the background and its result is dropped.
+/// (a DSMC or a high-order sweep can take minutes). `work` gets a flag that is raised then:
+/// the DSMC stops at its next collision per particle ([`sonine::dsmc::DsmcSetup::run_cancellable`]);
+/// the other computations have no cancellation point, run on to their end in the background,
+/// and their result is dropped.
 fn interruptible<T: Send + 'static>(
     py: Python<'_>,
-    work: impl FnOnce() -> sonine::Result<T> + Send + 'static,
+    work: impl FnOnce(&AtomicBool) -> sonine::Result<T> + Send + 'static,
 ) -> PyResult<T> {
     use std::sync::mpsc::RecvTimeoutError;
     let (sender, receiver) = std::sync::mpsc::channel();
     // waited on without the GIL: shared with that closure behind a lock
     let receiver = std::sync::Mutex::new(receiver);
+    let cancelled = std::sync::Arc::new(AtomicBool::new(false));
+    let flag = cancelled.clone();
     std::thread::spawn(move || {
-        let _ = sender.send(work());
+        let _ = sender.send(work(&flag));
     });
     loop {
         let waited = py.allow_threads(|| {
@@ -47,7 +52,12 @@ fn interruptible<T: Send + 'static>(
         });
         match waited {
             Ok(result) => return result.map_err(to_py),
-            Err(RecvTimeoutError::Timeout) => py.check_signals()?,
+            Err(RecvTimeoutError::Timeout) => {
+                if let Err(interrupt) = py.check_signals() {
+                    cancelled.store(true, Ordering::Relaxed);
+                    return Err(interrupt);
+                }
+            }
             Err(RecvTimeoutError::Disconnected) => {
                 return Err(PyRuntimeError::new_err(
                     "the computation ended without a result (a panic in sonine: please report it)",
@@ -103,7 +113,7 @@ fn solve(
         basis,
         tail_scale,
     };
-    interruptible(py, move || {
+    interruptible(py, move |_| {
         let rows = request.run()?;
         let table = csv(|out| rows.write(out))?;
         let exact = match &rows {
@@ -138,7 +148,7 @@ fn convergence(
     order: String,
     alpha: String,
 ) -> PyResult<String> {
-    interruptible(py, move || {
+    interruptible(py, move |_| {
         let dim = Dimension::parse(&dim)?;
         let state = state.parse::<sonine::expansion::equations::State>()?;
         let alphas = Restitution::parse_list(&alpha)?;
@@ -168,7 +178,7 @@ fn dsmc(
     replicas: String,
     seed: String,
 ) -> PyResult<(String, String)> {
-    interruptible(py, move || {
+    interruptible(py, move |cancelled| {
         let setup = sonine::request::dsmc_size(
             &particles,
             &collisions_per_particle,
@@ -181,7 +191,7 @@ fn dsmc(
             state.parse::<sonine::expansion::equations::State>()?,
             &Restitution::parse(&alpha)?,
         );
-        let result = setup.run()?;
+        let result = setup.run_cancellable(&|| {}, &|| cancelled.load(Ordering::Relaxed))?;
         Ok((
             csv(|out| result.write(out))?,
             csv(|out| result.write_histogram(out))?,
@@ -202,7 +212,7 @@ fn roots(
     starts: String,
     seed: String,
 ) -> PyResult<(String, Option<f64>, String)> {
-    interruptible(py, move || {
+    interruptible(py, move |_| {
         let search =
             sonine::request::roots(&dim, &state, &order, &alpha, &starts, &seed)?.run(&|| {})?;
         let lost = match search.branch.status() {
@@ -242,7 +252,7 @@ fn distribution(
         basis,
         tail_scale,
     };
-    interruptible(py, move || match request.run()? {
+    interruptible(py, move |_| match request.run()? {
         Ok(profile) => Ok((Some(csv(|out| profile.write(out))?), None)),
         Err(status) => Ok((None, Some(status))),
     })
@@ -251,7 +261,7 @@ fn distribution(
 /// The paper's closed forms and stated numbers (the `paper` command), as CSV.
 #[pyfunction]
 fn paper(py: Python<'_>) -> PyResult<String> {
-    interruptible(py, move || {
+    interruptible(py, move |_| {
         let lines = sonine::analysis::paper::report()?;
         csv(|out| sonine::report::paper::write_report(&lines, true, out))
     })
@@ -265,5 +275,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(paper, m)?)?;
     m.add_function(wrap_pyfunction!(roots, m)?)?;
     m.add_function(wrap_pyfunction!(distribution, m)?)?;
+    // the crate's version, which is the package's
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

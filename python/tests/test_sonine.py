@@ -17,7 +17,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 
 
 def a2_closed_form(state, d, alpha):
-    """eq:a2 / eq:a2h (MATH.md), exactly."""
+    """theory.md#eq-a2 / theory.md#eq-a2h, exactly."""
     a, d = Fraction(alpha), Fraction(d)
     tail = 30 * (1 - a) * a * a
     if state == "hcs":
@@ -200,3 +200,55 @@ def test_a_long_call_is_interrupted_by_ctrl_c():
                     collisions_per_particle=20_000, replicas=2)
     # a minute of work: interrupted long before it would have ended
     assert time.monotonic() - start < 15
+    # and stopped, not left running in the background on the cores the next call needs
+    start = time.monotonic()
+    sonine.dsmc(dim=3, state="hcs", alpha=0.5, particles=2000, collisions_per_particle=20)
+    assert time.monotonic() - start < 10
+
+
+def test_readme_python_examples_print_what_they_show():
+    """Every ```python block of the README runs, and each ``print(...)  # expected`` line
+    prints its comment."""
+    import contextlib
+    import io
+    import pathlib
+    import re
+
+    readme = (pathlib.Path(__file__).parents[2] / "README.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", readme, re.S)
+    assert blocks
+    for block in blocks:
+        expected = [line.split("  # ", 1)[1] for line in block.splitlines()
+                    if line.startswith("print(") and "  # " in line]
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            exec(compile(block, "README.md", "exec"), {})
+        assert out.getvalue().splitlines() == expected
+
+
+def test_the_module_surface():
+    """``__version__`` is the crate's, ``__all__`` lists the result types, and no ``typing``
+    name leaks into ``dir(sonine)``."""
+    import tomllib
+    import pathlib
+
+    cargo = tomllib.loads((pathlib.Path(__file__).parents[2] / "Cargo.toml").read_text())
+    assert sonine.__version__ == cargo["workspace"]["package"]["version"]
+    for name in ["Roots", "DsmcResult", "Solution", "Table", "solve", "dsmc"]:
+        assert name in sonine.__all__
+    public = {n for n in dir(sonine) if not n.startswith("_")}
+    assert not public & {"Any", "Dict", "Iterable", "List", "Optional", "Sequence", "Union"}
+
+
+@pytest.mark.parametrize("example", ["fig1.py", "convergence.py", "distribution.py"])
+def test_examples_run(example, tmp_path):
+    """Every script of ``python/examples`` runs to the end and prints its table."""
+    import pathlib
+    import subprocess
+    import sys
+
+    script = pathlib.Path(__file__).parents[1] / "examples" / example
+    out = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,
+                         text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert len(out.stdout.splitlines()) >= 3

@@ -31,7 +31,7 @@ pub fn agrees(tail: &[f64], dsmc: &[Estimate]) -> bool {
 pub struct TheoryRow {
     /// Coefficient of restitution.
     pub alpha: Restitution,
-    /// The paper's `a_2` (`eq:a2`, `eq:a2h`).
+    /// The paper's `a_2` (`theory.md#eq-a2`, `theory.md#eq-a2h`).
     pub paper_a2: f64,
     /// The verdict on the nonlinear Sonine `a_2` over orders `2..=12`.
     pub sonine: Verdict,

@@ -1,5 +1,5 @@
 //! The cumulant tables of `tables/`: `a_2` and `a_3` against alpha, the paper's closed form
-//! (`eq:a2`, `eq:a2h`) beside the linear and nonlinear values at every order of
+//! (`theory.md#eq-a2`, `theory.md#eq-a2h`) beside the linear and nonlinear values at every order of
 //! [`TABLE_ORDERS`].
 
 use crate::analysis::convergence::OrderStudy;

@@ -28,7 +28,7 @@ pub struct Profile {
     pub phi: Vec<f64>,
     /// `f(c)`.
     pub f: Vec<f64>,
-    /// Tail coefficient `A` (MATH.md), if there is a tail (alpha < 1).
+    /// Tail coefficient `A` (theory.md#eq-gamma2, "High-energy tails"), if there is a tail (alpha < 1).
     pub tail_coefficient: Option<f64>,
     /// The smallest `c` at which `f` is not positive (0 if it is not positive at `c = 0`),
     /// located by bisection.
@@ -210,7 +210,10 @@ impl Profile {
                 profile.unresolved_from = (bulk..resolved.len())
                     .find(|&i| !resolved[i])
                     .map(|i| profile.c[i]);
-                profile.unresolved_below = (0..bulk).rev().find(|&i| !resolved[i]).map(|i| profile.c[i]);
+                profile.unresolved_below = (0..bulk)
+                    .rev()
+                    .find(|&i| !resolved[i])
+                    .map(|i| profile.c[i]);
             } else {
                 profile.unresolved_from = Some(profile.c[0]);
             }

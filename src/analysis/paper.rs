@@ -194,7 +194,7 @@ fn cooling_a2() -> Result<Vec<PaperLine>> {
             None,
             "",
             &format!(
-                "the text has the dimensions swapped: eq:a2 gives {v:.4} (at alpha = 0.6) in d = {dim}, which is the text's {other} for d = {other_dim}"
+                "the text has the dimensions swapped: its closed form gives {v:.4} (at alpha = 0.6) in d = {dim}, which is the text's {other} for d = {other_dim}"
             ),
         ));
     }
@@ -215,7 +215,7 @@ fn heated_a2() -> Result<Vec<PaperLine>> {
             &fixed(3),
             b,
             &how,
-            &format!("eq:a2h's maximum is {exact} = {v:.4}; the text rounds it"),
+            &format!("its closed form's maximum is {exact} = {v:.4}; the text rounds it"),
         ));
     }
     Ok(lines)
@@ -284,7 +284,7 @@ fn peng_ohta() -> Result<Vec<PaperLine>> {
             &|x| format!("{x:.2e}"),
             Some(t_best),
             how,
-            "the paper uses the Maxwellian mu_2 (eq:Tstat0)",
+            "the paper uses the Maxwellian mu_2 in its stationary temperature",
         ),
         PaperLine::new(
             "Peng-Ohta c_0",

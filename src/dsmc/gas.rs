@@ -1,5 +1,5 @@
 //! The particles of one replica and what happens to them: the collision by majorant thinning
-//! (`eq:collr`), the cooling state's rescaling, the heated state's white noise (`eq:fp`),
+//! (`theory.md#eq-collr`), the cooling state's rescaling, the heated state's white noise (`theory.md#eq-fp`),
 //! realized exactly and lazily, and the snapshot of the Sonine coefficients `a_2, a_3, a_4`.
 
 use super::{HISTOGRAM_BINS, HISTOGRAM_MAX};
@@ -51,7 +51,7 @@ pub(super) struct Gas<const D: usize> {
     pub(super) max_speed: f64,
     /// The time one proposal of the thinning advances, `1 / (beta_1 (N - 1) max_speed)`.
     dt_proposal: f64,
-    /// `beta_1 = ∫ (ĝ.s)_+ ds` (`eq:beta`).
+    /// `beta_1 = ∫ (ĝ.s)_+ ds` (`theory.md#eq-beta`).
     pub(super) beta_1: f64,
     pub(super) time: f64,
     /// `sum_i v_i^2` of the velocities as realized, kept up to date by the collisions.
@@ -340,7 +340,7 @@ impl<const D: usize> Gas<D> {
     ///    proposal advances the time by `1 / (beta_1 (N - 1) B)`;
     /// 2. a kept `a` gets a partner `b` uniform among the others, and the pair collides with
     ///    probability `|g| / (|v_a| + |v_b|)`: pair `{a, b}` (drawn as `(a, b)` or `(b, a)`)
-    ///    collides at rate `beta_1 |g| / N = (1/N) ∫ (g.s)_+ ds` (`eq:boltz`);
+    ///    collides at rate `beta_1 |g| / N = (1/N) ∫ (g.s)_+ ds` (`theory.md#eq-boltz`);
     /// 3. the direction is drawn from its law given the collision, density `∝ (ĝ.s)_+`: in 3D
     ///    through the isotropic scattering of hard spheres (below); otherwise `x = ĝ.s` has
     ///    `x^2 ~ Beta(1, (d-1)/2)`, i.e. `x^2 = 1 - U^(2/(d-1))`, and the part of `s` normal to
@@ -353,7 +353,7 @@ impl<const D: usize> Gas<D> {
     /// probability `|ĝ.s|` this needs 1.4 pair trials per collision instead of 9 (d = 3), and
     /// 3 proposals per trial.
     ///
-    /// The velocities change by `eq:collr`. Returns the energy removed, in units of `v_0^3`.
+    /// The velocities change by `theory.md#eq-collr`. Returns the energy removed, in units of `v_0^3`.
     pub(super) fn collide<R: Rng>(&mut self, rng: &mut R) -> f64 {
         let n = self.n() as u64;
         let (a, b, g, g2) = loop {

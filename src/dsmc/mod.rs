@@ -3,17 +3,17 @@
 //!
 //! Units: `chi n sigma^(d-1) = 1`. Pair `(i, j)` collides with direction `s` (in `ds` on the
 //! unit sphere) at rate `(1/N) (g.s)_+`, so a particle collides at rate
-//! `E_{v2} ∫' (g.s) ds` as in `eq:boltz`. Majorant thinning with the exact bound
+//! `E_{v2} ∫' (g.s) ds` as in `theory.md#eq-boltz`. Majorant thinning with the exact bound
 //! `|g_ab| <= |v_a| + |v_b|` (no bias): trial pairs are drawn with probability
 //! `∝ |v_a| + |v_b|`, collide with probability `|g| / (|v_a| + |v_b|)`, and the direction is then
 //! drawn from its law `∝ (ĝ.s)_+` directly (in 3D as the isotropic scattering of hard
 //! spheres); each proposal advances the time by `1 / (beta_1 (N - 1) B)`, `B >= max |v_i|`,
-//! `beta_1 = ∫ (ĝ.s)_+ ds`. An accepted collision is `eq:collr`. The gas is generic over the
+//! `beta_1 = ∫ (ĝ.s)_+ ds`. An accepted collision is `theory.md#eq-collr`. The gas is generic over the
 //! dimension (a const parameter, 1 to 16), so every loop over components is unrolled.
 //!
 //! - cooling state: velocities are rescaled to `<v^2> = d/2` every `N/2` collisions (and the
 //!   mean removed every 8 of them) — the scaled distribution is what is measured;
-//! - heated state: the white noise (`eq:fp`, `xi_0^2 = 1`) is exact in continuous time, with
+//! - heated state: the white noise (`theory.md#eq-fp`, `xi_0^2 = 1`) is exact in continuous time, with
 //!   no time step: each particle's velocity is brought up to the present by one Gaussian of
 //!   the variance elapsed since it was last read, whenever it is read (a candidate, a
 //!   collision, a snapshot); the bound `B` carries a margin for the noise not yet realized,
@@ -194,7 +194,7 @@ impl DsmcSetup {
     }
 
     /// About how long this run takes on this machine's threads, for a warning before a long
-    /// run: [`COOLING_NS`] per collision cooling and [`HEATED_NS`] heated (d = 3, 10^5
+    /// run: 110 ns per collision cooling and 450 ns heated (d = 3, 10^5
     /// particles), the replicas spread over the threads. An estimate, not a bound: a loaded
     /// machine is slower.
     pub fn estimated_seconds(&self) -> f64 {
@@ -248,6 +248,19 @@ impl DsmcSetup {
     /// # Errors
     /// As [`DsmcSetup::run`].
     pub fn run_reporting(&self, replica_done: &(dyn Fn() + Sync)) -> Result<DsmcResult> {
+        self.run_cancellable(replica_done, &|| false)
+    }
+
+    /// [`DsmcSetup::run_reporting`], asking `cancelled` after every collision per particle of
+    /// every replica and stopping when it says so (an interrupt: a Python caller's Ctrl-C).
+    ///
+    /// # Errors
+    /// As [`DsmcSetup::run`]; [`SonineError::Cancelled`] once `cancelled` returned `true`.
+    pub fn run_cancellable(
+        &self,
+        replica_done: &(dyn Fn() + Sync),
+        cancelled: &(dyn Fn() -> bool + Sync),
+    ) -> Result<DsmcResult> {
         let d = self.checked_dimension()?;
         let start = std::time::Instant::now();
         let sonine = SonineMoments::new(&self.dim)?;
@@ -255,11 +268,11 @@ impl DsmcSetup {
         let means: Vec<ReplicaMeans> = (0..self.replicas)
             .into_par_iter()
             .map(|r| {
-                let out = self.replica_in(d, r as u64, beta_1, &sonine);
+                let out = self.replica_in(d, r as u64, beta_1, &sonine, cancelled);
                 replica_done();
-                out
+                out.ok_or(SonineError::Cancelled)
             })
-            .collect();
+            .collect::<Result<_>>()?;
         // the standard error of a mean of independent values
         let standard_error = |values: &[f64]| -> (f64, f64) {
             let n = values.len() as f64;
@@ -320,11 +333,18 @@ impl DsmcSetup {
     }
 
     /// [`DsmcSetup::replica`] in the (checked) dimension `d`.
-    fn replica_in(&self, d: usize, r: u64, beta_1: f64, sonine: &SonineMoments) -> ReplicaMeans {
+    fn replica_in(
+        &self,
+        d: usize,
+        r: u64,
+        beta_1: f64,
+        sonine: &SonineMoments,
+        cancelled: &(dyn Fn() -> bool + Sync),
+    ) -> Option<ReplicaMeans> {
         macro_rules! in_dimension {
             ($($d:literal)*) => {
                 match d {
-                    $($d => self.replica::<$d>(r, beta_1, sonine),)*
+                    $($d => self.replica::<$d>(r, beta_1, sonine, cancelled),)*
                     _ => unreachable!("DsmcSetup::check admits d = 1..=16"),
                 }
             };
@@ -332,7 +352,13 @@ impl DsmcSetup {
         in_dimension!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
     }
 
-    fn replica<const D: usize>(&self, r: u64, beta_1: f64, sonine: &SonineMoments) -> ReplicaMeans {
+    fn replica<const D: usize>(
+        &self,
+        r: u64,
+        beta_1: f64,
+        sonine: &SonineMoments,
+        cancelled: &(dyn Fn() -> bool + Sync),
+    ) -> Option<ReplicaMeans> {
         // replica r: the seed's stream advanced by r jumps of 2^128 draws
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.seed);
         for _ in 0..r {
@@ -365,6 +391,9 @@ impl DsmcSetup {
             scaled_loss / n as f64 / elapsed
         };
         for _ in 0..self.effective_relaxation().max(1) {
+            if cancelled() {
+                return None;
+            }
             collide_sweep(&mut gas, &mut rng);
         }
         let violations_before = gas.noise.as_ref().map_or(0, |noise| noise.violations);
@@ -373,6 +402,9 @@ impl DsmcSetup {
         let (mut sum, mut batch, mut batches) = ([0.0; 5], [0.0; 5], Vec::new());
         let mut histogram = vec![0.0; HISTOGRAM_BINS];
         for i in 0..self.collisions_per_particle {
+            if cancelled() {
+                return None;
+            }
             let mu2 = collide_sweep(&mut gas, &mut rng);
             let (a, v2) = gas.snapshot(sonine, &mut histogram);
             let values = [a[0], a[1], a[2], mu2, v2];
@@ -389,12 +421,12 @@ impl DsmcSetup {
         let total: f64 = histogram.iter().sum();
         let width = HISTOGRAM_MAX / HISTOGRAM_BINS as f64;
         let sweeps = (self.effective_relaxation().max(1) + self.collisions_per_particle) as u64;
-        ReplicaMeans {
+        Some(ReplicaMeans {
             mean: sum.map(|x| x / snapshots),
             batches,
             histogram: histogram.iter().map(|h| h / total / width).collect(),
             collisions: sweeps * sweep as u64,
             violations: gas.noise.as_ref().map_or(0, |noise| noise.violations) - violations_before,
-        }
+        })
     }
 }

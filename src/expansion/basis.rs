@@ -1,6 +1,6 @@
 //! Sonine polynomials `S_p(x) = L_p^{(d/2-1)}(x)` in dimension `d`, exactly.
 //!
-//! The truncated scaled distribution is (`eq:expansion`)
+//! The truncated scaled distribution is (`theory.md#eq-expansion`)
 //!
 //! ```text
 //! f(c) = phi(c) [1 + sum_{p=2..N} a_p S_p(c^2)],   phi(c) = pi^(-d/2) exp(-c^2),
@@ -92,7 +92,7 @@ impl SonineBasis {
 
 /// `<c^{2n}>` of the truncated distribution of order `order` as a linear form in the Sonine
 /// coefficients: entry `k` multiplies `a_k` (entry 0 is the Maxwellian part, entry 1 multiplies
-/// `a_1 = 0`), `<c^{2n}> = (d/2)_n + sum_k a_k sum_i s_{k,i} (d/2)_{n+i}` (`eq:mom`; `eq:c4app`
+/// `a_1 = 0`), `<c^{2n}> = (d/2)_n + sum_k a_k sum_i s_{k,i} (d/2)_{n+i}` (`theory.md#eq-mom`; `theory.md#eq-c4app`
 /// at n = 2). The inner sum is the Gamma(`d/2`) average of `x^n S_k(x)`, which Rodrigues'
 /// formula integrated by parts `k` times gives in closed form:
 ///

@@ -1,6 +1,6 @@
-//! The paper's closed forms, exactly (van Noije & Ernst 1998; MATH.md): the linear `N = 2`
-//! fourth cumulant of the cooling (`eq:a2`) and heated (`eq:a2h`) states, Goldshtein–Shapiro's
-//! `a_2`, and the cooling-rate ratio (`eq:gamma2`).
+//! The paper's closed forms, exactly (van Noije & Ernst 1998; theory.md#eq-a2): the linear `N = 2`
+//! fourth cumulant of the cooling (`theory.md#eq-a2`) and heated (`theory.md#eq-a2h`) states, Goldshtein–Shapiro's
+//! `a_2`, and the cooling-rate ratio (`theory.md#eq-gamma2`).
 
 use crate::expansion::equations::State;
 use crate::params::{Dimension, Restitution};
@@ -16,8 +16,8 @@ fn numerator(alpha: &RBig) -> RBig {
 }
 
 /// Linear `N = 2` fourth cumulant `a_2`:
-/// cooling (`eq:a2`) `16(1-α)(1-2α²) / (9 + 24d + 8αd - 41α + 30(1-α)α²)`,
-/// heated (`eq:a2h`) `16(1-α)(1-2α²) / (73 + 56d - 24αd - 105α + 30(1-α)α²)`.
+/// cooling (`theory.md#eq-a2`) `16(1-α)(1-2α²) / (9 + 24d + 8αd - 41α + 30(1-α)α²)`,
+/// heated (`theory.md#eq-a2h`) `16(1-α)(1-2α²) / (73 + 56d - 24αd - 105α + 30(1-α)α²)`.
 pub fn a2(state: State, dim: &Dimension, alpha: &Restitution) -> RBig {
     let (a, d) = (alpha.value(), dim.value());
     let tail = int(30) * (int(1) - a) * a * a;
@@ -35,7 +35,7 @@ pub fn a2_goldshtein_shapiro(alpha: &Restitution) -> RBig {
     numerator(a) / (int(401) - int(337) * a + int(190) * (int(1) - a) * a * a)
 }
 
-/// Linear `N = 2` cooling-rate ratio `gamma / gamma_0 = 1 + 3 a_2 / 16` (`eq:gamma2`).
+/// Linear `N = 2` cooling-rate ratio `gamma / gamma_0 = 1 + 3 a_2 / 16` (`theory.md#eq-gamma2`).
 pub fn gamma_ratio(a2: &RBig) -> RBig {
     int(1) + int(3) * a2 / int(16)
 }

@@ -1,6 +1,5 @@
-//! Quantities derived from the scaled distribution, in physical units (MATH.md, "Derived
-//! quantities"): the Enskog collision frequency (`eq:Efreq`), the stationary temperature of the
-//! white-noise heated state (`eq:Tstat0`, corrected by a Sonine `mu_2`) and its relaxation time.
+//! Quantities derived from the scaled distribution, in physical units (theory.md#eq-gamma2): the Enskog collision frequency (`theory.md#eq-Efreq`), the stationary temperature of the
+//! white-noise heated state (`theory.md#eq-Tstat0`, corrected by a Sonine `mu_2`) and its relaxation time.
 //!
 //! The dimensionless ratios (`gamma_ratio`) live with the equations
 //! ([`crate::expansion::equations::MomentEquations::gamma_ratio`]); this module turns them into physical
@@ -21,13 +20,13 @@ pub fn collision_prefactor(dim: &Dimension) -> f64 {
     sphere_area(dim) / (2.0 * std::f64::consts::PI).sqrt()
 }
 
-/// `beta_1 = pi^((d-1)/2) / Γ((d+1)/2)` (`eq:beta` at n = 1).
+/// `beta_1 = pi^((d-1)/2) / Γ((d+1)/2)` (`theory.md#eq-beta` at n = 1).
 pub fn beta_1(dim: &Dimension) -> f64 {
     let d = dim.to_f64();
     std::f64::consts::PI.powf((d - 1.0) / 2.0) / libm::tgamma((d + 1.0) / 2.0)
 }
 
-/// The dimensionless `mu_2 = K_d (eps / 2) gamma_ratio` (`eq:mu2app`).
+/// The dimensionless `mu_2 = K_d (eps / 2) gamma_ratio` (`theory.md#eq-mu2app`).
 pub fn mu_2(dim: &Dimension, alpha: &Restitution, gamma_ratio: f64) -> f64 {
     let a = alpha.to_f64();
     collision_prefactor(dim) * 0.5 * (1.0 - a * a) * gamma_ratio
@@ -54,7 +53,7 @@ pub fn tail_coefficient(
 }
 
 /// Stationary temperature of the heated state relative to the paper's Maxwellian estimate
-/// (`eq:Tstat0`): `(mu_2(Maxwellian) / mu_2)^(2/3) = gamma_ratio^(-2/3)`.
+/// (`theory.md#eq-Tstat0`): `(mu_2(Maxwellian) / mu_2)^(2/3) = gamma_ratio^(-2/3)`.
 pub fn temperature_ratio(gamma_ratio: f64) -> f64 {
     gamma_ratio.powf(-2.0 / 3.0)
 }
@@ -106,7 +105,7 @@ impl Derived {
     }
 }
 
-/// A system of inelastic hard spheres under a white-noise thermostat (`eq:random`), in any
+/// A system of inelastic hard spheres under a white-noise thermostat (`theory.md#eq-random`), in any
 /// consistent units.
 #[derive(Clone, Debug)]
 pub struct HeatedSystem {
@@ -148,7 +147,7 @@ impl HeatedSystem {
         self.chi * self.density * self.diameter.powf(self.dim.to_f64() - 1.0)
     }
 
-    /// Stationary temperature (`eq:Tstat0`, with `mu_2` = Maxwellian times `gamma_ratio`):
+    /// Stationary temperature (`theory.md#eq-Tstat0`, with `mu_2` = Maxwellian times `gamma_ratio`):
     /// `T_0 = m (d xi_0^2 sqrt(pi) / (eps Omega_d chi n sigma^(d-1)))^(2/3) / gamma_ratio^(2/3)`.
     /// `gamma_ratio = 1` is the paper's Maxwellian estimate. Undefined at `alpha = 1` (no
     /// dissipation balances the heating).
@@ -173,7 +172,7 @@ impl HeatedSystem {
         2.0 * temperature / (3.0 * self.mass * self.noise)
     }
 
-    /// Enskog collision frequency at temperature `T` (`eq:Efreq`):
+    /// Enskog collision frequency at temperature `T` (`theory.md#eq-Efreq`):
     /// `omega_0 = (Omega_d / sqrt(2 pi)) chi n sigma^(d-1) v_0`, `T = m v_0^2 / 2`.
     pub fn enskog_frequency(&self, temperature: f64) -> f64 {
         let v0 = (2.0 * temperature / self.mass).sqrt();

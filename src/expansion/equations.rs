@@ -2,8 +2,8 @@
 //!
 //! Unknowns `a_2 .. a_N`; one equation for each `p = 2q = 4, 6, .., 2N`:
 //!
-//! - cooling state (HCS, `eq:mu2`): `mu_p = (mu_2 / d) p <c^p>`;
-//! - white-noise heated state (`eq:rec1`): `mu_p = (mu_2 / (2d)) p (p + d - 2) <c^(p-2)>`.
+//! - cooling state (HCS, `theory.md#eq-mu2`): `mu_p = (mu_2 / d) p <c^p>`;
+//! - white-noise heated state (`theory.md#eq-rec1`): `mu_p = (mu_2 / (2d)) p (p + d - 2) <c^(p-2)>`.
 //!
 //! Both read `R_q(a) = s_q [mu_{2q}(a) - mu_2(a) L_q(a)] = 0` with `L_q` linear in the `a`'s
 //! (`<c^p>` of the truncated `f` is exact Gaussian moments) and `mu_p = a^T M_p a` quadratic.
@@ -27,9 +27,9 @@ use std::str::FromStr;
 /// The homogeneous state whose scaled distribution is sought.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum State {
-    /// Homogeneous cooling state (`eq:mu2`).
+    /// Homogeneous cooling state (`theory.md#eq-mu2`).
     Cooling,
-    /// Steady state under a white-noise thermostat (`eq:rec1`).
+    /// Steady state under a white-noise thermostat (`theory.md#eq-rec1`).
     Heated,
 }
 
@@ -395,7 +395,7 @@ impl<T: Scalar> MomentEquations<T> {
         (r0, j0)
     }
 
-    /// Cooling-rate ratio `gamma / gamma_0 = mu_2 / mu_2(Maxwellian)` (`eq:gamma2`):
+    /// Cooling-rate ratio `gamma / gamma_0 = mu_2 / mu_2(Maxwellian)` (`theory.md#eq-gamma2`):
     /// linearized in the linear scheme, `1 + 2 sum_k a_k M_2[0][k] / M_2[0][0]`; with every
     /// term in the nonlinear one, `a^T M_2 a / M_2[0][0]`. Finite at `alpha = 1`, where the
     /// common factor `1 - alpha^2` is divided out exactly.
@@ -403,7 +403,7 @@ impl<T: Scalar> MomentEquations<T> {
         self.ratio(&self.cooling, x)
     }
 
-    /// Collision-frequency ratio `omega / omega_0` of the truncated distribution (`eq:omega2`,
+    /// Collision-frequency ratio `omega / omega_0` of the truncated distribution (`theory.md#eq-omega2`,
     /// `1 - a_2/16` at first order and N = 2): `sum a_k a_l F[k][l]` with
     /// `F[k][l] = E[S_k(A) S_l(B)]`, linearized in the linear scheme.
     pub fn omega_ratio(&self, x: &[T]) -> T {

@@ -122,7 +122,7 @@ impl Beyond {
                 chart
                     .draw_series(LineSeries::new(paper, BLACK.stroke_width(1)))
                     .map_err(|e| io(e.to_string()))?
-                    .label("paper, eq:a2 / eq:a2h")
+                    .label("paper, N = 2 closed form")
                     .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
             }
             let blue = RGBColor(30, 90, 220);

@@ -76,7 +76,7 @@ impl CumulantTable {
             .map_err(|e| io(e.to_string()))?;
         let mut lines: Vec<(String, usize, RGBAColor, u32)> = Vec::new();
         if let Some(c) = column("a2_paper") {
-            lines.push(("paper, eq:a2 / eq:a2h".into(), c, BLACK.to_rgba(), 3));
+            lines.push(("paper, N = 2 closed form".into(), c, BLACK.to_rgba(), 3));
         }
         for (scheme, base) in [
             ("linear", (30u8, 90u8, 220u8)),

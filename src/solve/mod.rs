@@ -2,7 +2,7 @@
 //!
 //! - [`Scheme::Linear`]: `J(0) a = -R(0)` solved exactly in rationals (alpha is always an exact
 //!   rational here: decimals are parsed exactly, and every `f64` is a binary rational), then
-//!   rounded once. At `N = 2` this is the paper's `eq:a2` / `eq:a2h`, digit for digit.
+//!   rounded once. At `N = 2` this is the paper's `theory.md#eq-a2` / `theory.md#eq-a2h`, digit for digit.
 //! - [`Scheme::Nonlinear`]: Newton–Raphson (`NewtonRaphson`, an `argmin` [`Solver`](argmin::core::Solver) on
 //!   faer's LU with argmin's backtracking line search on `|R|^2 / 2`), on the physical branch:
 //!   continuation in alpha from `alpha = 1`, where `a = 0` exactly, on steps of its own (doubled

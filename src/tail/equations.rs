@@ -3,7 +3,7 @@
 //!
 //! - normalization and temperature: $\langle 1 \rangle = 1$, $\langle c^2 \rangle = d/2$;
 //! - the moment equations for $p = 2q = 4, 6, .., 2K$, exact relations for every `f`:
-//!   cooling (`eq:mu2`) $\mu_p = (\mu_2 / d)\, p \langle c^p \rangle$, heated (`eq:rec1`)
+//!   cooling (`theory.md#eq-mu2`) $\mu_p = (\mu_2 / d)\, p \langle c^p \rangle$, heated (`theory.md#eq-rec1`)
 //!   $\mu_p = (\mu_2 / 2d)\, p (p + d - 2) \langle c^{p-2} \rangle$, with
 //!   $\mu_p(b) = b^T T_p b$ quadratic and $\langle c^p \rangle$ linear in `b`.
 //!

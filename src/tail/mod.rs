@@ -3,7 +3,7 @@
 //!
 //! In the cooling state the tail $f \sim e^{-A c}$ makes $\int f^2/\phi$ diverge for every
 //! Gaussian weight: the Sonine coefficients grow factorially and the truncated Sonine systems
-//! approximate an asymptotic series (MATH.md, "Beyond the Sonine series"). Here
+//! approximate an asymptotic series (theory.md#eq-tail-weight). Here
 //!
 //! $$ f(c) = w(c) \sum_{j=0}^{K} b_j P_j(c^2), \qquad
 //!    w(c) = \exp\!\Big(-\frac{c^2}{(1 + c^2/c_t^2)^{(2-\gamma)/2}}\Big), $$
@@ -11,7 +11,7 @@
 //! Gaussian in the bulk and $e^{-k c^\gamma}$ far out ($\gamma = 1$ cooling, $3/2$ heated,
 //! $k = c_t^{2-\gamma}$; `weight`), with $P_j$ orthonormal for $w(c) c^{d-1} dc$
 //! (`polynomials`). The `K + 1` equations (`equations`) are normalization, temperature and
-//! the exact moment relations `eq:mu2` / `eq:rec1` for $p = 4, .., 2K$, with the collision
+//! the exact moment relations `theory.md#eq-mu2` / `theory.md#eq-rec1` for $p = 4, .., 2K$, with the collision
 //! moments $\mu_p = b^T T_p b$ by quadrature in the collision frame (`tensor`); Newton
 //! (`solve::newton`) solves degree `K` from degree `K - 1` padded with a zero, degree 2
 //! from the Maxwellian's projection. The answer is reported as the Sonine coefficients of the
@@ -20,7 +20,7 @@
 //!
 //! The tail scale: convergence needs $k < 2A$ (beyond it $\int f^2/w$ diverges and the
 //! sequence wanders like plain Sonine); the default is $k = 1.5 A_2$ with $A_2$ the tail
-//! coefficient of the paper's `N = 2` solution (`eq:a2`, `eq:a2h`, `eq:gamma2`), which differs
+//! coefficient of the paper's `N = 2` solution (`theory.md#eq-a2`, `theory.md#eq-a2h`, `theory.md#eq-gamma2`), which differs
 //! from the converged one by under 1 %. At `alpha = 1` there is no tail and `w = e^{-c^2}`.
 
 mod basis;

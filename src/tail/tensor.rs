@@ -1,7 +1,7 @@
 //! The collision moments of the tail-adapted basis,
 //! $\mu_p(b) = \sum_{j,k} b_j b_k\, T_p^{(jk)}$, by quadrature.
 //!
-//! Collision frame (MATH.md): by rotation invariance the $s$ integral is $\Omega_d$ times its
+//! Collision frame (theory.md#eq-muapp): by rotation invariance the $s$ integral is $\Omega_d$ times its
 //! value at $s = e_z$; a collision then changes only the $z$ components,
 //! $z_1^* = z_1 - \tfrac{1+\alpha}{2}(z_1 - z_2)$, $z_2^* = z_2 + \tfrac{1+\alpha}{2}(z_1 - z_2)$,
 //! the hemisphere is $z_1 > z_2$ with weight $z_1 - z_2$, and the perpendicular parts enter

@@ -3,7 +3,7 @@
 //! $$ w(c) = \exp\!\Big(-\frac{c^2}{(1 + c^2/c_t^2)^{(2-\gamma)/2}}\Big) $$
 //!
 //! is Gaussian in the bulk and decays like $\exp(-k c^\gamma)$ with $k = c_t^{2-\gamma}$ far
-//! out: $\gamma = 1$ for the cooling state (its tail $f \sim e^{-A c}$, MATH.md) and
+//! out: $\gamma = 1$ for the cooling state (its tail $f \sim e^{-A c}$, theory.md#eq-tail-weight) and
 //! $\gamma = 3/2$ for the heated state ($f \sim e^{-A c^{3/2}}$). With no tail scale it is
 //! the Maxwellian's $e^{-c^2}$, and the basis is the Sonine basis.
 //!

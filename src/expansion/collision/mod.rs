@@ -1,4 +1,4 @@
-//! The exact collision-moment tensor `M_p[k][l]` (`eq:mu`, `eq:muapp`).
+//! The exact collision-moment tensor `M_p[k][l]` (`theory.md#eq-mu`, `theory.md#eq-muapp`).
 //!
 //! ```text
 //! mu_p = -(1/2) ∫dc1 ∫dc2 ∫' ds (g.s) f(c1) f(c2) Δ(c1^p + c2^p) = sum_{k,l} a_k a_l M_p[k][l]
@@ -8,7 +8,7 @@
 //! polynomial in alpha with rational coefficients; this module computes that polynomial exactly
 //! ([`AlphaPoly`]) and leaves `K_d` out (every moment equation is homogeneous in the `mu`'s).
 //!
-//! # Reduction (MATH.md, "A convenient reduction")
+//! # Reduction (theory.md#eq-muapp)
 //!
 //! Rotating `s` to `e_z`, the collision changes only the z-components. In
 //! `u = (x1 - x2)/sqrt 2`, `v = (x1 + x2)/sqrt 2` it is just `u -> -alpha u`, `v -> v`, and the
@@ -85,7 +85,7 @@ pub struct CollisionTensor {
     /// `alpha = 1` divided out.
     cooling: Vec<Option<AlphaPoly>>,
     /// `F[k][l] = E[S_k(A) S_l(B)]`: the collision frequency `omega / omega_0` of the truncated
-    /// distribution is `sum_{k,l} a_k a_l F[k][l]` (`eq:omega2` at first order, N = 2).
+    /// distribution is `sum_{k,l} a_k a_l F[k][l]` (`theory.md#eq-omega2` at first order, N = 2).
     frequency: Vec<Option<AlphaPoly>>,
     /// The entries' coefficients in double-double, converted on first use by
     /// [`CollisionTensor::at_double_double`].

@@ -1,7 +1,7 @@
 //! Polynomials in the coefficient of restitution `alpha` with rational coefficients, and their
 //! evaluation in the scalar types the moment equations are solved in.
 //!
-//! Every collision-moment entry is `K_d ×` such a polynomial (MATH.md). It is held as integer
+//! Every collision-moment entry is `K_d ×` such a polynomial (theory.md#eq-muapp). It is held as integer
 //! numerators over one common denominator, so evaluating it at a rational alpha is an integer
 //! dot product followed by a single division: exact, and rounded to `f64` once, at the end.
 //! (Evaluating the alternating, growing coefficients in `f64` Horner form would cancel digits
