@@ -39,7 +39,7 @@ pub(crate) struct DsmcSizeArgs {
     #[arg(long, value_name = "C", allow_hyphen_values = true)]
     pub(crate) collisions_per_particle: Option<String>,
     /// DSMC independent replicas, run in parallel on every core, 2..=64; the error bars are
-    /// the standard errors of their means.
+    /// the larger of the standard errors of their means and of 10 batch means per replica.
     #[arg(
         long,
         value_name = "R",

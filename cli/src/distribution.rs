@@ -11,7 +11,7 @@ pub(crate) struct DistributionArgs {
     /// linear or nonlinear.
     #[arg(long, value_name = "SCHEME", default_value = "nonlinear")]
     pub(crate) scheme: String,
-    /// Truncation order N >= 2.
+    /// Truncation order N, 2..=40 (the degree K of the tail basis, 2..=40).
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub(crate) order: String,
     /// One coefficient of restitution in [0, 1].

@@ -188,8 +188,9 @@ enum Command {
     /// phi, f, log f and the high-energy tail law; reports on stderr where f turns negative.
     Distribution(distribution::DistributionArgs),
     /// Direct Simulation Monte Carlo of the homogeneous Enskog-Boltzmann equation (ground
-    /// truth): a_2, a_3, a_4 with block-average errors, gamma_ratio, and for the heated state
-    /// <v^2> at xi_0^2 = 1. One CSV row on stdout; progress on stderr.
+    /// truth): a_2, a_3, a_4 with error bars from the replicas, gamma_ratio, and for the heated
+    /// state <v^2> at xi_0^2 = 1 and the count of noise-bound violations. One CSV row on
+    /// stdout; progress on stderr.
     Dsmc(dsmc::DsmcArgs),
     /// DSMC beside the paper's formula, the linear and nonlinear Sonine a_2, a_3 at orders
     /// 2..8, and the convergence verdict with its best estimate, per alpha (CSV on stdout).

@@ -8,7 +8,7 @@ use std::process::ExitCode;
 pub(crate) struct RootsArgs {
     #[command(flatten)]
     pub(crate) problem: ProblemArgs,
-    /// Truncation order N >= 2.
+    /// Truncation order N, 2..=40.
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub(crate) order: String,
     /// One coefficient of restitution in [0, 1].

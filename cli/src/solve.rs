@@ -18,7 +18,7 @@ pub(crate) struct SolveArgs {
     /// (every term; Newton with continuation from alpha = 1 on the physical branch).
     #[arg(long, value_name = "SCHEME")]
     pub(crate) scheme: String,
-    /// Truncation order N >= 2: unknowns a_2 .. a_N, equations for p = 4, 6, .., 2N.
+    /// Truncation order N, 2..=40: unknowns a_2 .. a_N, equations for p = 4, 6, .., 2N.
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub(crate) order: String,
     /// Coefficients of restitution in [0, 1]: a comma list (0,0.5,0.9) or a range

@@ -118,3 +118,33 @@ fn every_option_of_every_command_is_documented() {
         }
     }
 }
+
+/// Each command's page in docs/src/commands/ holds its `--help` exactly (regenerate with
+/// `for c in …; do sonine $c --help; done` into the ```text block).
+#[test]
+fn each_command_page_holds_its_help() {
+    let dir = root().join("docs/src/commands");
+    let mut pages = 0;
+    for entry in std::fs::read_dir(&dir).unwrap().flatten() {
+        let path = entry.path();
+        let command = path.file_stem().unwrap().to_string_lossy().to_string();
+        let page = std::fs::read_to_string(&path).unwrap();
+        let block = page
+            .split("```text\n")
+            .nth(1)
+            .and_then(|rest| rest.split("```").next())
+            .unwrap_or_else(|| panic!("{}: no help block", path.display()));
+        let out = Command::new(env!("CARGO_BIN_EXE_sonine"))
+            .args([&command, "--help"])
+            .output()
+            .unwrap();
+        assert_eq!(
+            block,
+            String::from_utf8_lossy(&out.stdout),
+            "{}: regenerate it from `sonine {command} --help`",
+            path.display()
+        );
+        pages += 1;
+    }
+    assert!(pages >= 10, "{pages} command pages");
+}

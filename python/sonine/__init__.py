@@ -221,12 +221,41 @@ def solve(
 ) -> Solution:
     """Solve the truncated moment equations at every alpha (the ``solve`` command).
 
-    ``dim`` any dimension (``3``, ``2``, ``"5/2"``); ``state`` ``"hcs"`` (theory.md#eq-mu2) or
-    ``"heated"`` (theory.md#eq-rec1); ``scheme`` ``"linear"`` (the paper's, exact rationals) or
-    ``"nonlinear"``; ``order`` N (the degree K with ``basis="tail"``); ``alpha`` a number, a
-    sequence or numpy array, or a CLI range ``"0:0.01:1"``; ``method`` ``"exact"``,
-    ``"quadrature"`` (``nodes``) or ``"montecarlo"`` (``samples``, ``seed``); ``precision``
-    ``"auto"``, 53, 106 or any width in bits; ``basis`` ``"sonine"`` or ``"tail"``.
+    Parameters
+    ----------
+    dim : int, str or Fraction
+        The dimension, any rational ``>= 1`` (``3``, ``2``, ``"5/2"``).
+    state : {"hcs", "heated"}
+        The homogeneous cooling state (theory.md#eq-mu2) or the white-noise heated state
+        (theory.md#eq-rec1).
+    scheme : {"linear", "nonlinear"}
+        The paper's linearized equations (exact rationals), or every term kept (Newton with
+        continuation in alpha).
+    order : int
+        The truncation order ``N``, 2..40 (the degree ``K`` with ``basis="tail"``).
+    alpha : number, sequence, numpy array or str
+        The coefficients of restitution in ``[0, 1]``, or a range ``"0:0.01:1"``.
+    method : {"exact", "quadrature", "montecarlo"}
+        How the collision moments are built.
+    precision : {"auto", 53, 106} or int, optional
+        The nonlinear solve's arithmetic in bits (exact method only); default ``"auto"``.
+    basis : {"sonine", "tail"}, optional
+        The Sonine basis (default) or the tail-adapted basis.
+    nodes, samples, seed : int, optional
+        Quadrature nodes; Monte Carlo samples and seed.
+    tail_scale : float, optional
+        The tail basis's scale ``k`` (default ``1.5 A``).
+
+    Returns
+    -------
+    Solution
+        One row per alpha: ``a`` (``a_2 .. a_N``), their error bars, ``converged``,
+        ``status``, ``digits`` and the columns of the command.
+
+    Raises
+    ------
+    ValueError
+        An argument out of its range, naming the keyword (``alpha=: ...``).
     """
     opt = lambda x, k: None if x is None else _text(x, k)  # noqa: E731
     text, exact = _core.solve(
@@ -252,9 +281,27 @@ def convergence(
     order: int = 12,
     alpha: _Union[Number, _Iterable[Number]] = 0.5,
 ) -> Table:
-    """How ``a_p`` and ``gamma_ratio`` change with the truncation order 2..N in both schemes,
-    with the verdict, the best order and the estimate per alpha (``convergence --over
-    order``)."""
+    """How ``a_p`` and ``gamma_ratio`` change with the truncation order (``convergence
+    --over order``).
+
+    Parameters
+    ----------
+    dim : int, str or Fraction
+        The dimension.
+    state : {"hcs", "heated"}
+        The state.
+    order : int
+        The highest order ``N``; every order 2..N is solved in both schemes.
+    alpha : number, sequence, numpy array or str
+        The coefficients of restitution.
+
+    Returns
+    -------
+    Table
+        One row per (scheme, alpha, order): ``a2 .. a6``, ``gamma_ratio``, the change from
+        the order below, and per (scheme, alpha) the verdict (``converged``, ``asymptotic``,
+        ``diverging``, ``undetermined``), ``best_order``, ``a2_estimate`` and ``a2_error``.
+    """
     return Table(
         _core.convergence(_text(dim, "dim"), state, _text(order, "order"), _alphas(alpha))
     )
@@ -281,9 +328,29 @@ def roots(
     starts: int = 200,
     seed: int = 1,
 ) -> Roots:
-    """Every real root the search finds of the nonlinear equations at one alpha (the ``roots``
-    command: Newton from ``a = 0``, the linear solution, the continued branch and ``starts``
-    random points)."""
+    """Every real root the search finds of the nonlinear equations at one alpha (the
+    ``roots`` command).
+
+    Newton from ``a = 0``, from the linear solution, from the continued branch and from
+    ``starts`` random points.
+
+    Parameters
+    ----------
+    dim, state, order :
+        As in :func:`solve`.
+    alpha : number
+        One coefficient of restitution.
+    starts : int
+        Random starting points, 0..100000.
+    seed : int
+        Their seed.
+
+    Returns
+    -------
+    Roots
+        One row per root, marked physical or spurious, with ``branch_lost_below`` and
+        ``branch_status``.
+    """
     text, lost, status = _core.roots(
         _text(dim, "dim"),
         state,
@@ -306,9 +373,34 @@ def distribution(
     basis: _Optional[str] = None,
     tail_scale: _Optional[float] = None,
 ) -> Table:
-    """The truncated distribution ``f / phi`` along the speed ``c`` (theory.md#eq-expansion; the
-    ``distribution`` command). Raises ``ValueError`` when the row has no solution (its status
-    says why)."""
+    """The truncated distribution ``f / phi`` along the speed ``c`` (theory.md#eq-expansion;
+    the ``distribution`` command).
+
+    Parameters
+    ----------
+    dim, state, scheme, order, alpha :
+        As in :func:`solve` (one alpha).
+    cmax : float, optional
+        The largest speed, at most 100 (default 6 for the Sonine basis, 12 for the tail
+        basis).
+    step : float
+        The spacing of the speeds.
+    basis : {"sonine", "tail"}, optional
+        The basis.
+    tail_scale : float, optional
+        The tail basis's scale ``k``.
+
+    Returns
+    -------
+    Table
+        Columns ``c``, ``f_over_phi``, ``phi``, ``f``, ``log_f``, ``tail_log`` and, with the
+        tail basis, ``f_err`` (degree ``K`` against ``K - 2``) and ``resolved``.
+
+    Raises
+    ------
+    ValueError
+        When the row has no solution (its status says why) or an argument is out of range.
+    """
     text, status = _core.distribution(
         _text(dim, "dim"),
         state,
@@ -344,8 +436,42 @@ def dsmc(
     replicas: int = 16,
     seed: int = 1,
 ) -> DsmcResult:
-    """Direct Simulation Monte Carlo of the same homogeneous equation (the ``dsmc`` command;
-    the same defaults)."""
+    """Direct Simulation Monte Carlo of the same homogeneous equation (the ``dsmc`` command,
+    with its defaults).
+
+    Parameters
+    ----------
+    dim : int
+        A whole dimension, 1..16.
+    state : {"hcs", "heated"}
+        The state.
+    alpha : number
+        The coefficient of restitution.
+    particles : int
+        Particles per replica, 16..5e7.
+    collisions_per_particle : int
+        Collisions per particle measured (one snapshot each), per replica.
+    relaxation : int
+        Collisions per particle before measuring (heated: at least ``20 / (1 - alpha^2)``).
+    replicas : int
+        Independent replicas, 2..64, run on every core.
+    seed : int
+        The seed: the same numbers on any number of threads.
+
+    Returns
+    -------
+    DsmcResult
+        One row: ``a2 .. a4`` with errors (the larger of the replica means' and batch
+        means' standard errors), ``gamma_ratio``, the heated ``<v^2>``, ``noise_violations``;
+        ``histogram`` the speed histogram.
+
+    Raises
+    ------
+    ValueError
+        A size out of range, or a run larger than the available memory.
+    KeyboardInterrupt
+        On Ctrl-C, which stops the run.
+    """
     text, histogram = _core.dsmc(
         _text(dim, "dim"),
         state,
@@ -360,5 +486,11 @@ def dsmc(
 
 
 def paper() -> Table:
-    """The paper's closed forms and stated numbers beside sonine's (the ``paper`` command)."""
+    """The paper's closed forms and stated numbers beside sonine's (the ``paper`` command).
+
+    Returns
+    -------
+    Table
+        One row per stated number: the paper's value, sonine's, and a note where they part.
+    """
     return Table(_core.paper())
