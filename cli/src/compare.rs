@@ -41,7 +41,8 @@ pub(crate) fn run(
         order,
     }: CompareArgs,
 ) -> sonine::Result<ExitCode> {
-    let size = size.size("10000", "250", "50")?;
+    // the relaxation of the tables' runs (sonine::analysis::compare::table_size)
+    let size = size.size("10000", "250", "150")?;
     let (dim, state) = problem.parse()?;
     let alphas = Restitution::parse_list(&alpha)?;
     if let Some(tail) = basis.tail(&dim, state, &order)? {

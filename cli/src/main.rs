@@ -193,7 +193,8 @@ enum Command {
     /// stdout; progress on stderr.
     Dsmc(dsmc::DsmcArgs),
     /// DSMC beside the paper's formula, the linear and nonlinear Sonine a_2, a_3 at orders
-    /// 2..8, and the convergence verdict with its best estimate, per alpha (CSV on stdout).
+    /// 2..8, and the convergence verdict with its best estimate, per alpha (CSV on stdout). The
+    /// DSMC relaxes 150 collisions per particle (the tables' runs).
     Compare(compare::CompareArgs),
     /// The stability report: stiff and extreme cases (alpha = 0, alpha = 1 - 1e-12, d = 1,
     /// d = 20, high order, a lost branch) in f64 and double-double, with condition numbers,

@@ -66,8 +66,8 @@ pub fn table_alphas() -> Vec<Restitution> {
     Restitution::parse_list("0.1,0.3,0.5,0.7,0.9").expect("the list is valid")
 }
 
-/// The DSMC size of `tables/compare_*.csv`: 16 replicas × 10 000 particles × 250 collisions
-/// per particle after 150 of relaxation (3.2e7 collisions per alpha; the relaxation as in
+/// The DSMC size of `tables/compare_*.csv` (the `compare` command's default): 16 replicas ×
+/// 10 000 particles × 250 collisions per particle after 150 of relaxation (3.2e7 collisions per alpha; the relaxation as in
 /// [`crate::analysis::beyond::table_size`]).
 pub fn table_size() -> DsmcSize {
     DsmcSize {

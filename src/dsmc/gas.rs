@@ -112,7 +112,7 @@ const UNIT_31: f64 = 1.0 / 2_147_483_648.0;
 
 /// A standard normal draw, `rand_distr`'s ziggurat called as `Distribution::sample`, inlined:
 /// called through `Rng::sample` (which wraps it) it was not inlined into the white-noise
-/// kicks' loop, and they took 1.45 times as long (`farm-bench`, the same numbers drawn).
+/// loops, which took 1.45 times as long (the same numbers drawn).
 #[inline(always)]
 fn normal<R: Rng>(rng: &mut R) -> f64 {
     StandardNormal.sample(rng)
