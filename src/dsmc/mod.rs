@@ -138,6 +138,14 @@ pub struct DsmcResult {
     pub seconds: f64,
 }
 
+/// The mean of independent values and its standard error.
+fn standard_error(values: &[f64]) -> (f64, f64) {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let var = values.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    (mean, (var / n).sqrt())
+}
+
 /// Batches per replica of the batch-means error estimate.
 pub const BATCHES: usize = 10;
 
@@ -273,13 +281,6 @@ impl DsmcSetup {
                 out.ok_or(SonineError::Cancelled)
             })
             .collect::<Result<_>>()?;
-        // the standard error of a mean of independent values
-        let standard_error = |values: &[f64]| -> (f64, f64) {
-            let n = values.len() as f64;
-            let mean = values.iter().sum::<f64>() / n;
-            let var = values.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
-            (mean, (var / n).sqrt())
-        };
         // the larger of two estimates: the replica means' (independent, R - 1 degrees of
         // freedom) and the batch means' over all replicas (more degrees of freedom)
         let combine = |k: usize| -> Estimate {

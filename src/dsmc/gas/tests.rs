@@ -171,14 +171,6 @@ fn snapshot_coefficients_are_the_moment_formulas() {
     check_snapshot::<3>();
 }
 
-/// Mean and standard error of independent values.
-fn mean_and_error(values: &[f64]) -> (f64, f64) {
-    let n = values.len() as f64;
-    let mean = values.iter().sum::<f64>() / n;
-    let var = values.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
-    (mean, (var / n).sqrt())
-}
-
 /// The collision moments of a Maxwellian, `mu_p = -(d<v^p>/dt)_coll / v_0^(p+1)`, measured
 /// on fresh Maxwellian gases over 0.05 collisions per particle (the shape has no time to
 /// change), against the closed forms `mu_2 = K_d eps / 2` and
@@ -220,7 +212,7 @@ fn check_maxwellian_collision_moments<const D: usize>() {
         ("mu_4", &mu4, k * eps * (d + 1.5 + alpha * alpha) / 2.0),
         ("loss per collision", &loss, eps),
     ] {
-        let (mean, error) = mean_and_error(values);
+        let (mean, error) = crate::dsmc::standard_error(values);
         assert!(
             (mean - expected).abs() < 3.5 * error && error < 0.015 * expected,
             "d = {D}, {name}: {mean} ± {error}, closed form {expected}"
@@ -270,7 +262,7 @@ fn elastic_gas_relaxes_to_the_maxwellian() {
             sum / 2000.0
         })
         .collect();
-    let (mean, error) = mean_and_error(&means);
+    let (mean, error) = crate::dsmc::standard_error(&means);
     let sphere = -2.0 / (297.0 + 2.0);
     assert!(mean.abs() < 3.0 * error, "a_2 = {mean} ± {error}");
     assert!(
